@@ -19,6 +19,8 @@ export RMW_IMPLEMENTATION=${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}
 # SIXTON_NETWORK=any leaves the host on purpose (e.g. simulator and controller on two machines).
 if [ "${SIXTON_NETWORK:-localhost}" = any ]; then
   export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-SUBNET}
+  export FASTRTPS_DEFAULT_PROFILES_FILE=$_sixton_repo/scripts/fastdds_network.xml  # UDP, fast repair: says why
+  export FASTDDS_DEFAULT_PROFILES_FILE=$FASTRTPS_DEFAULT_PROFILES_FILE
 else
   export ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT
   export FASTRTPS_DEFAULT_PROFILES_FILE=$_sixton_repo/scripts/fastdds_localhost.xml

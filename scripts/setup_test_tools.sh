@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # System tools some tests need beyond the venv: the ARM cross toolchain and qemu (GPAD on the
 # paper's Cortex-A8), headless Chromium (the served Rerun viewer) and iproute2 (network
-# namespaces). Installed with apt-get when running as root on Debian and missing; otherwise
+# namespaces; nftables: packet loss where the kernel has no netem). Installed with apt-get when running as root on Debian and missing; otherwise
 # the tests that need them report what is missing. SIXTON_NO_APT=1 skips this step.
 set -euo pipefail
 [ "${SIXTON_NO_APT:-0}" = 1 ] && exit 0
@@ -11,6 +11,7 @@ command -v qemu-arm >/dev/null 2>&1 || need+=(qemu-user)
 command -v chromium >/dev/null 2>&1 || need+=(chromium)
 command -v ip >/dev/null 2>&1 || need+=(iproute2)
 command -v tc >/dev/null 2>&1 || need+=(iproute2)
+command -v nft >/dev/null 2>&1 || need+=(nftables)  # packet loss on the namespace link where tc netem is missing
 [ ${#need[@]} -eq 0 ] && exit 0
 if [ "$(id -u)" != 0 ] || ! command -v apt-get >/dev/null 2>&1; then
   echo "[setup] test tools missing (${need[*]}): not root or no apt-get, so the tests that need them will say so" >&2

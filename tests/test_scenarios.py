@@ -11,30 +11,15 @@ import sys
 
 import numpy as np
 import pytest
-from bag_check import read_topics, state_arrays
+from bag_check import ALT_TOL, final_errors, tracks
 from testenv import REPO
 
 sys.path.insert(0, str(REPO / "scripts"))
 from orchestration import scenario as scenarios
 
-ANGLE_TOL, ALT_TOL = 0.01, 0.05
 SCENARIOS = scenarios.available()
 PAPER = [s for s in SCENARIOS if not s.startswith("aggressive")]
 RESULTS = REPO / "runs" / "test_scenarios"
-
-
-def final_errors(run_dir, name):
-    scen = scenarios.load(name)
-    msgs = read_topics(run_dir / "bag", {"/sixton/state", "/sixton/motor_command"})
-    st = state_arrays(msgs["/sixton/state"])
-    target = scen.final_setpoint()
-    last = st["t"] >= st["t"][-1] - 3.0
-    errors = {k: float(np.max(np.abs(st[k][last] - target[k]))) for k in ("roll", "pitch", "yaw", "altitude")}
-    return errors, st, np.array([list(m.mv) for m in msgs["/sixton/motor_command"]])
-
-
-def tracks(errors) -> bool:
-    return all(errors[k] <= ANGLE_TOL for k in ("roll", "pitch", "yaw")) and errors["altitude"] <= ALT_TOL
 
 
 def mv_limits():

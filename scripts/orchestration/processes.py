@@ -31,6 +31,8 @@ class NodeSpec:
     respawn: bool = False           # restart when it dies before the run ends (like launch's respawn)
     respawn_delay_s: float = 0.3
     max_respawns: int = 3
+    niceness: int = 0               # > 0: lower CPU priority (nodes off the loop's critical path)
+    netns: str | None = None        # run in this network namespace (ip netns exec): a computer apart
 
 
 def executable_path(package: str, executable: str) -> Path:
@@ -51,9 +53,10 @@ def command_for(spec: NodeSpec) -> list[str]:
     ros_args = ["--ros-args"]
     for f in spec.params_files:
         ros_args += ["--params-file", str(f)]
+    prefix = ["ip", "netns", "exec", spec.netns] if spec.netns else []
     if shutil.which("ros2"):
-        return ["ros2", "run", spec.package, spec.executable, *ros_args]
-    return [str(executable_path(spec.package, spec.executable)), *ros_args]
+        return [*prefix, "ros2", "run", spec.package, spec.executable, *ros_args]
+    return [*prefix, str(executable_path(spec.package, spec.executable)), *ros_args]
 
 
 @dataclass
@@ -83,7 +86,8 @@ class ProcessGroup:
         log.write(f"$ {' '.join(command)}\n")
         log.flush()
         process = subprocess.Popen(command, env=self.env, stdout=log, stderr=subprocess.STDOUT,
-                                   start_new_session=True)  # its own group: signals reach ros2 run's child too
+                                   start_new_session=True,  # its own group: signals reach ros2 run's child too
+                                   preexec_fn=(lambda: os.nice(spec.niceness)) if spec.niceness else None)
         log.close()
         node = RunningNode(spec, process, log_path, time.monotonic())
         if previous:

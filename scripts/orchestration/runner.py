@@ -69,8 +69,13 @@ def _share(package: str, name: str) -> Path:
     return Path(get_package_share_directory(package)) / "config" / name
 
 
-def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_controller: bool) -> list[NodeSpec]:
-    """The run's nodes with their parameter files (package YAML, then the run's overrides)."""
+OFF_PATH_NICENESS = 10
+
+
+def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_controller: bool,
+               sim_params: dict | None = None, controller_netns: str | None = None) -> list[NodeSpec]:
+    """The run's nodes with their parameter files (package YAML, then the run's overrides;
+    ``sim_params``: more simulator parameters, e.g. a benchmark's timing_log_file)."""
     params = run_dir / "params"
     params.mkdir(parents=True, exist_ok=True)
     lockstep = scenario.mode == "lockstep"
@@ -80,7 +85,8 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         "mode": scenario.mode, "duration_s": scenario.duration_s, "wind_up_profile": flat,
         "battery_profile": battery, "altitude_noise_m": scenario.altitude_noise_m,
         "attitude_noise_rad": scenario.attitude_noise_rad, "noise_seed": scenario.noise_seed,
-        "wait_for_subscribers": 3})  # recorder, shaper, controller: nobody misses the start
+        "wait_for_subscribers": 3,  # recorder, shaper, controller: nobody misses the start
+        **(sim_params or {})})
     shaper = _params_file(params / "shaper.yaml", "sixton_reference_shaper",
                           {**{k: v for k, v in scenario.shaper.items()}, "schedule": scenario.schedule_parameter()})
     package, exe, node_name, yaml_name = CONTROLLER_NODES[scenario.controller]
@@ -94,9 +100,13 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     recorder = _params_file(params / "recorder.yaml", "sixton_recorder", {"output": str(bag_dir),
                                                                            "use_sim_time": True})
     return [
-        NodeSpec("recorder", "sixton_tools", "recorder", [recorder]),
-        NodeSpec("shaper", "sixton_baseline", "reference_shaper", [_share("sixton_baseline", "shaper.yaml"), shaper]),
-        NodeSpec("controller", package, exe, [_share(package, yaml_name), controller], respawn=respawn_controller),
+        # the recorder (deep queues) and the shaper (one step ahead) are off the loop's critical
+        # path sim -> controller -> sim: a lower CPU priority lets that path have the 2 cores
+        NodeSpec("recorder", "sixton_tools", "recorder", [recorder], niceness=OFF_PATH_NICENESS),
+        NodeSpec("shaper", "sixton_baseline", "reference_shaper", [_share("sixton_baseline", "shaper.yaml"), shaper],
+                 niceness=OFF_PATH_NICENESS),
+        NodeSpec("controller", package, exe, [_share(package, yaml_name), controller], respawn=respawn_controller,
+                 netns=controller_netns),
         NodeSpec("sim", "sixton_sim", "sim_node", [sim]),
     ]
 
@@ -106,7 +116,8 @@ class Orchestrator:
 
     def __init__(self, scenario: Scenario, run_dir: Path, respawn_controller: bool = True,
                  timeout_factor: float = 4.0, progress=print, domain: int | None = None,
-                 live_view: dict | None = None):
+                 live_view: dict | None = None, sim_params: dict | None = None,
+                 controller_netns: str | None = None):
         self.scenario = scenario
         self.run_dir = run_dir
         self.bag_dir = run_dir / "bag"
@@ -115,6 +126,8 @@ class Orchestrator:
         self.progress = progress
         self.preferred_domain = domain
         self.live_view = live_view  # rerun_bridge parameters, or None
+        self.sim_params = sim_params
+        self.controller_netns = controller_netns  # the flight computer in another network namespace
         self.events: list[str] = []
 
     # --- graph helpers (an rclpy node of the orchestrator's own) ------------------------
@@ -183,7 +196,10 @@ class Orchestrator:
         while time.monotonic() < deadline:
             request = ChangeState.Request()
             request.transition.id = transition_id
-            result = self._call(ChangeState, f"/{node_name}/change_state", request, 3.0, group)
+            # a short wait, then ask: the first request to a node that just started is sometimes
+            # never answered (measured: about one run in two lost 3 s here); a slow transition is
+            # not repeated, as get_state, served after it, then reports the goal state
+            result = self._call(ChangeState, f"/{node_name}/change_state", request, 1.0, group)
             if result is not None and result.success:
                 return
             state = self._call(GetState, f"/{node_name}/get_state", GetState.Request(), 3.0, group)
@@ -210,23 +226,34 @@ class Orchestrator:
         group = ProcessGroup(self.run_dir / "logs", env)
         import rclpy
         from rosgraph_msgs.msg import Clock
+        from sixton_msgs.msg import SimulatorStatus
         from sixton_sim import topics
 
         rclpy.init()
         self.node = rclpy.create_node("sixton_orchestrator")
         self.sim_time = 0.0
 
-        def on_clock(msg):
-            self.sim_time = msg.clock.sec + 1e-9 * msg.clock.nanosec
+        def on_time(stamp):
+            self.sim_time = max(self.sim_time, stamp.sec + 1e-9 * stamp.nanosec)
 
-        self.node.create_subscription(Clock, topics.CLOCK, on_clock, topics.CLOCK_QOS)
+        lockstep = self.scenario.mode == "lockstep"
+        # progress: in lockstep from the 1 Hz simulator status (a /clock reader would wake this
+        # process at the loop's rate, on the loop's cores); in real time from /clock
+        self.node.create_subscription(SimulatorStatus, topics.SIM_STATUS, lambda m: on_time(m.header.stamp),
+                                      topics.LATCHED_QOS)
+        if not lockstep:
+            self.node.create_subscription(Clock, topics.CLOCK, lambda m: on_time(m.clock), topics.CLOCK_QOS)
         started = time.monotonic()
         exit_codes: dict[str, int] = {}
         try:
-            specs = {s.label: s for s in node_specs(self.scenario, self.run_dir, self.bag_dir, self.respawn_controller)}
+            specs = {s.label: s for s in node_specs(self.scenario, self.run_dir, self.bag_dir, self.respawn_controller,
+                                                      self.sim_params, self.controller_netns)}
             self.progress(f"[orchestrator] {self.scenario.name}: {self.scenario.controller}, {self.scenario.mode}, "
                           f"{self.scenario.duration_s:.0f} s, ROS domain {lease.domain}, run dir {self.run_dir}")
-            for label in ("recorder", "shaper", "controller"):
+            # lockstep: the simulator starts with the others (it holds its first state until every
+            # reader is there and the controller answers); real time: only once the graph is up
+            for label in ("recorder", "shaper", "controller", "sim") if lockstep else ("recorder", "shaper",
+                                                                                         "controller"):
                 group.start(specs[label])
             if self.live_view is not None:
                 bridge = _params_file(self.run_dir / "params" / "rerun_bridge.yaml", "sixton_rerun_bridge",
@@ -235,7 +262,8 @@ class Orchestrator:
             self._bring_up_controller(group)
             self._wait("the recorder, shaper and controller to subscribe to the state",
                        lambda: self.node.count_subscribers(topics.STATE) >= 3, 60.0, group)
-            group.start(specs["sim"])
+            if not lockstep:
+                group.start(specs["sim"])
             self._fly(group)
             self.progress(f"[orchestrator] done: {self.scenario.duration_s:.1f} s of flight in "
                           f"{time.monotonic() - started:.1f} s wall")

@@ -1,6 +1,7 @@
 """Reading recorded runs with rosbags (an independent reader: not our own bag code)."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -31,3 +32,26 @@ def state_arrays(states: list) -> dict[str, np.ndarray]:
     t = np.array([s.header.stamp.sec + 1e-9 * s.header.stamp.nanosec for s in states])
     return {"t": t, **{k: np.array([getattr(s, k) for s in states]) for k in
                        ("roll", "pitch", "yaw", "altitude", "climb_rate", "sequence")}}
+
+
+# Tracking tolerances of the scenario tests (tests/test_scenarios.py says why these numbers)
+ANGLE_TOL, ALT_TOL = 0.01, 0.05
+
+
+def final_errors(run_dir: Path, name: str):
+    """Max |error| per channel over the final 3 s against the scenario's last setpoint; also the
+    states and the commands (n, 6)."""
+    sys.path.insert(0, str(REPO / "scripts"))
+    from orchestration import scenario as scenarios
+
+    scen = scenarios.load(name)
+    msgs = read_topics(run_dir / "bag", {"/sixton/state", "/sixton/motor_command"})
+    st = state_arrays(msgs["/sixton/state"])
+    target = scen.final_setpoint()
+    last = st["t"] >= st["t"][-1] - 3.0
+    errors = {k: float(np.max(np.abs(st[k][last] - target[k]))) for k in ("roll", "pitch", "yaw", "altitude")}
+    return errors, st, np.array([list(m.mv) for m in msgs["/sixton/motor_command"]])
+
+
+def tracks(errors: dict) -> bool:
+    return all(errors[k] <= ANGLE_TOL for k in ("roll", "pitch", "yaw")) and errors["altitude"] <= ALT_TOL

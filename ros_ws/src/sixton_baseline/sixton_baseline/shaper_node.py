@@ -1,6 +1,12 @@
 """reference_shaper node: raw setpoint (/sixton/setpoint) -> shaped reference with rates
 (/sixton/reference), one step per VehicleState so that it runs on the simulator's time and
-stays deterministic in lockstep. Starts from the vehicle's current attitude and altitude."""
+stays deterministic in lockstep. Starts from the vehicle's current attitude and altitude.
+
+One step ahead: the reference depends on time only (schedule, limits), not on the state, so on
+state k the node publishes the reference stamped for state k + 1 (and, on the first state, the
+one for state k too). The controller then finds each state's reference already waiting: the
+shaper is off the critical path of the loop (sim -> controller -> sim), which in lockstep is
+one DDS hop less per step."""
 from __future__ import annotations
 
 import itertools
@@ -38,8 +44,12 @@ class ShaperNode(Node):
         self.target = None
         self.started = False
         self.last_sequence = None
-        self.out = FlightReference()
-        self.out.header.frame_id = "world"
+        self.dt_ns = round(self.dt * 1e9)
+        self.next_stamp_ns = None
+        # the last two references published (previous, newest), reused: no per-step allocation
+        self.outs = [FlightReference(), FlightReference()]
+        for out in self.outs:
+            out.header.frame_id = "world"
         self.pub = self.create_publisher(FlightReference, topics.REFERENCE, topics.PUBLISH_QOS)
         if self.schedule:
             # the schedule is the setpoint source; it is published for the record and for viewers
@@ -59,35 +69,49 @@ class ShaperNode(Node):
 
     def on_state(self, msg: VehicleState) -> None:
         if msg.sequence == self.last_sequence:
-            # the simulator re-sent a state nobody answered yet (lockstep): same state, same reference
-            self.pub.publish(self.out)
+            # the simulator re-sent a state nobody answered yet (lockstep): same references again
+            for out in self.outs:
+                self.pub.publish(out)
             return
         self.last_sequence = msg.sequence
-        here = np.array([msg.roll, msg.pitch, msg.yaw, msg.altitude])
+        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
         if not self.started:
+            here = np.array([msg.roll, msg.pitch, msg.yaw, msg.altitude])
             if not np.all(np.isfinite(here)):
                 return
             self.shaper.reset(here)
             self.started = True
+            self.outs[1] = self.shape(stamp_ns, self.outs[1])
+            self.pub.publish(self.outs[1])
+        elif stamp_ns != self.next_stamp_ns:
+            # a state we did not foresee (a restarted simulator, a replay): re-align on it
+            self.outs[1] = self.shape(stamp_ns, self.outs[1])
+            self.pub.publish(self.outs[1])
+        # the reference for the next state, stamped as the simulator will stamp it
+        self.next_stamp_ns = stamp_ns + self.dt_ns
+        self.outs.reverse()
+        self.outs[1] = self.shape(self.next_stamp_ns, self.outs[1])
+        self.pub.publish(self.outs[1])
+
+    def shape(self, stamp_ns: int, out: FlightReference) -> FlightReference:
+        """One shaper step on the time stamp_ns [ns]; fills and returns out."""
         if self.schedule:
-            self.follow_schedule(msg)
+            self.follow_schedule(stamp_ns)
         target = self.target if self.target is not None else self.shaper.value
         value, rate = self.shaper.step(target, self.dt)
-        out = self.out
-        out.header.stamp = msg.header.stamp
+        out.header.stamp.sec, out.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
         out.roll, out.pitch, out.yaw, out.altitude = (float(v) for v in value)
         out.roll_rate, out.pitch_rate, out.yaw_rate, out.climb_rate = (float(v) for v in rate)
-        self.pub.publish(out)
+        return out
 
-
-    def follow_schedule(self, state: VehicleState) -> None:
-        t = topics.stamp_seconds(state.header.stamp)
+    def follow_schedule(self, stamp_ns: int) -> None:
+        t = stamp_ns * 1e-9
         index = max((i for i, (start, _) in enumerate(self.schedule) if start <= t + 1e-9), default=-1)
         if index != self.schedule_index and index >= 0:
             self.schedule_index = index
             self.target = self.schedule[index][1]
             sp = FlightReference()
-            sp.header.stamp = state.header.stamp
+            sp.header.stamp.sec, sp.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
             sp.header.frame_id = "world"
             sp.roll, sp.pitch, sp.yaw, sp.altitude = (float(v) for v in self.target)
             self.setpoint_pub.publish(sp)

@@ -15,7 +15,6 @@ from __future__ import annotations
 import sys
 import time
 
-import rclpy
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, State, TransitionCallbackReturn
@@ -71,6 +70,7 @@ class ControllerNodeBase(LifecycleNode):
         self._pubs, self._subs, self._timer = [], [], None
         self._command = MotorCommand()
         self._answered = None
+        self._arrival_wall = time.perf_counter()
         self._status = ControllerStatus()
         self._status.controller = self.controller_name
 
@@ -162,6 +162,7 @@ class ControllerNodeBase(LifecycleNode):
             return
         self.last_state = msg
         self.last_state_wall = time.monotonic()
+        self._arrival_wall = time.perf_counter()
         if self.sync_reference:
             # each state is answered with its own reference, in order; the two topics may arrive
             # in either order, so states wait (a few) for theirs
@@ -223,6 +224,7 @@ class ControllerNodeBase(LifecycleNode):
         st.saturated = result.saturated
         st.failsafe_active = bool(result.failsafe_reason)
         st.failsafe_reason = result.failsafe_reason
+        st.compute_time = time.perf_counter() - self._arrival_wall
         if result.failsafe_reason:
             self.get_logger().warning(f"failsafe: {result.failsafe_reason}", throttle_duration_sec=1.0)
         self._cmd_pub.publish(cmd)
@@ -230,13 +232,13 @@ class ControllerNodeBase(LifecycleNode):
         self._answered = state.sequence
 
 
-def _autostart_then_spin(node: ControllerNodeBase) -> int:
+def _autostart_then_spin(node: ControllerNodeBase, loop) -> int:
     if node.get_parameter("autostart").value:
         if node.trigger_configure() != TransitionCallbackReturn.SUCCESS:
             print(f"{node.get_name()}: configuration failed (see the error above)", file=sys.stderr)
             return 2
         node.trigger_activate()
-    rclpy.spin(node)
+    loop.spin_until()
     return 0
 
 

@@ -9,3 +9,6 @@ uint64 commands_rejected           # motor commands ignored (NaN/inf, wrong leng
 string last_rejection_reason       # why the last command was ignored; "" if none [-]
 bool command_timeout_active        # true while no fresh command arrived and the safe behaviour applies [-]
 float64 command_age                # simulation time since the last accepted command [s]
+uint64 deadline_misses             # steps taken before the command answering the previous state arrived [-]
+float64 last_command_latency       # wall time from publishing a state to the arrival of its command [s]
+float64 max_command_latency        # largest such latency since the last status message [s]

@@ -12,16 +12,24 @@ import rclpy
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 
+from .hot_loop import HotLoop
+
+
+def _spin_until_shutdown(node, loop: HotLoop) -> None:
+    loop.spin_until()
+
 
 def run_node(make_node: Callable, label: str, config_errors: tuple = (), spin: Callable | None = None,
              on_exit: Callable | None = None, init_kwargs: dict | None = None) -> int:
-    """Run ``make_node()`` until shut down; ``spin(node)`` replaces ``rclpy.spin`` and may return
-    an exit code; ``on_exit(node)`` runs before the node is destroyed."""
+    """Run ``make_node()`` until shut down; ``spin(node, loop)`` replaces spinning until shutdown
+    (``loop``: the node's HotLoop) and may return an exit code; ``on_exit(node)`` runs before the
+    node is destroyed."""
     rclpy.init(**(init_kwargs or {}))
     node, code = None, 0
     try:
         node = make_node()
-        code = (spin or rclpy.spin)(node) or 0
+        loop = HotLoop(node)
+        code = (spin or _spin_until_shutdown)(node, loop) or 0
     except (*config_errors, ParameterException) as exc:
         print(f"{label}: configuration error: {exc}", file=sys.stderr)
         code = 2

@@ -16,7 +16,6 @@ import sys
 import time
 
 import numpy as np
-import rclpy
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.duration import Duration
 from rclpy.node import Node
@@ -71,6 +70,8 @@ class SimNode(Node):
             description="do not start flying until this many readers matched the state publisher "
                         "(the orchestrator sets it so that no recorder or controller misses the start)",
             read_only=True))
+        d("timing_log_file", "", ParameterDescriptor(
+            description="CSV of per-step wall timings written at exit (benchmarks); empty: none", read_only=True))
         d("duration_s", 0.0, ParameterDescriptor(
             description="stop (exit 0) after this much sim time; 0: run until shut down [s]",
             floating_point_range=_range(0.0, 1e6)))
@@ -113,6 +114,17 @@ class SimNode(Node):
         self.sequence = 0
         self.last_publish_wall = 0.0
         self.state_msg = VehicleState()  # preallocated, refilled every step
+        # timing: the wall time each state was first sent, and the answers' latency
+        self.answered_sequence = -1
+        self.state_sent_wall = time.perf_counter()
+        self.sent_sequence = -1
+        self.deadline_misses = 0
+        self.last_latency_s = self.max_latency_s = 0.0
+        self.fresh_latency_s = float("nan")
+        self.timing_log_file = gp("timing_log_file").value
+        self.timing_rows = [] if self.timing_log_file else None
+        self.wall_origin = time.perf_counter()
+        self.clock_msg = Clock()
         self.finished = False
         if self.mode == "realtime":
             self.create_timer(period, self.realtime_tick)
@@ -147,6 +159,10 @@ class SimNode(Node):
         except CommandError as exc:
             self.reject(str(exc))
             return
+        if msg.state_sequence == self.sequence and self.answered_sequence != self.sequence:
+            self.answered_sequence = self.sequence
+            self.fresh_latency_s = self.last_latency_s = time.perf_counter() - self.state_sent_wall
+            self.max_latency_s = max(self.max_latency_s, self.last_latency_s)
         if self.mode == "lockstep":
             if msg.state_sequence != self.sequence:
                 return  # an answer to an older state (a re-send crossed it): not this step's
@@ -181,6 +197,8 @@ class SimNode(Node):
                 self.get_logger().warning("no motor command: ESC fallback to a slow descent")
                 self.publish_status()
             self.mv = self.timeout_mv
+        if self.accepted and self.answered_sequence != self.sequence:
+            self.deadline_misses += 1  # stepping on with an older command (or the fallback)
         self.advance()
 
     def lockstep_watchdog(self) -> None:
@@ -190,13 +208,23 @@ class SimNode(Node):
     def advance(self) -> None:
         if self.finished:
             return
+        started = time.perf_counter()
+        if self.sequence == 0:
+            self.first_step_wall = started
         self.sim.step(self.mv)
         self.sequence += 1
         self.publish_state()
+        if self.timing_rows is not None:
+            self.timing_rows.append((self.sequence - 1, started - self.wall_origin, self.fresh_latency_s,
+                                     time.perf_counter() - started))
+        self.fresh_latency_s = float("nan")
         if self.duration_s and self.sim.time_s >= self.duration_s - 1e-9:
             self.finished = True
             self.publish_status()
-            self.get_logger().info(f"duration {self.duration_s} s reached")
+            flight_wall_s = time.perf_counter() - self.first_step_wall
+            self.get_logger().info(f"duration {self.duration_s} s reached after {flight_wall_s:.2f} s of wall time "
+                                   f"({self.duration_s / flight_wall_s:.1f}x real time), "
+                                   f"{self.deadline_misses} deadline misses")
 
     def publish_state(self) -> None:
         m = self.sim.measurement()
@@ -217,10 +245,12 @@ class SimNode(Node):
         msg.battery_voltage = m.battery_voltage_v
         msg.wind_velocity.z = float(m.wind_mps[2])
         msg.on_ground = m.on_ground
-        clock = Clock()
-        clock.clock = msg.header.stamp
-        self.clock_pub.publish(clock)
+        # the state first: it is the loop's critical path, /clock wakes every node
         self.state_pub.publish(msg)
+        if self.sent_sequence != self.sequence:  # a re-send keeps the first sending time
+            self.sent_sequence, self.state_sent_wall = self.sequence, time.perf_counter()
+        self.clock_msg.clock = msg.header.stamp
+        self.clock_pub.publish(self.clock_msg)
         self.last_publish_wall = time.monotonic()
 
     def publish_status(self) -> None:
@@ -233,12 +263,25 @@ class SimNode(Node):
         s.last_rejection_reason = self.last_rejection
         s.command_timeout_active = self.timeout_active
         s.command_age = self.sim.time_s - self.last_command_time_s
+        s.deadline_misses = self.deadline_misses
+        s.last_command_latency = self.last_latency_s
+        s.max_command_latency = self.max_latency_s
+        self.max_latency_s = 0.0
         self.status_pub.publish(s)
 
+    def write_timing_log(self) -> None:
+        """The per-step timings (parameter timing_log_file), one row per step."""
+        if not self.timing_log_file:
+            return
+        with open(self.timing_log_file, "w") as out:
+            out.write("# sequence [-], step start [s wall since start], latency of the command applied [s]"
+                      " (nan: none fresh), step + publish compute time [s]\n")
+            out.write("sequence,wall_s,command_latency_s,compute_s\n")
+            out.writelines(f"{k},{w:.6f},{lat:.6e},{c:.6e}\n" for k, w, lat, c in self.timing_rows)
 
-def _fly(node: SimNode) -> None:
-    while rclpy.ok() and not node.finished:
-        rclpy.spin_once(node, timeout_sec=0.1)
+
+def _fly(node: SimNode, loop) -> None:
+    loop.spin_until(lambda: node.finished)
     if node.finished:
         # the last state must reach every reader (the recorder) before the writer goes away
         for pub in (node.state_pub, node.status_pub, node.clock_pub):
@@ -247,7 +290,7 @@ def _fly(node: SimNode) -> None:
 
 def main(args=None) -> int:
     return run_node(SimNode, "sim_node", (SimParameterError, VehicleConfigError, ProfileError), spin=_fly,
-                    init_kwargs={"args": args})
+                    on_exit=SimNode.write_timing_log, init_kwargs={"args": args})
 
 
 if __name__ == "__main__":

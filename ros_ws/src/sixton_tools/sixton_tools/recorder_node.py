@@ -11,7 +11,6 @@ import sys
 import time
 from pathlib import Path
 
-import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -63,19 +62,18 @@ class RecorderNode(Node):
         self.bag.write(topic, data, self.get_clock().now().nanoseconds)
 
 
-def _record_until_stopped(node: RecorderNode) -> None:
+def _record_until_stopped(node: RecorderNode, loop) -> None:
     # Our own SIGINT/SIGTERM handling: on a stop request the recorder first drains what DDS still
     # holds for it (the last steps of a run), then closes the bag; rclpy's default handler would
     # shut the context down at once and lose them.
     stop = []
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: stop.append(True))
-    while not stop:
-        rclpy.spin_once(node, timeout_sec=0.1)
+    loop.spin_until(lambda: bool(stop))
     quiet_since, deadline = time.monotonic(), time.monotonic() + 5.0
     while time.monotonic() - quiet_since < 0.5 and time.monotonic() < deadline:
         before = node.bag.message_count
-        rclpy.spin_once(node, timeout_sec=0.05)
+        loop.spin_once(0.05)
         if node.bag.message_count != before:
             quiet_since = time.monotonic()
 

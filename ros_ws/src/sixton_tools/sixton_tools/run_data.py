@@ -4,6 +4,7 @@ mcap-ros2-support), for the Rerun view, the report and the tests.
 Time axis: the simulator time of each message's header stamp [s]."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -108,9 +109,9 @@ def _load_run(bag: Path, recover: bool) -> RunData:
     command = Series(np.array([_stamp(c) for c in cmds]), {"mv": np.array([list(c.mv) for c in cmds]).reshape(-1, 6)})
     sts = rows["/sixton/controller_status"]
     status = Series(np.array([_stamp(s) for s in sts]), {
-        k: np.array([getattr(s, k) for s in sts], dtype=float)
-        for k in ("iterations", "solve_time", "solver_status", "cost", "constraint_violation", "slack_attitude",
-                  "slack_terminal")})
+        k: np.array([getattr(s, k, math.nan) for s in sts], dtype=float)  # nan: a field older bags lack
+        for k in ("iterations", "solve_time", "compute_time", "solver_status", "cost", "constraint_violation",
+                  "slack_attitude", "slack_terminal")})
     status.values["failsafe_active"] = np.array([s.failsafe_active for s in sts], dtype=bool)
     status.values["saturated"] = np.array([s.saturated for s in sts], dtype=bool)
     controller = sts[-1].controller if sts else ""

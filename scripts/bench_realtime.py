@@ -1,0 +1,280 @@
+#!/usr/bin/env python3
+"""Benchmark: the closed loop across processes, measured (issue #8). Prints tables, writes plots.
+
+Real time (default 60 s per controller, MPC and PID, the recorder and the live Rerun bridge
+saving an .rrd on): the simulator's period and its jitter, the latency from a state's
+publication to the arrival of its command at the simulator, deadline misses (a step taken before
+the command answering the previous state arrived), per-node CPU [% of one core] and RSS [MB].
+Lockstep (30 s nominal, MPC and PID): wall time, the loop's speed, and where a step's time goes
+(simulator step + publish, controller callback, solve, the rest: DDS and scheduling).
+Soak (--soak: 10 min real time, MPC): RSS growth per node against --rss-bound-mb, and misses.
+
+The simulator writes its per-step wall timings (parameter timing_log_file); the controller's
+compute and solve times come from the recorded ControllerStatus; CPU/RSS from psutil.
+
+  scripts/bench_realtime.py                      # real time 60 s x 2 + lockstep 30 s x 2 (~4 min)
+  scripts/bench_realtime.py --only lockstep
+  scripts/bench_realtime.py --soak               # 10 min, MPC
+Run in the environment of scripts/env.sh. Output: bench_out/realtime/.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import psutil
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from orchestration.runner import Orchestrator, RunError
+from orchestration.scenario import load
+from sixton_tools.run_data import load_run
+
+NODE_LABELS = {"sim_node": "sim", "mpc_node": "controller", "pid_node": "controller",
+               "reference_shaper": "shaper", "recorder": "recorder", "rerun_bridge": "rerun_bridge"}
+PERIOD_S = 0.01
+
+
+class ProcessSampler(threading.Thread):
+    """CPU [% of one core] and RSS [MB] of every node process of this run, every period_s."""
+
+    def __init__(self, period_s: float = 0.5):
+        super().__init__(daemon=True)
+        self.period_s = period_s
+        self.samples: list[tuple[float, str, float, float]] = []  # (t [s], label, cpu %, rss MB)
+        self._stop = threading.Event()
+        self._procs: dict[int, tuple[psutil.Process, str]] = {}
+
+    def _label(self, proc: psutil.Process) -> str | None:
+        try:
+            cmd = " ".join(proc.cmdline())
+        except psutil.Error:
+            return None
+        return next((label for exe, label in NODE_LABELS.items() if f"/{exe}" in cmd), None)
+
+    def run(self) -> None:
+        me, t0 = psutil.Process(), time.monotonic()
+        while not self._stop.wait(self.period_s):
+            for child in me.children(recursive=True):
+                if child.pid not in self._procs:
+                    label = self._label(child)
+                    if label:
+                        child.cpu_percent(None)  # starts its CPU clock
+                        self._procs[child.pid] = (child, label)
+            for pid, (proc, label) in list(self._procs.items()):
+                try:
+                    self.samples.append((time.monotonic() - t0, label, proc.cpu_percent(None),
+                                         proc.memory_info().rss / 2**20))
+                except psutil.Error:
+                    del self._procs[pid]
+
+    def stop(self) -> None:
+        self._stop.set()
+        self.join()
+
+    def per_label(self) -> dict[str, np.ndarray]:
+        out: dict[str, list] = {}
+        for t, label, cpu, rss in self.samples:
+            out.setdefault(label, []).append((t, cpu, rss))
+        return {k: np.array(v) for k, v in out.items()}
+
+
+def read_timing(path: Path) -> np.ndarray:
+    """Rows of the simulator's timing log: sequence, wall_s, command_latency_s, compute_s."""
+    return np.loadtxt(path, delimiter=",", comments="#", skiprows=2, ndmin=2)
+
+
+def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path, rerun: bool):
+    scenario = load(name).with_overrides(controller=controller, mode=mode, duration_s=duration_s)
+    run_dir = out_dir / f"{mode}_{controller}_{int(duration_s)}s"
+    if run_dir.exists():
+        import shutil
+
+        shutil.rmtree(run_dir)
+    timing = run_dir / "sim_timing.csv"
+    live = {"mode": "save", "path": str(run_dir / "live.rrd")} if rerun else None
+    sampler = ProcessSampler()
+    sampler.start()
+    started = time.monotonic()
+    try:
+        result = Orchestrator(scenario, run_dir, progress=lambda line: print("   ", line, flush=True),
+                              live_view=live, sim_params={"timing_log_file": str(timing)}).run()
+    finally:
+        sampler.stop()
+    return result, time.monotonic() - started, read_timing(timing), sampler.per_label(), load_run(result.bag_dir)
+
+
+def pct(values, q) -> float:
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    return float(np.percentile(values, q)) if values.size else float("nan")
+
+
+def realtime_rows(controller: str, timing: np.ndarray, procs: dict, skip_s: float = 2.0) -> dict:
+    wall, latency = timing[:, 1], timing[:, 2]
+    steady = wall > wall[0] + skip_s  # the first seconds: take-off from the ground, caches warming
+    period = np.diff(wall)[steady[1:]]
+    first_answer = np.argmax(np.isfinite(latency))
+    misses = int(np.sum(~np.isfinite(latency[first_answer:])))
+    row = {"controller": controller, "steps": len(wall),
+           "period_p50_ms": pct(period, 50) * 1e3, "period_p99_ms": pct(period, 99) * 1e3,
+           "period_max_ms": float(np.max(period)) * 1e3,
+           "jitter_p99_ms": pct(np.abs(period - PERIOD_S), 99) * 1e3,
+           "latency_p50_ms": pct(latency[steady], 50) * 1e3, "latency_p99_ms": pct(latency[steady], 99) * 1e3,
+           "latency_max_ms": float(np.nanmax(latency[steady])) * 1e3, "deadline_misses": misses}
+    for label, samples in procs.items():
+        cpu = samples[samples[:, 0] > skip_s, 1] if len(samples) > 4 else samples[:, 1]
+        row[f"cpu_{label}"] = float(np.mean(cpu)) if len(cpu) else float("nan")
+        row[f"rss_{label}"] = float(np.max(samples[:, 2]))
+    return row
+
+
+def print_table(title: str, rows: list[dict], columns: list[tuple[str, str, str]]) -> None:
+    print(f"\n{title}")
+    header = " | ".join(f"{label:>{max(len(label), 9)}}" for _, label, _ in columns)
+    print(header)
+    print("-" * len(header))
+    for row in rows:
+        cells = []
+        for key, label, fmt in columns:
+            value = row.get(key, float("nan"))
+            cells.append(f"{format(value, fmt):>{max(len(label), 9)}}")
+        print(" | ".join(cells))
+
+
+def plot_realtime(results: dict, out_dir: Path) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(12, 8))
+    for controller, (timing, procs) in results.items():
+        wall, latency = timing[:, 1], timing[:, 2]
+        axes[0, 0].hist(latency[np.isfinite(latency)] * 1e3, bins=100, histtype="step", label=controller)
+        axes[0, 1].plot(wall[1:], np.diff(wall) * 1e3, ".", ms=2, label=controller)
+        for label, samples in procs.items():
+            axes[1, 0].plot(samples[:, 0], samples[:, 1], label=f"{controller}: {label}")
+            axes[1, 1].plot(samples[:, 0], samples[:, 2], label=f"{controller}: {label}")
+    axes[0, 0].set(xlabel="state published -> command at the simulator [ms]", ylabel="steps", yscale="log",
+                   title="end-to-end latency")
+    axes[0, 1].set(xlabel="wall time [s]", ylabel="period [ms]", title="simulator period (10 ms nominal)")
+    axes[1, 0].set(xlabel="wall time [s]", ylabel="CPU [% of one core]", title="CPU per node")
+    axes[1, 1].set(xlabel="wall time [s]", ylabel="RSS [MB]", title="memory per node")
+    for ax in axes.flat:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out_dir / "realtime.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def bench_realtime(args, out_dir: Path) -> None:
+    rows, plots = [], {}
+    for controller in args.controllers:
+        print(f"[bench] real time, nominal, {controller}, {args.duration:.0f} s (recorder + Rerun on)", flush=True)
+        _, _, timing, procs, _ = fly(f"nominal_{controller}", controller, "realtime", args.duration, out_dir,
+                                     rerun=True)
+        rows.append(realtime_rows(controller, timing, procs))
+        plots[controller] = (timing, procs)
+    print_table("Real time, 100 Hz (targets: 0 deadline misses, latency p99 < 2 ms, controller CPU < 25 %)", rows, [
+        ("controller", "ctl", "s"), ("steps", "steps", "d"), ("period_p50_ms", "T p50 ms", ".2f"),
+        ("period_p99_ms", "T p99 ms", ".2f"), ("period_max_ms", "T max ms", ".1f"),
+        ("jitter_p99_ms", "jit p99 ms", ".2f"), ("latency_p50_ms", "lat p50 ms", ".2f"),
+        ("latency_p99_ms", "lat p99 ms", ".2f"), ("latency_max_ms", "lat max ms", ".1f"),
+        ("deadline_misses", "misses", "d")])
+    print_table("CPU [% of one core, mean] and RSS [MB, max] per node", rows, [
+        ("controller", "ctl", "s"), ("cpu_sim", "sim %", ".1f"), ("cpu_controller", "ctl %", ".1f"),
+        ("cpu_shaper", "shaper %", ".1f"), ("cpu_recorder", "rec %", ".1f"), ("cpu_rerun_bridge", "rerun %", ".1f"),
+        ("rss_sim", "sim MB", ".0f"), ("rss_controller", "ctl MB", ".0f"), ("rss_shaper", "shaper MB", ".0f"),
+        ("rss_recorder", "rec MB", ".0f"), ("rss_rerun_bridge", "rerun MB", ".0f")])
+    print(f"plot: {plot_realtime(plots, out_dir)}")
+
+
+def bench_lockstep(args, out_dir: Path) -> None:
+    rows = []
+    for controller in args.controllers:
+        print(f"[bench] lockstep, nominal, {controller}, 30 s", flush=True)
+        _, total_s, timing, _, run = fly(f"nominal_{controller}", controller, "lockstep", 30.0, out_dir,
+                                         rerun=False)
+        wall, latency, compute = timing[:, 1], timing[:, 2], timing[:, 3]
+        loop_s = wall[-1] - wall[0]
+        steps = len(wall)
+        ctl_compute = run.status["compute_time"][~run.status["failsafe_active"]]
+        solve = run.status["solve_time"][~run.status["failsafe_active"]]
+        rows.append({"controller": controller, "total_s": total_s, "speed_total": 30.0 / total_s,
+                     "loop_s": loop_s, "speed_loop": 30.0 / loop_s, "step_ms": loop_s / steps * 1e3,
+                     "sim_ms": float(np.mean(compute)) * 1e3, "round_trip_ms": float(np.nanmean(latency)) * 1e3,
+                     "ctl_ms": float(np.mean(ctl_compute)) * 1e3, "solve_ms": float(np.mean(solve)) * 1e3,
+                     "transport_ms": (float(np.nanmean(latency)) - float(np.mean(ctl_compute))) * 1e3,
+                     "startup_stop_s": total_s - loop_s})
+    print_table("Lockstep, 30 s nominal (target: >= 10x real time). Per step, means [ms]: sim = step + publish; "
+                "round trip = state published -> its command at the sim; ctl = controller callback (incl. solve); "
+                "DDS+sched = round trip - ctl", rows, [
+                    ("controller", "ctl", "s"), ("total_s", "wall s", ".1f"), ("speed_total", "x (all)", ".1f"),
+                    ("loop_s", "loop s", ".1f"), ("speed_loop", "x (loop)", ".1f"),
+                    ("startup_stop_s", "start+stop s", ".1f"), ("step_ms", "step ms", ".2f"),
+                    ("sim_ms", "sim ms", ".2f"), ("round_trip_ms", "trip ms", ".2f"), ("ctl_ms", "ctl ms", ".2f"),
+                    ("solve_ms", "solve ms", ".3f"), ("transport_ms", "DDS+sched", ".2f")])
+
+
+def bench_soak(args, out_dir: Path) -> int:
+    duration = args.soak_duration
+    print(f"[bench] soak: real time, nominal, mpc, {duration:.0f} s (recorder + Rerun on)", flush=True)
+    _, _, timing, procs, _ = fly("nominal_mpc", "mpc", "realtime", duration, out_dir, rerun=True)
+    row = realtime_rows("mpc", timing, procs)
+    failed = False
+    print(f"\nSoak, {duration:.0f} s: RSS growth per node = median RSS of the last minute - median of the "
+          f"second minute (bound {args.rss_bound_mb:.0f} MB)")
+    for label, samples in sorted(procs.items()):
+        t, rss = samples[:, 0], samples[:, 2]
+        early, late = rss[(t > 60) & (t < 120)], rss[t > t[-1] - 60]
+        growth = float(np.median(late) - np.median(early)) if early.size and late.size else float("nan")
+        ok = growth <= args.rss_bound_mb
+        failed |= not ok
+        print(f"  {label:13s} RSS {np.median(early):7.1f} -> {np.median(late):7.1f} MB  growth {growth:+6.1f} MB  "
+              f"{'ok' if ok else 'OVER BOUND'}")
+    rate = row["deadline_misses"] / max(row["steps"], 1)
+    print(f"  deadline misses: {row['deadline_misses']} of {row['steps']} steps ({rate * 100:.3f} %), "
+          f"latency p99 {row['latency_p99_ms']:.2f} ms, max {row['latency_max_ms']:.1f} ms")
+    print(f"plot: {plot_realtime({'mpc': (timing, procs)}, out_dir)}")
+    return 1 if failed else 0
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
+    parser.add_argument("--only", choices=["realtime", "lockstep"], help="one part only")
+    parser.add_argument("--duration", type=float, default=60.0, help="real-time flight per controller [s]")
+    parser.add_argument("--controllers", nargs="+", default=["mpc", "pid"], choices=["mpc", "pid"])
+    parser.add_argument("--soak", action="store_true", help="the 10-minute soak instead")
+    parser.add_argument("--soak-duration", type=float, default=600.0, help="soak flight [s]")
+    parser.add_argument("--rss-bound-mb", type=float, default=20.0, help="allowed RSS growth per node [MB]")
+    parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent.parent / "bench_out" / "realtime")
+    args = parser.parse_args()
+    if args.duration < 10 or args.soak_duration < 180:
+        parser.error("--duration must be >= 10 s and --soak-duration >= 180 s (the soak compares minutes)")
+    args.out.mkdir(parents=True, exist_ok=True)
+    try:
+        if args.soak:
+            return bench_soak(args, args.out)
+        if args.only in (None, "realtime"):
+            bench_realtime(args, args.out)
+        if args.only in (None, "lockstep"):
+            bench_lockstep(args, args.out)
+    except RunError as exc:
+        print(f"bench_realtime: the run failed: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("bench_realtime: interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
