@@ -45,7 +45,7 @@ class ProcessSampler(threading.Thread):
         super().__init__(daemon=True)
         self.period_s = period_s
         self.samples: list[tuple[float, str, float, float]] = []  # (t [s], label, cpu %, rss MB)
-        self._stop = threading.Event()
+        self._done = threading.Event()
         self._procs: dict[int, tuple[psutil.Process, str]] = {}
 
     def _label(self, proc: psutil.Process) -> str | None:
@@ -57,7 +57,7 @@ class ProcessSampler(threading.Thread):
 
     def run(self) -> None:
         me, t0 = psutil.Process(), time.monotonic()
-        while not self._stop.wait(self.period_s):
+        while not self._done.wait(self.period_s):
             for child in me.children(recursive=True):
                 if child.pid not in self._procs:
                     label = self._label(child)
@@ -72,7 +72,7 @@ class ProcessSampler(threading.Thread):
                     del self._procs[pid]
 
     def stop(self) -> None:
-        self._stop.set()
+        self._done.set()
         self.join()
 
     def per_label(self) -> dict[str, np.ndarray]:
@@ -202,18 +202,19 @@ def bench_lockstep(args, out_dir: Path) -> None:
         print(f"[bench] lockstep, nominal, {controller}, 30 s", flush=True)
         _, total_s, timing, _, run = fly(f"nominal_{controller}", controller, "lockstep", 30.0, out_dir,
                                          rerun=False)
-        wall, latency, compute = timing[:, 1], timing[:, 2], timing[:, 3]
+        # the first state waits for the whole bring-up (controller activation): not a step's time
+        wall, latency, compute = timing[1:, 1], timing[1:, 2], timing[1:, 3]
         loop_s = wall[-1] - wall[0]
         steps = len(wall)
         ctl_compute = run.status["compute_time"][~run.status["failsafe_active"]]
         solve = run.status["solve_time"][~run.status["failsafe_active"]]
         rows.append({"controller": controller, "total_s": total_s, "speed_total": 30.0 / total_s,
                      "loop_s": loop_s, "speed_loop": 30.0 / loop_s, "step_ms": loop_s / steps * 1e3,
-                     "sim_ms": float(np.mean(compute)) * 1e3, "round_trip_ms": float(np.nanmean(latency)) * 1e3,
-                     "ctl_ms": float(np.mean(ctl_compute)) * 1e3, "solve_ms": float(np.mean(solve)) * 1e3,
-                     "transport_ms": (float(np.nanmean(latency)) - float(np.mean(ctl_compute))) * 1e3,
+                     "sim_ms": pct(compute, 50) * 1e3, "round_trip_ms": pct(latency, 50) * 1e3,
+                     "ctl_ms": pct(ctl_compute, 50) * 1e3, "solve_ms": pct(solve, 50) * 1e3,
+                     "transport_ms": (pct(latency, 50) - pct(ctl_compute, 50)) * 1e3,
                      "startup_stop_s": total_s - loop_s})
-    print_table("Lockstep, 30 s nominal (target: >= 10x real time). Per step, means [ms]: sim = step + publish; "
+    print_table("Lockstep, 30 s nominal (target: >= 10x real time). Per step, medians [ms]: sim = step + publish; "
                 "round trip = state published -> its command at the sim; ctl = controller callback (incl. solve); "
                 "DDS+sched = round trip - ctl", rows, [
                     ("controller", "ctl", "s"), ("total_s", "wall s", ".1f"), ("speed_total", "x (all)", ".1f"),
