@@ -234,7 +234,7 @@ class Orchestrator:
         self.sim_time = 0.0
 
         def on_time(stamp):
-            self.sim_time = max(self.sim_time, stamp.sec + 1e-9 * stamp.nanosec)
+            self.sim_time = max(self.sim_time, topics.stamp_seconds(stamp))
 
         lockstep = self.scenario.mode == "lockstep"
         # progress: in lockstep from the 1 Hz simulator status (a /clock reader would wake this
@@ -252,8 +252,7 @@ class Orchestrator:
                           f"{self.scenario.duration_s:.0f} s, ROS domain {lease.domain}, run dir {self.run_dir}")
             # lockstep: the simulator starts with the others (it holds its first state until every
             # reader is there and the controller answers); real time: only once the graph is up
-            for label in ("recorder", "shaper", "controller", "sim") if lockstep else ("recorder", "shaper",
-                                                                                         "controller"):
+            for label in ["recorder", "shaper", "controller"] + (["sim"] if lockstep else []):
                 group.start(specs[label])
             if self.live_view is not None:
                 bridge = _params_file(self.run_dir / "params" / "rerun_bridge.yaml", "sixton_rerun_bridge",

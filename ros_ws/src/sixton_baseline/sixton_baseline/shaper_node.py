@@ -74,17 +74,16 @@ class ShaperNode(Node):
                 self.pub.publish(out)
             return
         self.last_sequence = msg.sequence
-        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        stamp_ns = topics.stamp_nanoseconds(msg.header.stamp)
         if not self.started:
             here = np.array([msg.roll, msg.pitch, msg.yaw, msg.altitude])
             if not np.all(np.isfinite(here)):
                 return
             self.shaper.reset(here)
             self.started = True
-            self.outs[1] = self.shape(stamp_ns, self.outs[1])
-            self.pub.publish(self.outs[1])
-        elif stamp_ns != self.next_stamp_ns:
-            # a state we did not foresee (a restarted simulator, a replay): re-align on it
+        if stamp_ns != self.next_stamp_ns:
+            # the first state, or one we did not foresee (a restarted simulator, a replay): its
+            # own reference first
             self.outs[1] = self.shape(stamp_ns, self.outs[1])
             self.pub.publish(self.outs[1])
         # the reference for the next state, stamped as the simulator will stamp it
@@ -99,7 +98,7 @@ class ShaperNode(Node):
             self.follow_schedule(stamp_ns)
         target = self.target if self.target is not None else self.shaper.value
         value, rate = self.shaper.step(target, self.dt)
-        out.header.stamp.sec, out.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
+        topics.set_stamp_nanoseconds(out.header.stamp, stamp_ns)
         out.roll, out.pitch, out.yaw, out.altitude = (float(v) for v in value)
         out.roll_rate, out.pitch_rate, out.yaw_rate, out.climb_rate = (float(v) for v in rate)
         return out
@@ -111,7 +110,7 @@ class ShaperNode(Node):
             self.schedule_index = index
             self.target = self.schedule[index][1]
             sp = FlightReference()
-            sp.header.stamp.sec, sp.header.stamp.nanosec = divmod(stamp_ns, 1_000_000_000)
+            topics.set_stamp_nanoseconds(sp.header.stamp, stamp_ns)
             sp.header.frame_id = "world"
             sp.roll, sp.pitch, sp.yaw, sp.altitude = (float(v) for v in self.target)
             self.setpoint_pub.publish(sp)

@@ -110,7 +110,3 @@ class HotLoop:
     def spin_until(self, done=lambda: False, timeout_s: float = 0.1) -> None:
         while self.context.ok() and not done():
             self.spin_once(timeout_s)
-
-    def shutdown(self) -> None:
-        self.executor.remove_node(self.node)
-        self.executor.shutdown(timeout_sec=0.0)

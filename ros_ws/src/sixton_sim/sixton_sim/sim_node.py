@@ -123,7 +123,7 @@ class SimNode(Node):
         self.fresh_latency_s = float("nan")
         self.timing_log_file = gp("timing_log_file").value
         self.timing_rows = [] if self.timing_log_file else None
-        self.wall_origin = time.perf_counter()
+        self.wall_origin = self.first_step_wall = time.perf_counter()  # the latter: reset at step 0
         self.clock_msg = Clock()
         self.finished = False
         if self.mode == "realtime":

@@ -50,6 +50,15 @@ def stamp_seconds(stamp) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
+def stamp_nanoseconds(stamp) -> int:
+    """The stamp as integer nanoseconds (exact, unlike float seconds)."""
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def set_stamp_nanoseconds(stamp, nanoseconds: int) -> None:
+    stamp.sec, stamp.nanosec = divmod(nanoseconds, 1_000_000_000)
+
+
 def set_stamp(stamp, seconds: float) -> None:
     sec = math.floor(seconds)
     stamp.sec, stamp.nanosec = sec, min(round((seconds - sec) * 1e9), 999_999_999)

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 from mcap.records import Schema
 from mcap_ros2.decoder import DecoderFactory
+from sixton_sim.topics import stamp_seconds
 
 from .bag import BagError, read_bag
 
@@ -60,7 +61,7 @@ def _decoders():
 
 
 def _stamp(msg) -> float:
-    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+    return stamp_seconds(msg.header.stamp)
 
 
 def load_run(bag: str | Path, recover: bool = False) -> RunData:
