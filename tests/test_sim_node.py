@@ -86,7 +86,9 @@ def test_bad_parameters_give_a_clear_error_and_no_traceback(ros_domain, tmp_path
 def fly_lockstep(mv: list[str], duration_s: float) -> dict[int, tuple]:
     """Run sim_node in lockstep against a fixed commander; the states it sent, by sequence."""
     states = {}
-    observe_sim(["mode:=lockstep", f"duration_s:={duration_s}"], mv,
+    # the simulator holds its first state until both readers (commander, observer) matched: the
+    # faster lockstep loop otherwise runs 30+ steps before this observer is discovered
+    observe_sim(["mode:=lockstep", f"duration_s:={duration_s}", "wait_for_subscribers:=2"], mv,
                 lambda s: states.setdefault(s.sequence, (s.altitude, s.climb_rate, s.roll, s.pitch, s.yaw,
                                                          *s.rotor_speed_rpm)))
     return states
@@ -96,8 +98,7 @@ def test_two_lockstep_runs_give_identical_state_sequences(ros_domain):
     climb = [str(1.1 * float(v)) for v in HOVER_14V]  # 10 % above trim: lifts off and climbs
     first = fly_lockstep(climb, 1.5)
     second = fly_lockstep(climb, 1.5)
-    # the observer may join a few steps late (DDS discovery races the lockstep loop): compare
-    # every state both runs saw, which must be nearly all of them and include the last
+    # compare every state both runs saw, which must be nearly all of them and include the last
     common = sorted(set(first) & set(second))
     assert len(common) >= 140 and common[-1] == 150
     assert [first[k] for k in common] == [second[k] for k in common]
