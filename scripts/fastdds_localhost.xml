@@ -2,7 +2,13 @@
 <!-- Fast DDS profile of the Sixton stack: talk on this host only (loopback UDP and shared
      memory), so that no socket is opened on another interface. ROS_AUTOMATIC_DISCOVERY_RANGE=
      LOCALHOST alone limits discovery but still binds every interface. scripts/env.sh points
-     FASTDDS_DEFAULT_PROFILES_FILE here unless SIXTON_NETWORK=any (leaving the host on purpose). -->
+     FASTDDS_DEFAULT_PROFILES_FILE here unless SIXTON_NETWORK=any (leaving the host on purpose).
+     - 4 MB shared-memory segment per process (default 512 kB): measured, a recorder stopped for
+       1 s held the lockstep loop up with the default (buffers it had not read yet filled it).
+     - Lost samples repaired within a 10 ms heartbeat (default 3 s): a reader that fell behind (the
+       recorder, niced, on a busy machine) drops samples at the transport; with a 3 s heartbeat
+       the writers of a lockstep run (about 450 samples/s) had forgotten them before the repair
+       was asked for, and a CI run lost state 213. README.md, "Topics", has the whole story. -->
 <dds xmlns="http://www.eprosima.com">
   <profiles>
     <transport_descriptors>
@@ -16,6 +22,7 @@
       <transport_descriptor>
         <transport_id>sixton_shm</transport_id>
         <type>SHM</type>
+        <segment_size>4194304</segment_size>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="sixton_localhost" is_default_profile="true">
@@ -27,5 +34,16 @@
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
+    <data_writer profile_name="sixton_localhost_writer" is_default_profile="true">
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="sixton_localhost_reader" is_default_profile="true">
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
   </profiles>
 </dds>

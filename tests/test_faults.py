@@ -179,3 +179,81 @@ def test_stack_is_seen_on_its_own_domain_only_and_binds_no_other_interface(ros_d
     local = [line.split()[4] for line in ours]
     # loopback addresses only (and the loopback-joined discovery multicast group)
     assert ours and all(addr.startswith(("127.", "239.255.0.1:")) for addr in local), ours
+
+
+def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls) -> subprocess.CompletedProcess:
+    """Fly nominal_pid in lockstep through the orchestrator, stopping its recorder (SIGSTOP) during
+    the flight. stalls: (state sequence to stop at, resume) pairs; resume is a wall time [s] or
+    ("step", k): resume once the simulator has published state k."""
+    import psutil
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import qos_profile_sensor_data
+    from sixton_msgs.msg import VehicleState
+
+    orchestrator = subprocess.Popen([sys.executable, str(REPO / "scripts" / "sixton_orchestrator.py"), "run",
+                                     "nominal_pid", "--mode", "lockstep", "--rerun", "none", "--no-report",
+                                     "--domain", str(ros_domain), "--out", str(run_dir)],
+                                    env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("recorder_staller", context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    latest = [-1]
+    # best effort, depth 1: a bystander that never holds the loop or the recorder's writers up
+    node.create_subscription(VehicleState, "/sixton/state", lambda m: latest.__setitem__(0, m.sequence),
+                             qos_profile_sensor_data)
+    try:
+        deadline = time.monotonic() + 120
+        for stop_at, resume in stalls:
+            while latest[0] < stop_at and orchestrator.poll() is None and time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.01)
+            recorder = next(p for p in psutil.Process(orchestrator.pid).children(recursive=True)
+                            if any(part.endswith("sixton_tools/recorder") for part in p.cmdline()))
+            recorder.suspend()
+            stopped = time.monotonic()
+            try:
+                while orchestrator.poll() is None and time.monotonic() < deadline and (
+                        latest[0] < resume[1] if isinstance(resume, tuple) else time.monotonic() - stopped < resume):
+                    executor.spin_once(timeout_sec=0.01)
+            finally:
+                recorder.resume()
+            print(f"recorder stopped at state {stop_at} for {time.monotonic() - stopped:.2f} s "
+                  f"(until state {latest[0]})")
+        output = orchestrator.communicate(timeout=120)[0]
+    finally:
+        if orchestrator.poll() is None:
+            orchestrator.kill()
+            orchestrator.communicate()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
+    return subprocess.CompletedProcess(orchestrator.args, orchestrator.returncode, output)
+
+
+def test_a_recorder_stalled_for_a_second_loses_nothing(ros_domain, tmp_path):
+    """The writers keep 1000 samples (10 s of flight) and repair within a heartbeat (10 ms,
+    scripts/fastdds_localhost.xml): a recorder that stops for a second catches up on everything."""
+    from bag_check import read_topics
+
+    run = fly_with_recorder_stalls(ros_domain, tmp_path / "run", [(300, 1.0), (1500, 1.0)])
+    assert run.returncode == 0, run.stdout[-3000:]
+    msgs = read_topics(tmp_path / "run" / "bag", {"/sixton/state", "/sixton/motor_command", "/sixton/reference"})
+    assert sorted({m.sequence for m in msgs["/sixton/state"]}) == list(range(3001))
+    assert sorted({m.state_sequence for m in msgs["/sixton/motor_command"]}) == list(range(3001))
+    assert len(msgs["/sixton/reference"]) >= 3000
+
+
+def test_a_recorder_that_falls_too_far_behind_says_so_and_fails_the_run(ros_domain, tmp_path):
+    """Stopped for 2000 steps (twice the writers' history), the recorder must lose samples: it
+    has to say which and how many, and the run must fail, never end as a quietly thin bag."""
+    from bag_check import read_topics
+
+    run = fly_with_recorder_stalls(ros_domain, tmp_path / "run", [(300, ("step", 2300))])
+    assert run.returncode != 0
+    assert "recorder" in run.stdout and "LOST" in run.stdout, run.stdout[-3000:]
+    assert "/sixton/state" in run.stdout.split("LOST", 1)[1]
+    states = read_topics(tmp_path / "run" / "bag", {"/sixton/state"})["/sixton/state"]
+    missing = 3001 - len({m.sequence for m in states})
+    assert missing >= 900, missing  # the bag itself is still whole and readable: what was kept

@@ -278,7 +278,8 @@ class Orchestrator:
         report = ", ".join(f"{k} {v}" for k, v in exit_codes.items())
         self.progress(f"[orchestrator] exit codes: {report}")
         if bad:
-            raise RunError(f"nodes did not stop cleanly ({bad}); logs in {self.run_dir / 'logs'}")
+            tails = "".join(f"\n--- {label} (exit {code}):\n{group.log_tail(label, 5)}" for label, code in bad.items())
+            raise RunError(f"nodes did not stop cleanly ({bad}); logs in {self.run_dir / 'logs'}{tails}")
         return RunResult(self.scenario, self.run_dir, self.bag_dir, lease.domain, time.monotonic() - started,
                          exit_codes, {k: n.respawns for k, n in group.nodes.items()}, self.events)
 

@@ -94,12 +94,13 @@ class ControllerNodeBase(LifecycleNode):
             return TransitionCallbackReturn.FAILURE
         self.stale_timeout_s = self.get_parameter("stale_timeout_s").value
         self.sync_reference = self.get_parameter("sync_reference").value
-        # A short writer history here: with a deep one, a stopped simulator (a reliable reader that
-        # no longer acknowledges) makes Fast DDS block each publish once the history is full, and
-        # the failsafe itself would be late (measured: 1 s with a depth of 100).
-        self._cmd_pub = self.create_lifecycle_publisher(MotorCommand, topics.MOTOR_COMMAND, topics.STREAM_QOS)
+        # The recorder needs these writers' deep history to catch up after a stall. (An earlier
+        # measurement saw a stopped simulator, a reliable reader that no longer acknowledges, make a
+        # deep history delay the failsafe by 1 s; re-measured with 1000 samples, the failsafe test
+        # of tests/test_mpc_node.py, which stops the simulator, passes.)
+        self._cmd_pub = self.create_lifecycle_publisher(MotorCommand, topics.MOTOR_COMMAND, topics.PUBLISH_QOS)
         self._status_pub = self.create_lifecycle_publisher(ControllerStatus, topics.CONTROLLER_STATUS,
-                                                           topics.STREAM_QOS)
+                                                           topics.PUBLISH_QOS)
         qos = QoSProfile(depth=self.get_parameter("queue_depth").value, reliability=ReliabilityPolicy.RELIABLE)
         self._subs = [self.create_subscription(VehicleState, topics.STATE, self.on_state, qos),
                       self.create_subscription(FlightReference, topics.REFERENCE, self.on_reference, qos)]

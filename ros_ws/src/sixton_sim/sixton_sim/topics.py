@@ -17,9 +17,10 @@ CLOCK = "/clock"
 
 # Reliable streams: lockstep pairs every state with its command, so none may be dropped.
 STREAM_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-# Publishers keep a deeper history, so that a reader that falls behind for a moment (the
-# recorder on a busy machine) still gets every sample re-sent: 100 samples = 1 s at 100 Hz.
-PUBLISH_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+# Publishers keep a deep history, so that a reader that falls behind (the recorder on a busy
+# machine) still gets every sample re-sent: 1000 samples = 10 s of flight, about 2 s of wall time
+# in lockstep (README.md, "Topics": what was measured with a depth of 100).
+PUBLISH_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 # The recorder's readers: room for 10 s of backlog per topic; nothing recorded is dropped.
 RECORD_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 # Latched: a node that starts late still gets the current value.

@@ -2,7 +2,10 @@
 
 Messages are taken serialized (raw CDR) and stored as they came, stamped with the recorder's
 ROS clock (the simulator's /clock when use_sim_time is true). SIGINT/SIGTERM close the file
-properly; a SIGKILL leaves it readable up to its last chunk.
+properly; a SIGKILL leaves it readable up to its last chunk. A message of a lossless stream
+(RECORD_QOS) that DDS reports lost to the recorder (its reader fell further behind than the
+writer's history) is never silent: it is logged as it happens, counted per topic at the end, and
+the recorder then exits with code 3.
 """
 from __future__ import annotations
 
@@ -12,6 +15,7 @@ import time
 from pathlib import Path
 
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from sixton_sim import topics
@@ -42,6 +46,9 @@ def qos_yaml(profile) -> str:
             "  avoid_ros_namespace_conventions: false\n")
 
 
+LOST_MESSAGES_EXIT_CODE = 3
+
+
 class RecorderNode(Node):
     def __init__(self):
         super().__init__("sixton_recorder")
@@ -51,15 +58,25 @@ class RecorderNode(Node):
         if not out:
             raise ValueError("parameter 'output' (the bag directory) is required")
         self.bag = BagWriter(Path(out))
-        self._msg_classes = {}
+        self.lost: dict[str, int] = {}
         for topic, (type_name, qos) in RECORDED.items():
             self.bag.add_topic(topic, type_name, qos_yaml(qos))
+            # Losses count on the lossless streams only: /clock and the latched topics keep one
+            # sample by design (the newest value is all they promise).
+            events = (SubscriptionEventCallbacks(message_lost=lambda info, topic=topic: self.on_lost(topic, info))
+                      if qos is topics.RECORD_QOS else None)
             self.create_subscription(message_class(type_name), topic,
-                                     lambda data, topic=topic: self.on_message(topic, data), qos, raw=True)
+                                     lambda data, topic=topic: self.on_message(topic, data), qos, raw=True,
+                                     event_callbacks=events)
         self.get_logger().info(f"recording {len(RECORDED)} topics to {out}")
 
     def on_message(self, topic: str, data: bytes) -> None:
         self.bag.write(topic, data, self.get_clock().now().nanoseconds)
+
+    def on_lost(self, topic: str, info) -> None:
+        self.lost[topic] = self.lost.get(topic, 0) + info.total_count_change
+        self.get_logger().error(f"{topic}: {info.total_count_change} message(s) lost "
+                                f"({self.lost[topic]} so far): the recorder fell behind")
 
 
 def _record_until_stopped(node: RecorderNode, loop) -> None:
@@ -76,11 +93,15 @@ def _record_until_stopped(node: RecorderNode, loop) -> None:
         loop.spin_once(0.05)
         if node.bag.message_count != before:
             quiet_since = time.monotonic()
+    return LOST_MESSAGES_EXIT_CODE if node.lost else 0
 
 
 def _close(node: RecorderNode) -> None:
     node.bag.close()
     print(f"recorder: {node.bag.message_count} messages in {node.bag.directory}", file=sys.stderr)
+    if node.lost:
+        print(f"recorder: LOST {sum(node.lost.values())} messages: " +
+              ", ".join(f"{topic} {n}" for topic, n in sorted(node.lost.items())), file=sys.stderr)
 
 
 def main(args=None) -> int:
