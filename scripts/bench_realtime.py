@@ -7,7 +7,11 @@ publication to the arrival of its command at the simulator, deadline misses (a s
 the command answering the previous state arrived), per-node CPU [% of one core] and RSS [MB].
 Lockstep (30 s nominal, MPC and PID): wall time, the loop's speed, and where a step's time goes
 (simulator step + publish, controller callback, solve, the rest: DDS and scheduling).
-Soak (--soak: 10 min real time, MPC): RSS growth per node against --rss-bound-mb, and misses.
+Soak (--soak: 10 min real time, MPC): RSS growth per node against --rss-bound-mb, and misses
+against the real-time benchmark's rate (its realtime.json, if it ran before).
+Machine floor (before the real-time runs and the soak, --floor-duration s): a bare 100 Hz loop
+sleeping to absolute deadlines, nothing of ours running: how late this machine wakes a process.
+On a VM the host's preemption shows here; the stack's misses cannot go below it.
 
 The simulator writes its per-step wall timings (parameter timing_log_file); the controller's
 compute and solve times come from the recorded ControllerStatus; CPU/RSS from psutil.
@@ -20,6 +24,7 @@ Run in the environment of scripts/env.sh. Output: bench_out/realtime/.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import threading
 import time
@@ -107,6 +112,32 @@ def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path,
     return result, time.monotonic() - started, read_timing(timing), sampler.per_label(), load_run(result.bag_dir)
 
 
+def machine_floor(duration_s: float) -> dict:
+    """A bare loop at the simulator's rate, sleeping to absolute deadlines (as the simulator's
+    timer does): period and wake-up lateness, and how often it woke a period or more late."""
+    ticks = round(duration_s / PERIOD_S)
+    start = time.perf_counter()
+    wakes = np.empty(ticks)
+    for k in range(ticks):
+        delay = start + (k + 1) * PERIOD_S - time.perf_counter()
+        if delay > 0:
+            time.sleep(delay)
+        wakes[k] = time.perf_counter()
+    late = wakes - (start + PERIOD_S * np.arange(1, ticks + 1))
+    period = np.diff(wakes)
+    return {"controller": "bare loop", "steps": ticks, "period_p50_ms": pct(period, 50) * 1e3,
+            "period_p99_ms": pct(period, 99) * 1e3, "period_max_ms": float(np.max(period)) * 1e3,
+            "jitter_p99_ms": pct(np.abs(period - PERIOD_S), 99) * 1e3, "late_p99_ms": pct(late, 99) * 1e3,
+            "late_over_2ms": int(np.sum(late > 0.002)), "deadline_misses": int(np.sum(late > PERIOD_S))}
+
+
+def print_floor(floor: dict) -> None:
+    print(f"machine floor, bare 100 Hz loop, {floor['steps']} ticks: period p50 {floor['period_p50_ms']:.2f} / "
+          f"p99 {floor['period_p99_ms']:.2f} / max {floor['period_max_ms']:.1f} ms; woke > 2 ms late "
+          f"{floor['late_over_2ms']} times, a period (10 ms) or more late {floor['deadline_misses']} times "
+          f"({100 * floor['deadline_misses'] / floor['steps']:.2f} %)", flush=True)
+
+
 def pct(values, q) -> float:
     values = np.asarray(values, dtype=float)
     values = values[np.isfinite(values)]
@@ -124,7 +155,8 @@ def realtime_rows(controller: str, timing: np.ndarray, procs: dict, skip_s: floa
            "period_max_ms": float(np.max(period)) * 1e3,
            "jitter_p99_ms": pct(np.abs(period - PERIOD_S), 99) * 1e3,
            "latency_p50_ms": pct(latency[steady], 50) * 1e3, "latency_p99_ms": pct(latency[steady], 99) * 1e3,
-           "latency_max_ms": float(np.nanmax(latency[steady])) * 1e3, "deadline_misses": misses}
+           "latency_max_ms": float(np.nanmax(latency[steady])) * 1e3, "deadline_misses": misses,
+           "miss_rate_pct": 100.0 * misses / max(len(wall) - first_answer, 1)}
     for label, samples in procs.items():
         cpu = samples[samples[:, 0] > skip_s, 1] if len(samples) > 4 else samples[:, 1]
         row[f"cpu_{label}"] = float(np.mean(cpu)) if len(cpu) else float("nan")
@@ -175,6 +207,9 @@ def plot_realtime(results: dict, out_dir: Path) -> Path:
 
 
 def bench_realtime(args, out_dir: Path) -> None:
+    print(f"[bench] machine floor: a bare 100 Hz loop for {args.floor_duration:.0f} s", flush=True)
+    floor = machine_floor(args.floor_duration)
+    print_floor(floor)
     rows, plots = [], {}
     for controller in args.controllers:
         print(f"[bench] real time, nominal, {controller}, {args.duration:.0f} s (recorder + Rerun on)", flush=True)
@@ -187,7 +222,11 @@ def bench_realtime(args, out_dir: Path) -> None:
         ("period_p99_ms", "T p99 ms", ".2f"), ("period_max_ms", "T max ms", ".1f"),
         ("jitter_p99_ms", "jit p99 ms", ".2f"), ("latency_p50_ms", "lat p50 ms", ".2f"),
         ("latency_p99_ms", "lat p99 ms", ".2f"), ("latency_max_ms", "lat max ms", ".1f"),
-        ("deadline_misses", "misses", "d")])
+        ("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f")])
+    print(f"  (the bare loop, for comparison: a period or more late {floor['deadline_misses']} of {floor['steps']} "
+          f"ticks, {100 * floor['deadline_misses'] / floor['steps']:.2f} %; "
+          f"period p99 {floor['period_p99_ms']:.2f} ms)")
+    (out_dir / "realtime.json").write_text(json.dumps({"floor": floor, "runs": rows}, indent=1))
     print_table("CPU [% of one core, mean] and RSS [MB, max] per node", rows, [
         ("controller", "ctl", "s"), ("cpu_sim", "sim %", ".1f"), ("cpu_controller", "ctl %", ".1f"),
         ("cpu_shaper", "shaper %", ".1f"), ("cpu_recorder", "rec %", ".1f"), ("cpu_rerun_bridge", "rerun %", ".1f"),
@@ -226,6 +265,9 @@ def bench_lockstep(args, out_dir: Path) -> None:
 
 def bench_soak(args, out_dir: Path) -> int:
     duration = args.soak_duration
+    print(f"[bench] machine floor: a bare 100 Hz loop for {args.floor_duration:.0f} s", flush=True)
+    floor = machine_floor(args.floor_duration)
+    print_floor(floor)
     print(f"[bench] soak: real time, nominal, mpc, {duration:.0f} s (recorder + Rerun on)", flush=True)
     _, _, timing, procs, _ = fly("nominal_mpc", "mpc", "realtime", duration, out_dir, rerun=True)
     row = realtime_rows("mpc", timing, procs)
@@ -240,9 +282,27 @@ def bench_soak(args, out_dir: Path) -> int:
         failed |= not ok
         print(f"  {label:13s} RSS {np.median(early):7.1f} -> {np.median(late):7.1f} MB  growth {growth:+6.1f} MB  "
               f"{'ok' if ok else 'OVER BOUND'}")
-    rate = row["deadline_misses"] / max(row["steps"], 1)
-    print(f"  deadline misses: {row['deadline_misses']} of {row['steps']} steps ({rate * 100:.3f} %), "
+    print(f"  deadline misses: {row['deadline_misses']} of {row['steps']} steps ({row['miss_rate_pct']:.2f} %), "
           f"latency p99 {row['latency_p99_ms']:.2f} ms, max {row['latency_max_ms']:.1f} ms")
+    floor_rate = 100 * floor["deadline_misses"] / floor["steps"]
+    print(f"  machine floor: the bare loop woke a period or more late at {floor_rate:.2f} % of its ticks")
+    benchmark = out_dir / "realtime.json"
+    if benchmark.exists():
+        recorded = json.loads(benchmark.read_text())
+        runs = {r["controller"]: r for r in recorded["runs"]}
+        if "mpc" in runs:
+            # the benchmark's figure, plus how much the machine's own floor moved between the two
+            then = 100 * recorded["floor"]["deadline_misses"] / recorded["floor"]["steps"]
+            allowed = runs["mpc"]["miss_rate_pct"] + abs(floor_rate - then)
+            ok = row["miss_rate_pct"] <= allowed
+            failed |= not ok
+            print(f"  against the real-time benchmark ({benchmark}): "
+                  f"its MPC missed {runs['mpc']['miss_rate_pct']:.2f} % "
+                  f"(floor then {then:.2f} %), allowed here {allowed:.2f} %: "
+                  f"{'ok' if ok else 'MORE MISSES THAN THE BENCHMARK'}")
+    else:
+        print(f"  (no {benchmark}: run the real-time benchmark first to compare misses with its figure)")
+    (out_dir / "soak.json").write_text(json.dumps({"floor": floor, "run": row, "failed": failed}, indent=1))
     print(f"plot: {plot_realtime({'mpc': (timing, procs)}, out_dir)}")
     return 1 if failed else 0
 
@@ -255,6 +315,7 @@ def main() -> int:
     parser.add_argument("--controllers", nargs="+", default=["mpc", "pid"], choices=["mpc", "pid"])
     parser.add_argument("--soak", action="store_true", help="the 10-minute soak instead")
     parser.add_argument("--soak-duration", type=float, default=600.0, help="soak flight [s]")
+    parser.add_argument("--floor-duration", type=float, default=30.0, help="the bare-loop probe [s]")
     parser.add_argument("--rss-bound-mb", type=float, default=20.0, help="allowed RSS growth per node [MB]")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent.parent / "bench_out" / "realtime")
     args = parser.parse_args()

@@ -8,8 +8,10 @@ ProxQP (proxsuite) and Clarabel. Log-log plot of time against n.
 
 Part 2, the MPC's own QPs (8 x 87 and 8 x 343), logged from closed loops on the nonlinear
 simulator (nominal, wind, battery): median/p99/max time and iterations per solver, warm-started
-in sequence where the solver can; GPAD cold vs warm, double vs float, with and without its
-preconditioning (scaling, merging, Jacobi, restart). GPAD's C-level numbers come from the pure C
+in sequence where the solver can; GPAD cold vs warm, double vs float, with the MPC's solver
+settings (sixton_mpc.controller.SolverSettings), with every speed-up switch (scaling, merging,
+Jacobi, restart) and with none; then GPAD's iterations with each switch off alone and on alone
+(which ones pay off on these QPs). GPAD's C-level numbers come from the pure C
 loop (gpad/tests/gpad_bench.c), the others from their Python bindings (their own overhead
 included, as a user would meet it).
 
@@ -33,8 +35,12 @@ REPO = Path(__file__).resolve().parents[1]
 GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_mpc" / "gpad"
 sys.path.insert(0, str(REPO / "ros_ws" / "src" / "sixton_mpc" / "test"))
 from qp_generators import mpc_closed_loop_qps, paper_random_qp  # noqa: E402
+from sixton_mpc.controller import SolverSettings  # noqa: E402
 
 EPS = 1e-3
+# GPAD's speed-up switches and their letters in gpad_bench.c's switch string
+SWITCHES = {"scale_variables": "v", "scale_rows": "r", "remove_duplicates": "d", "jacobi": "j",
+            "adaptive_restart": "a"}
 
 
 # --- peers ------------------------------------------------------------------------------------
@@ -185,14 +191,14 @@ def c_set_times(bench: Path, qps, repeats: int) -> list[float]:
     return [float(line.split()[9]) for line in out.splitlines() if line.startswith("qp ")]
 
 
-def c_seq(bench: Path, H, G, steps, precision: str, warm: bool, pre: bool):
+def c_seq(bench: Path, H, G, steps, precision: str, warm: bool, switches: str):
     with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as f:
         f.write(f"{len(H)} {len(G)}\n" + " ".join(f"{v:.17g}" for v in np.concatenate([H.ravel(), G.ravel()])) + "\n")
         f.write(f"{len(steps)}\n")
         for c, b in steps:
             f.write(" ".join(f"{v:.17g}" for v in np.concatenate([c, b])) + "\n")
     out = subprocess.run([str(bench / f"gpad_bench_{precision}"), "seq", f.name, str(EPS), str(int(warm)),
-                          str(int(pre))], capture_output=True, text=True, check=True).stdout
+                          switches], capture_output=True, text=True, check=True).stdout
     rows = [line.split() for line in out.splitlines() if line.startswith("step ")]
     return np.array([float(r[5]) for r in rows]), np.array([int(r[3]) for r in rows]), \
         np.array([int(r[7]) for r in rows])
@@ -228,8 +234,8 @@ def summarize(times_s, its):
             "p99_it": float(np.percentile(its, 99)), "max_it": float(np.max(its))}
 
 
-def part_mpc(bench: Path, seconds: float) -> dict:
-    out = {}
+def part_mpc(bench: Path, seconds: float) -> tuple[dict, dict]:
+    out, switch_rows = {}, {}
     for ncy in (5, 20):
         H, G, steps = None, None, []
         for case in ("nominal", "wind", "battery"):
@@ -239,15 +245,15 @@ def part_mpc(bench: Path, seconds: float) -> dict:
         print(f"{'solver':>28} | {'median us':>9} {'p99 us':>8} {'max us':>8} | {'med it':>6} {'p99 it':>6} "
               f"{'max it':>6}")
         rows = {}
-        for precision in ("double", "float"):
-            for warm in (True, False):
-                for pre in (True, False):
-                    if not pre and (precision == "float" or not warm):
-                        continue
-                    t, it, st = c_seq(bench, H, G, steps, precision, warm, pre)
-                    name = f"gpad C {precision} {'warm' if warm else 'cold'}{'' if pre else ' raw'}"
-                    rows[name] = {**summarize(t, it), "not_solved": int(np.sum(st != 1))}
-        g = GpadPython(H, G)
+        mpc_switches = switch_letters(SolverSettings())
+        variants = [("double", True, mpc_switches, ""), ("double", False, mpc_switches, ""),
+                    ("float", True, mpc_switches, ""), ("float", False, mpc_switches, ""),
+                    ("double", True, "vrdja", " all switches"), ("double", True, "-", " raw")]
+        for precision, warm, switches, label in variants:
+            t, it, st = c_seq(bench, H, G, steps, precision, warm, switches)
+            name = f"gpad C {precision} {'warm' if warm else 'cold'}{label}"
+            rows[name] = {**summarize(t, it), "not_solved": int(np.sum(st != 1)), "switches": switches}
+        g = GpadPython(H, G, **{k: getattr(SolverSettings(), k) for k in SWITCHES})
         res = [time_solve(g, c, b) for c, b in steps]
         rows["gpad python double warm"] = summarize([r[0] for r in res], [r[1] for r in res])
         for name, cls in PEERS.items():
@@ -259,7 +265,37 @@ def part_mpc(bench: Path, seconds: float) -> dict:
             print(f"{name:>28} | {r['median_us']:9.1f} {r['p99_us']:8.1f} {r['max_us']:8.1f} | {r['median_it']:6.0f} "
                   f"{r['p99_it']:6.0f} {r['max_it']:6.0f}{extra}", flush=True)
         out[f"{H.shape[0]}x{G.shape[0]}"] = rows
-    return out
+        switch_rows[f"{H.shape[0]}x{G.shape[0]}"] = part_switches(H, G, steps)
+    return out, switch_rows
+
+
+def switch_letters(settings) -> str:
+    """The bench's switch string (gpad_bench.c) of a SolverSettings."""
+    return "".join(letter for name, letter in SWITCHES.items() if getattr(settings, name)) or "-"
+
+
+def part_switches(H, G, steps) -> dict:
+    """Which speed-up pays off on these QPs: warm-started iterations (the same in C and through
+    the extension) with all switches, each one turned off alone, none, and each one on alone."""
+    from sixton_mpc import gpad
+
+    all_on = {k: True for k in SWITCHES}
+    cases = {"all": all_on, **{f"all but {k}": {**all_on, k: False} for k in SWITCHES},
+             "none": {k: False for k in SWITCHES}, **{f"{k} only": {**{j: False for j in SWITCHES}, k: True}
+                                                     for k in SWITCHES},
+             "MPC settings": {k: getattr(SolverSettings(), k) for k in SWITCHES}}
+    print(f"\n  GPAD warm-started iterations per switch setting ({len(steps)} QPs)")
+    print(f"{'switches':>28} | {'median':>6} {'p99':>6} {'max':>6} {'mean':>6}")
+    rows = {}
+    for name, settings in cases.items():
+        solver = gpad.Solver(H, G, eps_g=EPS, eps_v=EPS, max_iter=20_000, **settings)
+        its = np.array([solver.solve(c, b)[1].iterations for c, b in steps])
+        rows[name] = {"median_it": float(np.median(its)), "p99_it": float(np.percentile(its, 99)),
+                      "max_it": float(its.max()), "mean_it": float(its.mean())}
+        r = rows[name]
+        print(f"{name:>28} | {r['median_it']:6.0f} {r['p99_it']:6.0f} {r['max_it']:6.0f} {r['mean_it']:6.1f}",
+              flush=True)
+    return rows
 
 
 def plots(fig2: dict, mpc: dict, out: Path) -> None:
@@ -309,8 +345,8 @@ def main() -> int:
     out.mkdir(exist_ok=True)
     bench = build_c_bench(out / "c_build")
     fig2 = part_fig2(args.sizes, bench)
-    mpc = part_mpc(bench, args.seconds)
-    (out / "solvers.json").write_text(json.dumps({"fig2": fig2, "mpc": mpc}, indent=2))
+    mpc, switches = part_mpc(bench, args.seconds)
+    (out / "solvers.json").write_text(json.dumps({"fig2": fig2, "mpc": mpc, "mpc_switches": switches}, indent=2))
     plots(fig2, mpc, out)
     print(f"\nwrote {out / 'fig2_solver_times.png'}, {out / 'mpc_qp_times.png'}, {out / 'solvers.json'}")
     return 0

@@ -1,5 +1,5 @@
-"""Replay of a recorded run into a fresh controller, and the served Rerun web viewer rendering
-a run's plots in headless Chromium."""
+"""Replay of a recorded run into a fresh controller, the live Rerun bridge, and the served Rerun
+web viewer rendering a run's plots in headless Chromium."""
 import os
 import signal
 import subprocess
@@ -11,7 +11,7 @@ import pytest
 import rclpy
 from bag_check import read_topics
 from cdp_screenshot import chromium, free_port, screenshot
-from testenv import REPO, child_env
+from testenv import REPO, child_env, helper_command
 
 sys.path.insert(0, str(REPO / "scripts"))
 
@@ -94,3 +94,39 @@ def test_served_web_viewer_renders_the_runs_plots(flown, tmp_path):
     for rgb in ([31, 119, 180], [214, 39, 40], [44, 160, 44], [148, 103, 189]):
         hits = np.sum(np.all(np.abs(image - rgb) <= 12, axis=2))
         assert hits > 200, (rgb, hits)
+
+
+def test_live_bridge_sends_every_state_it_heard_in_order(ros_domain, tmp_path):
+    """The live bridge (saving an .rrd) batches rows into columns: every state it heard must be
+    in the recording once, in order, on the state's time, with the vehicle's pose beside it."""
+    from ament_index_python.packages import get_package_prefix
+    from rerun.chunk import RrdReader
+
+    rrd = tmp_path / "live.rrd"
+    bridge = subprocess.Popen([f"{get_package_prefix('sixton_tools')}/lib/sixton_tools/rerun_bridge", "--ros-args",
+                               "-p", "mode:=save", "-p", f"path:={rrd}"], env=child_env(),
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    streamer = subprocess.Popen(helper_command("state_streamer.py"), env=child_env(), stdout=subprocess.PIPE,
+                                stderr=subprocess.STDOUT, text=True)
+    try:
+        time.sleep(6.0)
+    finally:
+        streamer.send_signal(signal.SIGINT)
+        streamer.communicate(timeout=10)
+        time.sleep(0.5)  # the last states reach the bridge
+        bridge.send_signal(signal.SIGINT)
+        log = bridge.communicate(timeout=20)[0]
+    assert bridge.returncode == 0, log
+    times, altitudes, poses = [], [], 0
+    for chunk in RrdReader(rrd).stream().to_chunks():
+        if str(chunk.entity_path) == "/states/altitude/actual":
+            batch = chunk.to_record_batch()
+            times += [1e-9 * t for t in batch.column("sim_time").cast("int64").to_pylist()]  # ns
+            altitudes += [v[0] for v in batch.column("Scalars:scalars").to_pylist()]
+        elif str(chunk.entity_path) == "/world/vehicle":
+            poses += chunk.num_rows
+    sequences = np.round((np.array(altitudes) - 0.1) / 0.001).astype(int)  # the streamer's altitude
+    assert len(sequences) >= 300, len(sequences)  # ~5 s at 100 Hz after discovery
+    assert list(sequences) == list(range(sequences[0], sequences[0] + len(sequences)))  # all, once, in order
+    assert np.allclose(times, sequences * 0.01)
+    assert poses == len(sequences)

@@ -3,6 +3,7 @@ import signal
 import subprocess
 import time
 
+import numpy as np
 import rclpy
 from ament_index_python.packages import get_package_prefix
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
@@ -56,10 +57,14 @@ def observe_sim(sim_params: list[str], commander_args: list[str] | None, on_stat
     return out
 
 
-def test_lockstep_steps_once_per_answer_and_counts_bad_commands(ros_domain):
+def test_lockstep_steps_once_per_answer_and_counts_bad_commands(ros_domain, tmp_path):
     states, statuses = [], []
-    observe_sim(["mode:=lockstep", "duration_s:=2.0"], [*HOVER_14V, "--bad-every", "10"], states.append,
-                statuses.append)
+    timing = tmp_path / "timing.csv"
+    observe_sim(["mode:=lockstep", "duration_s:=2.0", f"timing_log_file:={timing}"],
+                [*HOVER_14V, "--bad-every", "10"], states.append, statuses.append)
+    rows = np.loadtxt(timing, delimiter=",", comments="#", skiprows=2, ndmin=2)
+    assert rows[:, 0].tolist() == list(range(200))  # one timing row per step, in order
+    assert np.all(np.diff(rows[:, 1]) > 0) and np.all(rows[:, 3] > 0)
     by_seq = {s.sequence: s for s in states}
     assert max(by_seq) == 200  # 2 s of 10 ms steps
     assert all(by_seq[k].header.stamp.nanosec == (k % 100) * 10_000_000 for k in by_seq)
@@ -75,7 +80,8 @@ def test_bad_parameters_give_a_clear_error_and_no_traceback(ros_domain, tmp_path
              ("battery_profile:=[0.0, 14.0, 0.0, 12.0]", "times must increase"),
              ("substep_s:=0.02", "must not exceed 'period_s'"),
              (f"vehicle_params_file:={tmp_path}/missing.yaml", "cannot read vehicle constants"),
-             ("period_s:=-1.0", "period_s")]
+             ("period_s:=-1.0", "period_s"),
+             (f"timing_log_file:={tmp_path}/no/such/dir/timing.csv", "'timing_log_file': cannot write")]
     for param, message in cases:
         result = run_sim(param, timeout=60)
         assert result.returncode != 0, param

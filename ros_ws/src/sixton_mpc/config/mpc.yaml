@@ -25,8 +25,10 @@ sixton_mpc:
     scale_variables: true  # GPAD variable scaling
     scale_rows: true  # GPAD constraint-row scaling
     remove_duplicates: true  # GPAD merges duplicate rows
-    jacobi: true  # GPAD Jacobi dual preconditioning
-    adaptive_restart: true  # GPAD adaptive restart
+    # off on the MPC's QPs, measured (scripts/bench_solvers.py, 3000 closed-loop QPs): with duplicate
+    # rows merged, Jacobi and restart raise the warm-started p99 from 66 to 181 iterations (8 x 87)
+    jacobi: false  # GPAD Jacobi dual preconditioning
+    adaptive_restart: false  # GPAD adaptive restart
     observer_enabled: true  # disturbance observer for offset-free tracking
     stale_timeout_s: 0.03  # 3 periods without a fresh state -> failsafe [s]
     failsafe_mv_scale: 0.97  # failsafe command = 0.97 x 14 V hover trim: slow level descent

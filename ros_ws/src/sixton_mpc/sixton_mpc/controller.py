@@ -33,8 +33,11 @@ class SolverSettings:
     scale_variables: bool = True
     scale_rows: bool = True
     remove_duplicates: bool = True
-    jacobi: bool = True
-    adaptive_restart: bool = True
+    # Off for the MPC (the C core's defaults keep them on): on its closed-loop QPs, with duplicate
+    # rows merged, they raised GPAD's warm-started p99 from 66 to 181 iterations (8 x 87) and from
+    # 66 to 277 (8 x 343); scripts/bench_solvers.py measures every switch.
+    jacobi: bool = False
+    adaptive_restart: bool = False
 
     def validate(self) -> None:
         if self.solver not in ("gpad", "osqp"):

@@ -34,8 +34,8 @@ MPC_PARAMETERS = {
     "scale_variables": (True, "GPAD variable scaling", None, False),
     "scale_rows": (True, "GPAD constraint-row scaling", None, False),
     "remove_duplicates": (True, "GPAD merges duplicate rows", None, False),
-    "jacobi": (True, "GPAD Jacobi dual preconditioning", None, False),
-    "adaptive_restart": (True, "GPAD adaptive restart", None, False),
+    "jacobi": (False, "GPAD Jacobi dual preconditioning (off: measured slower on the MPC's QPs)", None, False),
+    "adaptive_restart": (False, "GPAD adaptive restart (off: measured slower on the MPC's QPs)", None, False),
     "observer_enabled": (True, "disturbance observer for offset-free tracking", None, False),
 }
 

@@ -71,7 +71,8 @@ class SimNode(Node):
                         "(the orchestrator sets it so that no recorder or controller misses the start)",
             read_only=True))
         d("timing_log_file", "", ParameterDescriptor(
-            description="CSV of per-step wall timings written at exit (benchmarks); empty: none", read_only=True))
+            description="CSV of per-step wall timings, written as the run goes (benchmarks); empty: none",
+            read_only=True))
         d("duration_s", 0.0, ParameterDescriptor(
             description="stop (exit 0) after this much sim time; 0: run until shut down [s]",
             floating_point_range=_range(0.0, 1e6)))
@@ -122,7 +123,15 @@ class SimNode(Node):
         self.last_latency_s = self.max_latency_s = 0.0
         self.fresh_latency_s = float("nan")
         self.timing_log_file = gp("timing_log_file").value
-        self.timing_rows = [] if self.timing_log_file else None
+        # rows go to the file as they come (buffered): kept in memory, 10 min grew the process 10 MB
+        try:
+            self.timing_log = open(self.timing_log_file, "w") if self.timing_log_file else None
+        except OSError as exc:
+            raise SimParameterError(f"parameter 'timing_log_file': cannot write it ({exc})") from None
+        if self.timing_log:
+            self.timing_log.write("# sequence [-], step start [s wall since start], latency of the command applied"
+                                  " [s] (nan: none fresh), step + publish compute time [s]\n"
+                                  "sequence,wall_s,command_latency_s,compute_s\n")
         self.wall_origin = self.first_step_wall = time.perf_counter()  # the latter: reset at step 0
         self.clock_msg = Clock()
         self.finished = False
@@ -214,9 +223,9 @@ class SimNode(Node):
         self.sim.step(self.mv)
         self.sequence += 1
         self.publish_state()
-        if self.timing_rows is not None:
-            self.timing_rows.append((self.sequence - 1, started - self.wall_origin, self.fresh_latency_s,
-                                     time.perf_counter() - started))
+        if self.timing_log:
+            self.timing_log.write(f"{self.sequence - 1},{started - self.wall_origin:.6f},{self.fresh_latency_s:.6e},"
+                                  f"{time.perf_counter() - started:.6e}\n")
         self.fresh_latency_s = float("nan")
         if self.duration_s and self.sim.time_s >= self.duration_s - 1e-9:
             self.finished = True
@@ -269,15 +278,9 @@ class SimNode(Node):
         self.max_latency_s = 0.0
         self.status_pub.publish(s)
 
-    def write_timing_log(self) -> None:
-        """The per-step timings (parameter timing_log_file), one row per step."""
-        if not self.timing_log_file:
-            return
-        with open(self.timing_log_file, "w") as out:
-            out.write("# sequence [-], step start [s wall since start], latency of the command applied [s]"
-                      " (nan: none fresh), step + publish compute time [s]\n")
-            out.write("sequence,wall_s,command_latency_s,compute_s\n")
-            out.writelines(f"{k},{w:.6f},{lat:.6e},{c:.6e}\n" for k, w, lat, c in self.timing_rows)
+    def close_timing_log(self) -> None:
+        if self.timing_log:
+            self.timing_log.close()
 
 
 def _fly(node: SimNode, loop) -> None:
@@ -290,7 +293,7 @@ def _fly(node: SimNode, loop) -> None:
 
 def main(args=None) -> int:
     return run_node(SimNode, "sim_node", (SimParameterError, VehicleConfigError, ProfileError), spin=_fly,
-                    on_exit=SimNode.write_timing_log, init_kwargs={"args": args})
+                    on_exit=SimNode.close_timing_log, init_kwargs={"args": args})
 
 
 if __name__ == "__main__":

@@ -4,19 +4,29 @@ Parameters: ``mode`` = spawn (start a native viewer; needs a display), connect (
 server at ``url``, e.g. one served by ``rerun --serve-web --bind 127.0.0.1``), or save (to
 ``path``, an .rrd). Logs states against references, the six MVs, the solver's iterations and
 solve time, and the vehicle's pose, on the simulator's time.
+
+Rows are buffered and sent as columns ten times a second (wall time), not logged one by one:
+measured with rerun-sdk 0.41, logging 20 scalars per step row by row grew the process by ~120 MB
+over 30000 steps (and the live bridge by 40 MB in a 10-minute soak) and cost 3x the CPU;
+the same data sent in columns of 10 steps did not grow at all.
 """
 from __future__ import annotations
 
 import sys
+from collections import defaultdict
 
+import numpy as np
 import rerun as rr
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
 from sixton_sim import topics
 from sixton_sim.node_runner import run_node
 
-from .rerun_view import TIMELINE, _vehicle_geometry, blueprint, disable_analytics
+from .rerun_view import TIMELINE, _scalar_columns, _vehicle_geometry, blueprint, disable_analytics
+
+FLUSH_PERIOD_S = 0.1  # wall time between two batches sent to Rerun
 
 
 class RerunBridge(Node):
@@ -40,42 +50,61 @@ class RerunBridge(Node):
         else:
             raise ValueError(f"parameter 'mode' must be spawn, connect or save, got {mode!r}")
         _vehicle_geometry(self.rec)
+        self._scalars: dict[str, list[tuple[float, float]]] = defaultdict(list)  # path -> [(t [s], value)]
+        self._poses: list[tuple[float, list[float], list[float]]] = []  # (t [s], position [m], xyzw)
         q = topics.RECORD_QOS
         self.create_subscription(VehicleState, topics.STATE, self.on_state, q)
         self.create_subscription(FlightReference, topics.REFERENCE, self.on_reference, q)
         self.create_subscription(MotorCommand, topics.MOTOR_COMMAND, self.on_command, q)
         self.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS, self.on_status, q)
+        # wall time: the view keeps up even while the simulator's clock stands still
+        self.create_timer(FLUSH_PERIOD_S, self.flush, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
-    def _at(self, stamp) -> None:
-        self.rec.set_time(TIMELINE, duration=topics.stamp_seconds(stamp))
+    def _add(self, path: str, stamp, value: float) -> None:
+        self._scalars[path].append((topics.stamp_seconds(stamp), float(value)))
 
     def on_state(self, m: VehicleState) -> None:
-        self._at(m.header.stamp)
         for k in ("roll", "pitch", "yaw", "altitude"):
-            self.rec.log(f"/states/{k}/actual", rr.Scalars(getattr(m, k)))
+            self._add(f"/states/{k}/actual", m.header.stamp, getattr(m, k))
         q = m.orientation
-        self.rec.log("/world/vehicle", rr.Transform3D(translation=[m.position.x, m.position.y, m.position.z],
-                                                      quaternion=rr.Quaternion(xyzw=[q.x, q.y, q.z, q.w])))
+        self._poses.append((topics.stamp_seconds(m.header.stamp), [m.position.x, m.position.y, m.position.z],
+                            [q.x, q.y, q.z, q.w]))
 
     def on_reference(self, m: FlightReference) -> None:
-        self._at(m.header.stamp)
         for k in ("roll", "pitch", "yaw", "altitude"):
-            self.rec.log(f"/states/{k}/reference", rr.Scalars(getattr(m, k)))
+            self._add(f"/states/{k}/reference", m.header.stamp, getattr(m, k))
 
     def on_command(self, m: MotorCommand) -> None:
-        self._at(m.header.stamp)
         for i, v in enumerate(m.mv):
-            self.rec.log(f"/mv/mv{i + 1}", rr.Scalars(v))
+            self._add(f"/mv/mv{i + 1}", m.header.stamp, v)
 
     def on_status(self, m: ControllerStatus) -> None:
-        self._at(m.header.stamp)
-        self.rec.log("/solver/iterations", rr.Scalars(m.iterations))
-        self.rec.log("/solver/solve_time_ms", rr.Scalars(1e3 * m.solve_time))
-        self.rec.log("/solver/failsafe", rr.Scalars(float(m.failsafe_active)))
+        self._add("/solver/iterations", m.header.stamp, m.iterations)
+        self._add("/solver/solve_time_ms", m.header.stamp, 1e3 * m.solve_time)
+        self._add("/solver/failsafe", m.header.stamp, float(m.failsafe_active))
+
+    def flush(self) -> None:
+        """Send what arrived since the last flush, one column per entity."""
+        for path, rows in self._scalars.items():
+            if rows:
+                t, values = np.array(rows).T
+                _scalar_columns(self.rec, path, t, values)
+                rows.clear()
+        if self._poses:
+            t, position, xyzw = zip(*self._poses, strict=True)
+            self.rec.send_columns("/world/vehicle", indexes=[rr.TimeColumn(TIMELINE, duration=np.array(t))],
+                                  columns=rr.Transform3D.columns(translation=np.array(position),
+                                                                 quaternion=np.array(xyzw)))
+            self._poses.clear()
+
+
+def _close(node: RerunBridge) -> None:
+    node.flush()
+    node.rec.flush()
 
 
 def main(args=None) -> int:
-    return run_node(RerunBridge, "rerun_bridge", (ValueError,), on_exit=lambda node: node.rec.flush(),
+    return run_node(RerunBridge, "rerun_bridge", (ValueError,), on_exit=_close,
                     init_kwargs={"args": args})
 
 

@@ -83,7 +83,9 @@ static int bench_set(FILE *f, int repeats, double eps) {
     return 0;
 }
 
-static int bench_seq(FILE *f, double eps, int warm, int pre) {
+/* switches: the speed-ups in force, one letter each (v scale variables, r scale rows, d remove
+ * duplicate rows, j Jacobi, a adaptive restart); "-" for none */
+static int bench_seq(FILE *f, double eps, int warm, const char *switches) {
     int n, m, count, k;
     gpad_real *H, *G, *c, *b, *w;
     void *ws;
@@ -101,7 +103,11 @@ static int bench_seq(FILE *f, double eps, int warm, int pre) {
     s.eps_g = s.eps_v = (gpad_real)eps;
     s.max_iter = 20000;
     s.warm_start = warm;
-    if (!pre) s.scale_variables = s.scale_rows = s.remove_duplicates = s.jacobi = s.adaptive_restart = 0;
+    s.scale_variables = strchr(switches, 'v') != NULL;
+    s.scale_rows = strchr(switches, 'r') != NULL;
+    s.remove_duplicates = strchr(switches, 'd') != NULL;
+    s.jacobi = strchr(switches, 'j') != NULL;
+    s.adaptive_restart = strchr(switches, 'a') != NULL;
     bytes = gpad_workspace_size(n, m);
     ws = must_alloc(bytes);
     if (gpad_setup(&solver, ws, bytes, n, m, H, G, &s) != GPAD_OK) return 3;
@@ -121,7 +127,8 @@ int main(int argc, char **argv) {
     FILE *f;
     int rc;
     if (argc < 4) {
-        fprintf(stderr, "usage: %s set FILE REPEATS EPS | seq FILE EPS WARM [PRE]\n", argv[0]);
+        fprintf(stderr, "usage: %s set FILE REPEATS EPS | seq FILE EPS WARM [SWITCHES: any of vrdja, - for none;"
+                " default vrdja]\n", argv[0]);
         return 2;
     }
     f = fopen(argv[2], "r");
@@ -131,7 +138,7 @@ int main(int argc, char **argv) {
     }
     if (strcmp(argv[1], "set") == 0 && argc >= 5) rc = bench_set(f, atoi(argv[3]), atof(argv[4]));
     else if (strcmp(argv[1], "seq") == 0 && argc >= 5)
-        rc = bench_seq(f, atof(argv[3]), atoi(argv[4]), argc > 5 ? atoi(argv[5]) : 1);
+        rc = bench_seq(f, atof(argv[3]), atoi(argv[4]), argc > 5 ? argv[5] : "vrdja");
     else rc = 2;
     fclose(f);
     if (rc) fprintf(stderr, "bad input (%d)\n", rc);
