@@ -32,6 +32,14 @@
           <transport_id>sixton_loopback_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <!-- a participant announces itself every 250 ms (default 3 s): measured, a lifecycle
+                 call from the orchestrator to a just-started controller waited for the next
+                 announcement in most runs (3.7 s instead of 1.1 s of a lockstep run's start-up) -->
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
     <data_writer profile_name="sixton_localhost_writer" is_default_profile="true">

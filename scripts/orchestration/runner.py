@@ -165,21 +165,26 @@ class Orchestrator:
         self.progress(f"[orchestrator] {label} back after {time.monotonic() - started:.2f} s "
                       f"(sim time {self.sim_time:.2f} s)")
 
-    def _call(self, service_type, name: str, request, timeout_s: float, group: ProcessGroup):
-        """One service call with a fresh client; None on timeout. A respawned node's service has
-        the dead one's name, and DDS may still match the dead server until its lease ends: a
-        request sent there is never answered, so callers retry."""
+    def _call(self, service_type, name: str, request, answer_timeout_s: float, group: ProcessGroup,
+              ready_timeout_s: float = 60.0):
+        """One service call with a fresh client: wait (up to ready_timeout_s) until the service is
+        there, then up to answer_timeout_s for the answer; None on either timeout. An answer can
+        be lost: the server may reply before its reply writer has matched our reader (the DDS
+        service discovery race; and a respawned node's service has the dead one's name, which DDS
+        may match until its lease ends), so callers retry."""
         import rclpy
 
         client = self.node.create_client(service_type, name)
         try:
-            deadline = time.monotonic() + timeout_s
+            deadline = time.monotonic() + ready_timeout_s
             while not client.service_is_ready():
                 self._check_alive(group)
                 if time.monotonic() > deadline:
                     return None
                 rclpy.spin_once(self.node, timeout_sec=0.05)
+            rclpy.spin_once(self.node, timeout_sec=0.05)  # discovery of the reply path catches up
             future = client.call_async(request)
+            deadline = time.monotonic() + answer_timeout_s
             while not future.done():
                 self._check_alive(group)
                 if time.monotonic() > deadline:
@@ -196,13 +201,15 @@ class Orchestrator:
         while time.monotonic() < deadline:
             request = ChangeState.Request()
             request.transition.id = transition_id
-            # a short wait, then ask: the first request to a node that just started is sometimes
-            # never answered (measured: about one run in two lost 3 s here); a slow transition is
-            # not repeated, as get_state, served after it, then reports the goal state
-            result = self._call(ChangeState, f"/{node_name}/change_state", request, 1.0, group)
+            # an unanswered request is asked again after 1 s (measured: about one first request in
+            # two to a node that just started went unanswered); a slow transition is not repeated,
+            # as get_state, served after it, then reports the goal state
+            result = self._call(ChangeState, f"/{node_name}/change_state", request, 1.0, group,
+                                ready_timeout_s=deadline - time.monotonic())
             if result is not None and result.success:
                 return
-            state = self._call(GetState, f"/{node_name}/get_state", GetState.Request(), 3.0, group)
+            state = self._call(GetState, f"/{node_name}/get_state", GetState.Request(), 1.0, group,
+                               ready_timeout_s=max(0.0, deadline - time.monotonic()))
             if state is not None and state.current_state.id == goal_state:
                 return  # an earlier, retried request did it
             if result is not None and not result.success and state is not None:

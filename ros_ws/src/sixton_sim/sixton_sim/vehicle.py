@@ -96,6 +96,12 @@ class VehicleParams:
         gain = self.battery_gain(self.nominal_voltage_v)
         return self.speed_min_rps**2 / gain, self.speed_max_rps**2 / gain
 
+    def dynamics_vector(self) -> np.ndarray:
+        """The constants of the C dynamics (csrc/sixton_dynamics.h, sixton_params), in its order."""
+        return np.concatenate([self.thrust_coeff, self.torque_coeff, self.rotor_position_m[:, 0],
+                               self.rotor_position_m[:, 1], self.drag_coeff, self.inertia_kgm2,
+                               [self.mass_kg, self.gravity_mps2, self.motor_time_constant_s]]).astype(np.float64)
+
     @classmethod
     def from_yaml(cls, path: str | Path) -> VehicleParams:
         try:

@@ -5,10 +5,11 @@ server at ``url``, e.g. one served by ``rerun --serve-web --bind 127.0.0.1``), o
 ``path``, an .rrd). Logs states against references, the six MVs, the solver's iterations and
 solve time, and the vehicle's pose, on the simulator's time.
 
-Rows are buffered and sent as columns ten times a second (wall time), not logged one by one:
-measured with rerun-sdk 0.41, logging 20 scalars per step row by row grew the process by ~120 MB
-over 30000 steps (and the live bridge by 40 MB in a 10-minute soak) and cost 3x the CPU;
-the same data sent in columns of 10 steps did not grow at all.
+Rows are buffered and sent as columns twice a second (wall time), not logged one by one: the
+Rerun SDK (0.41) keeps memory per chunk it sends. Measured in the 10-minute soak, row-by-row
+logging grew the bridge by 40 MB, and columns of 10 rows (0.1 s) by 72 MB; alone, 60000 steps of
+26 series grew a process by 57 MB with 10-row columns, and by 1.6 MB after its first 15000 steps
+with 50-row columns (row-by-row logging also cost 3x the CPU of columns).
 """
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ from sixton_sim.node_runner import run_node
 
 from .rerun_view import TIMELINE, _scalar_columns, _vehicle_geometry, blueprint, disable_analytics
 
-FLUSH_PERIOD_S = 0.1  # wall time between two batches sent to Rerun
+FLUSH_PERIOD_S = 0.5  # wall time between two batches sent to Rerun (the live view lags by up to this)
 
 
 class RerunBridge(Node):
