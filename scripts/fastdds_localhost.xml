@@ -5,10 +5,13 @@
      FASTDDS_DEFAULT_PROFILES_FILE here unless SIXTON_NETWORK=any (leaving the host on purpose).
      - 4 MB shared-memory segment per process (default 512 kB): measured, a recorder stopped for
        1 s held the lockstep loop up with the default (buffers it had not read yet filled it).
-     - Lost samples repaired within a 10 ms heartbeat (default 3 s): a reader that fell behind (the
+     - Lost samples repaired within a 100 ms heartbeat (default 3 s): a reader that fell behind (the
        recorder, niced, on a busy machine) drops samples at the transport; with a 3 s heartbeat
-       the writers of a lockstep run (about 450 samples/s) had forgotten them before the repair
-       was asked for, and a CI run lost state 213. README.md, "Topics", has the whole story. -->
+       the writers of a lockstep run (about 650 samples/s, history 1000) had forgotten them before
+       the repair was asked for, and a CI run lost state 213. A 10 ms heartbeat, tried first,
+       made the controller's failsafe late when its simulator was stopped (SIGSTOP: a reliable
+       reader that no longer acknowledges) in 1 of 3 runs of tests/test_mpc_node.py; 100 ms
+       passed it. README.md, "Topics", has the whole story. -->
 <dds xmlns="http://www.eprosima.com">
   <profiles>
     <transport_descriptors>
@@ -44,7 +47,7 @@
     </participant>
     <data_writer profile_name="sixton_localhost_writer" is_default_profile="true">
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
       </times>
     </data_writer>

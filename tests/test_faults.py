@@ -233,7 +233,7 @@ def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls) -> subprocess.Com
 
 
 def test_a_recorder_stalled_for_a_second_loses_nothing(ros_domain, tmp_path):
-    """The writers keep 1000 samples (10 s of flight) and repair within a heartbeat (10 ms,
+    """The writers keep 1000 samples (10 s of flight) and repair within a heartbeat (100 ms,
     scripts/fastdds_localhost.xml): a recorder that stops for a second catches up on everything."""
     from bag_check import read_topics
 

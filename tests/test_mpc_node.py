@@ -119,7 +119,9 @@ def test_flies_with_the_simulator_and_fails_safe_within_three_periods(ros_domain
             failsafe = [(t, m) for t, m in h.statuses if m.failsafe_active]
             assert failsafe, f"no failsafe after {how.name}"
             t_first, first = failsafe[0]
-            assert first.failsafe_reason.startswith("no state for"), first.failsafe_reason
+            # "no state for": none came; "state stale": the last one, sent before the stop, came
+            # late (a repaired sample); either way the failsafe reports the measured gap
+            assert first.failsafe_reason.startswith(("no state for", "state stale")), first.failsafe_reason
             first_gaps.append(reported_gap(first.failsafe_reason))
             assert first_gaps[-1] >= 0.03  # never before 3 periods
             del t_first, stopped  # arrival times are this VM's jitter: measured in the benchmark, not here

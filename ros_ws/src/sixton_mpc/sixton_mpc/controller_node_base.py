@@ -94,10 +94,10 @@ class ControllerNodeBase(LifecycleNode):
             return TransitionCallbackReturn.FAILURE
         self.stale_timeout_s = self.get_parameter("stale_timeout_s").value
         self.sync_reference = self.get_parameter("sync_reference").value
-        # The recorder needs these writers' deep history to catch up after a stall. (An earlier
-        # measurement saw a stopped simulator, a reliable reader that no longer acknowledges, make a
-        # deep history delay the failsafe by 1 s; re-measured with 1000 samples, the failsafe test
-        # of tests/test_mpc_node.py, which stops the simulator, passes.)
+        # The recorder needs these writers' deep history to catch up after a stall. A stopped
+        # simulator (a reliable reader that no longer acknowledges) can hold such a writer up:
+        # measured, with Fast DDS's heartbeat at 10 ms the failsafe came late in 1 of 3 runs of
+        # tests/test_mpc_node.py; at 100 ms (scripts/fastdds_localhost.xml) it did not.
         self._cmd_pub = self.create_lifecycle_publisher(MotorCommand, topics.MOTOR_COMMAND, topics.PUBLISH_QOS)
         self._status_pub = self.create_lifecycle_publisher(ControllerStatus, topics.CONTROLLER_STATUS,
                                                            topics.PUBLISH_QOS)
