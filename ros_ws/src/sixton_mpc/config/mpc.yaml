@@ -9,7 +9,7 @@ sixton_mpc:
     state_weights: [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5]  # W for phi, phi_dot, theta, theta_dot, psi, psi_dot, h, h_dot [1/unit]
     null_space_weight: 1.0  # weight on the inputs' null-space component (moves no state) [-]
     input_weight: 0.0  # weight on the normalised MV deviation from trim [-]
-    input_rate_weight: 0.0  # weight on normalised MV increments [-]
+    input_rate_weight: 1.0  # weight on normalised MV increments [-] (eq. 4's P_z du; 1: GPAD p99 65 -> 41 iterations)
     rho_stage: 10000.0  # rho1, weight of the stage slack eps1^2
     rho_terminal: 10000.0  # rho2, weight of the terminal slack eps2^2
     max_tilt_rad: 0.7853981633974483  # soft |phi|, |theta| limit [rad]

@@ -61,7 +61,9 @@ class MpcSettings:
     state_weights: tuple = (10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5)  # W_phi ... W_h_dot (paper)
     null_space_weight: float = 1.0    # w_null on the inputs' null-space component (moves no state)
     input_weight: float = 0.0         # w_u on the whole normalised deviation from trim
-    input_rate_weight: float = 0.0    # w_du on normalised increments
+    # w_du on normalised increments (the P_z du term of eq. 4). 1: measured (scripts/bench_shaping.py),
+    # GPAD's warm-started p99 drops from 65 to 41 iterations, max 124 -> 79 (slew shaping)
+    input_rate_weight: float = 1.0
     rho_stage: float = 1e4            # rho1
     rho_terminal: float = 1e4         # rho2
     max_tilt_rad: float = math.pi / 4  # soft |phi|, |theta| limit (eq. 2)

@@ -18,7 +18,7 @@ MPC_PARAMETERS = {
                       "W for phi, phi_dot, theta, theta_dot, psi, psi_dot, h, h_dot [1/unit]", None, False),
     "null_space_weight": (1.0, "weight on the inputs' null-space component (moves no state) [-]", (0.0, 1e3), False),
     "input_weight": (0.0, "weight on the normalised MV deviation from trim [-]", (0.0, 1e3), False),
-    "input_rate_weight": (0.0, "weight on normalised MV increments [-]", (0.0, 1e3), False),
+    "input_rate_weight": (1.0, "weight on normalised MV increments [-]", (0.0, 1e3), False),
     "rho_stage": (1e4, "rho1, weight of the stage slack eps1^2", (1e-6, 1e12), False),
     "rho_terminal": (1e4, "rho2, weight of the terminal slack eps2^2", (1e-6, 1e12), False),
     "max_tilt_rad": (0.7853981633974483, "soft |phi|, |theta| limit [rad]", (0.01, 1.5), False),

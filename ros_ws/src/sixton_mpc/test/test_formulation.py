@@ -98,8 +98,8 @@ def test_cost_of_the_qp_equals_the_cost_of_eq_5(model):
 def test_h_is_positive_definite_and_the_null_space_weight_is_why(model):
     qp = condense(model, MpcSettings())
     assert np.linalg.eigvalsh(qp.H).min() > 0
-    # without an input weight two input directions (six rotors, four DOF) carry no curvature
-    bare = condense(model, MpcSettings(null_space_weight=0.0, input_weight=1e-9))
+    # without input weights two input directions (six rotors, four DOF) carry no curvature
+    bare = condense(model, MpcSettings(null_space_weight=0.0, input_weight=1e-9, input_rate_weight=0.0))
     eig = np.linalg.eigvalsh(bare.H[:6, :6])
     assert np.sum(eig < 1e-12 * eig.max()) == 2
     # the null-space weight conditions H (diagonally scaled) by two orders of magnitude
@@ -107,8 +107,8 @@ def test_h_is_positive_definite_and_the_null_space_weight_is_why(model):
         d = 1 / np.sqrt(np.diag(H))
         return np.linalg.cond(d[:, None] * H * d[None, :])
 
-    assert scaled_cond(qp.H) < 1e3 < 1e4 < scaled_cond(condense(model, MpcSettings(null_space_weight=0.0,
-                                                                                     input_weight=0.1)).H)
+    assert scaled_cond(qp.H) < 1e3 < 1e4 < scaled_cond(condense(model, MpcSettings(
+        null_space_weight=0.0, input_weight=0.1, input_rate_weight=0.0)).H)
 
 
 def test_null_space_weight_moves_no_predicted_state(model):
