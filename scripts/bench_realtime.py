@@ -128,14 +128,19 @@ def machine_floor(duration_s: float) -> dict:
     return {"controller": "bare loop", "steps": ticks, "period_p50_ms": pct(period, 50) * 1e3,
             "period_p99_ms": pct(period, 99) * 1e3, "period_max_ms": float(np.max(period)) * 1e3,
             "jitter_p99_ms": pct(np.abs(period - PERIOD_S), 99) * 1e3, "late_p99_ms": pct(late, 99) * 1e3,
-            "late_over_2ms": int(np.sum(late > 0.002)), "deadline_misses": int(np.sum(late > PERIOD_S))}
+            "late_over_2ms": int(np.sum(late > 0.002)), "deadline_misses": int(np.sum(late > PERIOD_S)),
+            "miss_rate_pct": float(100.0 * np.sum(late > PERIOD_S) / ticks)}
 
 
-def print_floor(floor: dict) -> None:
+def probe_floor(duration_s: float) -> dict:
+    """machine_floor, announced and printed."""
+    print(f"[bench] machine floor: a bare 100 Hz loop for {duration_s:.0f} s", flush=True)
+    floor = machine_floor(duration_s)
     print(f"machine floor, bare 100 Hz loop, {floor['steps']} ticks: period p50 {floor['period_p50_ms']:.2f} / "
           f"p99 {floor['period_p99_ms']:.2f} / max {floor['period_max_ms']:.1f} ms; woke > 2 ms late "
           f"{floor['late_over_2ms']} times, a period (10 ms) or more late {floor['deadline_misses']} times "
-          f"({100 * floor['deadline_misses'] / floor['steps']:.2f} %)", flush=True)
+          f"({floor['miss_rate_pct']:.2f} %)", flush=True)
+    return floor
 
 
 def pct(values, q) -> float:
@@ -207,9 +212,7 @@ def plot_realtime(results: dict, out_dir: Path) -> Path:
 
 
 def bench_realtime(args, out_dir: Path) -> None:
-    print(f"[bench] machine floor: a bare 100 Hz loop for {args.floor_duration:.0f} s", flush=True)
-    floor = machine_floor(args.floor_duration)
-    print_floor(floor)
+    floor = probe_floor(args.floor_duration)
     rows, plots = [], {}
     for controller in args.controllers:
         print(f"[bench] real time, nominal, {controller}, {args.duration:.0f} s (recorder + Rerun on)", flush=True)
@@ -224,7 +227,7 @@ def bench_realtime(args, out_dir: Path) -> None:
         ("latency_p99_ms", "lat p99 ms", ".2f"), ("latency_max_ms", "lat max ms", ".1f"),
         ("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f")])
     print(f"  (the bare loop, for comparison: a period or more late {floor['deadline_misses']} of {floor['steps']} "
-          f"ticks, {100 * floor['deadline_misses'] / floor['steps']:.2f} %; "
+          f"ticks, {floor['miss_rate_pct']:.2f} %; "
           f"period p99 {floor['period_p99_ms']:.2f} ms)")
     (out_dir / "realtime.json").write_text(json.dumps({"floor": floor, "runs": rows}, indent=1))
     print_table("CPU [% of one core, mean] and RSS [MB, max] per node", rows, [
@@ -265,9 +268,7 @@ def bench_lockstep(args, out_dir: Path) -> None:
 
 def bench_soak(args, out_dir: Path) -> int:
     duration = args.soak_duration
-    print(f"[bench] machine floor: a bare 100 Hz loop for {args.floor_duration:.0f} s", flush=True)
-    floor = machine_floor(args.floor_duration)
-    print_floor(floor)
+    floor = probe_floor(args.floor_duration)
     print(f"[bench] soak: real time, nominal, mpc, {duration:.0f} s (recorder + Rerun on)", flush=True)
     _, _, timing, procs, _ = fly("nominal_mpc", "mpc", "realtime", duration, out_dir, rerun=True)
     row = realtime_rows("mpc", timing, procs)
@@ -284,7 +285,7 @@ def bench_soak(args, out_dir: Path) -> int:
               f"{'ok' if ok else 'OVER BOUND'}")
     print(f"  deadline misses: {row['deadline_misses']} of {row['steps']} steps ({row['miss_rate_pct']:.2f} %), "
           f"latency p99 {row['latency_p99_ms']:.2f} ms, max {row['latency_max_ms']:.1f} ms")
-    floor_rate = 100 * floor["deadline_misses"] / floor["steps"]
+    floor_rate = floor["miss_rate_pct"]
     print(f"  machine floor: the bare loop woke a period or more late at {floor_rate:.2f} % of its ticks")
     benchmark = out_dir / "realtime.json"
     if benchmark.exists():
@@ -292,7 +293,7 @@ def bench_soak(args, out_dir: Path) -> int:
         runs = {r["controller"]: r for r in recorded["runs"]}
         if "mpc" in runs:
             # the benchmark's figure, plus how much the machine's own floor moved between the two
-            then = 100 * recorded["floor"]["deadline_misses"] / recorded["floor"]["steps"]
+            then = recorded["floor"]["miss_rate_pct"]
             allowed = runs["mpc"]["miss_rate_pct"] + abs(floor_rate - then)
             ok = row["miss_rate_pct"] <= allowed
             failed |= not ok

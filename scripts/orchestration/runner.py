@@ -182,7 +182,8 @@ class Orchestrator:
                 if time.monotonic() > deadline:
                     return None
                 rclpy.spin_once(self.node, timeout_sec=0.05)
-            rclpy.spin_once(self.node, timeout_sec=0.05)  # discovery of the reply path catches up
+            # up to 50 ms more for the reply path to match (the race above; not measured on its own)
+            rclpy.spin_once(self.node, timeout_sec=0.05)
             future = client.call_async(request)
             deadline = time.monotonic() + answer_timeout_s
             while not future.done():

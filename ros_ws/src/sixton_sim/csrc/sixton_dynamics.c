@@ -26,7 +26,7 @@ void sixton_derivative(const sixton_params *p, const double *x, const double *sp
     bx = 2 * (qx * qz + qw * qy);
     by = 2 * (qy * qz - qw * qx);
     bz = 1 - 2 * (qx * qx + qy * qy);
-    rx = vx - 0.0, ry = vy - 0.0, rz = vz - wind_up_mps;
+    rx = vx, ry = vy, rz = vz - wind_up_mps; /* air-relative velocity: the wind is vertical */
     m = p->mass_kg;
     dx[0] = vx, dx[1] = vy, dx[2] = vz;
     dx[3] = (bx * thrust - p->drag_coeff[0] * rx * fabs(rx)) / m;

@@ -25,7 +25,7 @@ from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, Veh
 from sixton_sim import topics
 from sixton_sim.node_runner import run_node
 
-from .rerun_view import TIMELINE, _scalar_columns, _vehicle_geometry, blueprint, disable_analytics
+from .rerun_view import blueprint, disable_analytics, pose_columns, scalar_columns, vehicle_geometry
 
 FLUSH_PERIOD_S = 0.5  # wall time between two batches sent to Rerun (the live view lags by up to this)
 
@@ -50,7 +50,7 @@ class RerunBridge(Node):
             self.rec.save(self.get_parameter("path").value, default_blueprint=blueprint())
         else:
             raise ValueError(f"parameter 'mode' must be spawn, connect or save, got {mode!r}")
-        _vehicle_geometry(self.rec)
+        vehicle_geometry(self.rec)
         self._scalars: dict[str, list[tuple[float, float]]] = defaultdict(list)  # path -> [(t [s], value)]
         self._poses: list[tuple[float, list[float], list[float]]] = []  # (t [s], position [m], xyzw)
         q = topics.RECORD_QOS
@@ -89,13 +89,11 @@ class RerunBridge(Node):
         for path, rows in self._scalars.items():
             if rows:
                 t, values = np.array(rows).T
-                _scalar_columns(self.rec, path, t, values)
+                scalar_columns(self.rec, path, t, values)
                 rows.clear()
         if self._poses:
-            t, position, xyzw = zip(*self._poses, strict=True)
-            self.rec.send_columns("/world/vehicle", indexes=[rr.TimeColumn(TIMELINE, duration=np.array(t))],
-                                  columns=rr.Transform3D.columns(translation=np.array(position),
-                                                                 quaternion=np.array(xyzw)))
+            t, position, xyzw = (np.array(column) for column in zip(*self._poses, strict=True))
+            pose_columns(self.rec, t, position, xyzw)
             self._poses.clear()
 
 

@@ -39,14 +39,21 @@ def blueprint() -> rrb.Blueprint:
                          collapse_panels=True)
 
 
-def _scalar_columns(rec: rr.RecordingStream, path: str, t: np.ndarray, values: np.ndarray) -> None:
+def scalar_columns(rec: rr.RecordingStream, path: str, t: np.ndarray, values: np.ndarray) -> None:
+    """One scalar series at sim times t [s]."""
     if len(t) == 0:
         return
     rec.send_columns(path, indexes=[rr.TimeColumn(TIMELINE, duration=t)],
                      columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=float)))
 
 
-def _vehicle_geometry(rec: rr.RecordingStream) -> None:
+def pose_columns(rec: rr.RecordingStream, t: np.ndarray, position_m: np.ndarray, xyzw: np.ndarray) -> None:
+    """The vehicle's pose (n positions [m, world], n quaternions x, y, z, w) at sim times t [s]."""
+    rec.send_columns("/world/vehicle", indexes=[rr.TimeColumn(TIMELINE, duration=t)],
+                     columns=rr.Transform3D.columns(translation=position_m, quaternion=xyzw))
+
+
+def vehicle_geometry(rec: rr.RecordingStream) -> None:
     """Static body, arms and rotors in the body frame (eq. 3 geometry from the vehicle constants)."""
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
@@ -70,13 +77,13 @@ def log_run(data: RunData, rec: rr.RecordingStream, mv_limits: tuple[np.ndarray,
                 static=True)
         rec.log(f"/states/{k}/reference", rr.SeriesLines(colors=[REFERENCE_COLOR], names=[f"{k} reference"],
                                                          widths=[1.0]), static=True)
-        _scalar_columns(rec, f"/states/{k}/actual", data.state.t, data.state[k])
+        scalar_columns(rec, f"/states/{k}/actual", data.state.t, data.state[k])
         if len(data.reference):
-            _scalar_columns(rec, f"/states/{k}/reference", data.reference.t, data.reference[k])
+            scalar_columns(rec, f"/states/{k}/reference", data.reference.t, data.reference[k])
     mv = data.command["mv"]
     for i in range(6):
         rec.log(f"/mv/mv{i + 1}", rr.SeriesLines(colors=[MV_COLORS[i]], names=[f"MV{i + 1}"]), static=True)
-        _scalar_columns(rec, f"/mv/mv{i + 1}", data.command.t, mv[:, i])
+        scalar_columns(rec, f"/mv/mv{i + 1}", data.command.t, mv[:, i])
     if mv_limits is not None and len(data.command):
         t = data.command.t[[0, -1]]
         for name, values in (("min", mv_limits[0]), ("max", mv_limits[1])):
@@ -84,17 +91,15 @@ def log_run(data: RunData, rec: rr.RecordingStream, mv_limits: tuple[np.ndarray,
                 path = f"/mv/limits/{kind}_{name}"
                 rec.log(path, rr.SeriesLines(colors=[[0, 0, 0]], names=[f"{kind} rotors {name}"], widths=[0.5]),
                         static=True)
-                _scalar_columns(rec, path, t, [values[idx]] * 2)
+                scalar_columns(rec, path, t, [values[idx]] * 2)
     if len(data.status):
-        _scalar_columns(rec, "/solver/iterations", data.status.t, data.status["iterations"])
-        _scalar_columns(rec, "/solver/solve_time_ms", data.status.t, 1e3 * data.status["solve_time"])
-        _scalar_columns(rec, "/solver/failsafe", data.status.t, data.status["failsafe_active"].astype(float))
+        scalar_columns(rec, "/solver/iterations", data.status.t, data.status["iterations"])
+        scalar_columns(rec, "/solver/solve_time_ms", data.status.t, 1e3 * data.status["solve_time"])
+        scalar_columns(rec, "/solver/failsafe", data.status.t, data.status["failsafe_active"].astype(float))
     # the vehicle's pose at 25 Hz is plenty for the eye
     step = max(1, len(data.state) // max(1, int((data.state.t[-1] - data.state.t[0]) * 25) or 1))
     idx = np.arange(0, len(data.state), step)
-    rec.send_columns("/world/vehicle", indexes=[rr.TimeColumn(TIMELINE, duration=data.state.t[idx])],
-                     columns=rr.Transform3D.columns(translation=data.state["position"][idx],
-                                                    quaternion=data.state["orientation_xyzw"][idx]))
+    pose_columns(rec, data.state.t[idx], data.state["position"][idx], data.state["orientation_xyzw"][idx])
     rec.send_columns("/world/trail", indexes=[rr.TimeColumn(TIMELINE, duration=data.state.t[idx])],
                      columns=rr.Points3D.columns(positions=data.state["position"][idx]))
 
@@ -107,7 +112,7 @@ def convert(bag: str | Path, rrd: str | Path, recover: bool = False) -> Path:
     rrd = Path(rrd)
     rec = rr.RecordingStream("sixton", recording_id=f"sixton-{Path(bag).resolve().name}")
     rec.save(rrd, default_blueprint=blueprint())
-    _vehicle_geometry(rec)
+    vehicle_geometry(rec)
     log_run(data, rec, VehicleParams.from_yaml(default_params_path()).mv_limits())
     rec.flush()
     rec.disconnect()
