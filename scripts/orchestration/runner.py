@@ -85,6 +85,7 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         "mode": scenario.mode, "duration_s": scenario.duration_s, "wind_up_profile": flat,
         "battery_profile": battery, "altitude_noise_m": scenario.altitude_noise_m,
         "attitude_noise_rad": scenario.attitude_noise_rad, "noise_seed": scenario.noise_seed,
+        "command_delay_steps": scenario.command_delay_steps,
         "wait_for_subscribers": 3,  # recorder, shaper, controller: nobody misses the start
         **(sim_params or {})})
     shaper = _params_file(params / "shaper.yaml", "sixton_reference_shaper",

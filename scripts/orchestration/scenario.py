@@ -13,6 +13,7 @@
       altitude_noise_m: 0.0
       attitude_noise_rad: 0.0
       noise_seed: 0
+      command_delay_steps: 0                   # a command acts this many periods after its state
     shaper: {mode: slew, rate_limits: [1, 1, 1, 10], acceleration_limits: [5, 5, 5, 10]}
     mpc: {constraint_horizon: 5, solver: gpad, ...}   # any mpc_node parameter
     pid: {...}                                          # any pid_node parameter
@@ -31,7 +32,8 @@ SCENARIO_DIR = Path(__file__).resolve().parents[1] / "scenarios"
 TOP_KEYS = {"name", "description", "controller", "mode", "duration_s", "setpoints", "disturbances", "shaper",
             "mpc", "pid", "expect"}
 SETPOINT_KEYS = {"time_s", "roll", "pitch", "yaw", "altitude"}
-DISTURBANCE_KEYS = {"wind_up", "battery", "altitude_noise_m", "attitude_noise_rad", "noise_seed"}
+DISTURBANCE_KEYS = {"wind_up", "battery", "altitude_noise_m", "attitude_noise_rad", "noise_seed",
+                    "command_delay_steps"}
 SHAPER_KEYS = {"mode", "rate_limits", "acceleration_limits"}
 
 
@@ -84,6 +86,7 @@ class Scenario:
     altitude_noise_m: float = 0.0
     attitude_noise_rad: float = 0.0
     noise_seed: int = 0
+    command_delay_steps: int = 0
     shaper: dict = field(default_factory=dict)
     mpc: dict = field(default_factory=dict)
     pid: dict = field(default_factory=dict)
@@ -144,6 +147,9 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
     seed = dist.get("noise_seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ScenarioError(f"disturbances.noise_seed: expected an int >= 0, got {seed!r}")
+    delay = dist.get("command_delay_steps", 0)
+    if isinstance(delay, bool) or not isinstance(delay, int) or not 0 <= delay <= 1000:
+        raise ScenarioError(f"disturbances.command_delay_steps: expected an int in 0..1000, got {delay!r}")
     description = data.get("description", "")
     if not isinstance(description, str):
         raise ScenarioError("description: expected a string")
@@ -156,7 +162,7 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         battery=_profile(dist["battery"], "disturbances.battery") if "battery" in dist else [[0.0, 14.0]],
         altitude_noise_m=_number(dist.get("altitude_noise_m", 0.0), "disturbances.altitude_noise_m", 0.0),
         attitude_noise_rad=_number(dist.get("attitude_noise_rad", 0.0), "disturbances.attitude_noise_rad", 0.0),
-        noise_seed=seed, shaper=shaper, mpc=dict(data.get("mpc") or {}), pid=dict(data.get("pid") or {}),
+        noise_seed=seed, command_delay_steps=delay, shaper=shaper, mpc=dict(data.get("mpc") or {}), pid=dict(data.get("pid") or {}),
         expect=dict(data.get("expect") or {}), source=source)
 
 

@@ -222,3 +222,31 @@ class CascadedPid:
         mv, saturated = self.mixer.mix(acc)
         return ControlResult(mv=mv, solver_status=SOLVER_NONE, iterations=0, solve_time_s=0.0, cost=0.0,
                              violation=0.0, slack_stage=0.0, slack_terminal=0.0, saturated=saturated)
+
+
+def build_pid(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> CascadedPid:
+    """A CascadedPid from a flat parameter mapping (the PidGains fields and ``sample_time_s``,
+    each optional: missing ones keep PidGains' defaults); an unknown name or a wrong type is a
+    PidConfigError naming it."""
+    import dataclasses
+
+    defaults = {f.name: f.default for f in dataclasses.fields(PidGains)}
+    params = dict(params)
+    dt = params.pop("sample_time_s", 0.01)
+    unknown = sorted(set(params) - set(defaults))
+    if unknown:
+        raise PidConfigError(f"unknown PID parameter(s) {unknown}; allowed: {sorted([*defaults, 'sample_time_s'])}")
+    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not 0 < dt <= 1:
+        raise PidConfigError(f"parameter 'sample_time_s' must be in (0, 1] s, got {dt!r}")
+    gains = {}
+    for name, value in params.items():
+        default = defaults[name]
+        if isinstance(default, tuple):
+            if not isinstance(value, (list, tuple)) or len(value) != len(default) or not all(
+                    isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
+                raise PidConfigError(f"parameter '{name}' must be a list of {len(default)} numbers, got {value!r}")
+            value = tuple(float(v) for v in value)
+        elif isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise PidConfigError(f"parameter '{name}' must be a number, got {value!r}")
+        gains[name] = value
+    return CascadedPid(vehicle, PidGains(**gains), sample_time_s=float(dt), failsafe_mv_scale=failsafe_mv_scale)

@@ -127,9 +127,16 @@ def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: Operatin
     return c_box, b_box, u_lo, u_hi
 
 
-def _lowest_bounds(qp: CondensedQP, b_box) -> np.ndarray:
+def _lowest_bounds(qp: CondensedQP, b_box, envelope: OperatingEnvelope | None = None) -> np.ndarray:
     centre, radius, gain = b_box
-    return _affine_range(qp.b0, gain, centre, radius)[0]
+    low = _affine_range(qp.b0, gain, centre, radius)[0]
+    if qp.b_lift is not None:
+        # the lift drift g (cos phi cos theta - 1) of a state in the envelope lies in [drift_min, 0]
+        x_lo, x_hi = envelope.state_box()
+        tilt = np.minimum(np.maximum(np.abs(x_lo[[0, 2]]), np.abs(x_hi[[0, 2]])), math.pi / 2)
+        drift_min = 9.80665 * (math.cos(tilt[0]) * math.cos(tilt[1]) - 1.0)
+        low = low + np.minimum(qp.b_lift * drift_min, 0.0)
+    return low
 
 
 def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
@@ -141,7 +148,7 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
     nu = qp.n_inputs
     blocks = nu // N_U
     w_hat = np.concatenate([np.tile((u_lo + u_hi) / 2, blocks), [slack, slack]])
-    b_low = _lowest_bounds(qp, b_box)
+    b_low = _lowest_bounds(qp, b_box, envelope)
     row_margin = b_low - qp.G @ w_hat
     if not np.all(row_margin > 0):
         return None
@@ -154,7 +161,8 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
     kinds = np.array(qp.row_kinds)
     slack_max = np.array([max(0.0, excess[kinds == kind].max(initial=0.0)) for kind in ("soft", "terminal")])
     w_hi[nu:] = slack_max
-    grad_lo, grad_hi = _affine_range(qp.H @ w_hat, c_box[2], c_box[0], c_box[1])
+    offset = qp.H @ w_hat + (0.0 if qp.c0 is None else qp.c0)   # c0: the slacks' linear penalty
+    grad_lo, grad_hi = _affine_range(offset, c_box[2], c_box[0], c_box[1])
     step_lo, step_hi = w_hat - w_hi, w_hat - w_lo      # w^ - w over W
     corners = np.stack([grad_lo * step_lo, grad_lo * step_hi, grad_hi * step_lo, grad_hi * step_hi])
     gap = float(corners.max(axis=0).sum())
@@ -167,7 +175,7 @@ def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: Op
     gives the smallest iteration bound; returns (certificate, dual_bound). The solver keeps it."""
     envelope.validate()
     _, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope)
-    b_low = _lowest_bounds(qp, b_box)
+    b_low = _lowest_bounds(qp, b_box, envelope)
     # the slack must cover the worst soft-row excess of the mid-range input over the envelope
     u_mid = np.tile((u_lo + u_hi) / 2, qp.n_inputs // N_U)
     soft = np.array([kind in ("soft", "terminal") for kind in qp.row_kinds])

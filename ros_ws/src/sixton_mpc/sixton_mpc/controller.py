@@ -16,7 +16,18 @@ from scipy.linalg import solve_discrete_are
 
 from . import gpad
 from .certification import OperatingEnvelope, certify_solver
-from .formulation import N_U, N_X, CondensedQP, MpcConfigError, MpcSettings, condense, prediction_model
+from .formulation import (
+    N_U,
+    N_X,
+    CondensedQP,
+    MpcConfigError,
+    MpcSettings,
+    condense,
+    body_accelerations,
+    coupling_accelerations,
+    lift_limited_tilt,
+    prediction_model,
+)
 
 # ControllerStatus.solver_status values (sixton_msgs/ControllerStatus)
 SOLVER_NONE, SOLVER_SOLVED, SOLVER_MAX_ITERATIONS, SOLVER_INFEASIBLE, SOLVER_INVALID_INPUT = range(5)
@@ -61,6 +72,34 @@ class ObserverSettings:
     enabled: bool = True
     disturbance_std: tuple = (0.5, 0.5, 0.5, 0.5)    # per step [rad/s^2 or m/s^2]
     measurement_std: float = 0.01                     # per state [rad, rad/s, m, m/s]
+
+
+# The two named profiles (README, "MPC profiles"; scripts/bench_flight.py measures each change).
+# paper: eqs. 3-6 with the paper's N, Nu, Ncy, weights and limits (and our documented input
+# weights), kept for fidelity. flight: the node's default; the same condensed QP solved by GPAD,
+# grown the way MPC practice does:
+FLIGHT_SETTINGS = MpcSettings(
+    # the infinite-horizon cost-to-go after x(N): without it the 0.2 s horizon with Nu = 1 does not
+    # see the overshoot it causes
+    terminal_cost="lqr",
+    # the shaper's reference stops at the set-point: extrapolating its rate over 0.2 s aims past it
+    reference_extrapolation=False,
+    # priorities under saturation: yaw and climb may take only part of the rotors' range, the rest
+    # stays for roll and pitch (a climb or a yaw turn with every rotor at a limit cannot tilt)
+    acceleration_limits=(0.0, 0.0, 1.5, 2.5),
+    # damped altitude (its error otherwise dominates the cost at take-off), yaw at the paper's weight
+    state_weights=(10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 3.0, 1.0),
+    input_rate_weight=0.6,
+    takeoff_altitude_m=0.2,           # the PID's landed logic
+    coupling_feedforward=True,        # the yaw turn's coupling into roll and pitch, lift lost to tilt
+    euler_input_map=True,             # roll/pitch torques that give the planned Euler accelerations
+    soft_stages="spread",             # the soft rows see the whole horizon, not its first 50 ms
+    slack_linear_weight=1e3,          # exact penalty: the soft limits hold in steady state
+    min_altitude_m=0.1,               # the ground, in the altitude sensor's convention
+    thrust_margin=0.1,                # keep tilting within what the rotors can still lift
+)
+PROFILES = {"paper": (MpcSettings(), SolverSettings(), ObserverSettings()),
+            "flight": (FLIGHT_SETTINGS, SolverSettings(), ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 16.0)))}
 
 
 @dataclass
@@ -109,6 +148,15 @@ class _OsqpSolver:
         return res.x, names.get(status, SOLVER_INVALID_INPUT), int(res.info.iter), elapsed
 
 
+def lift_cos_min(vehicle, settings: MpcSettings) -> float:
+    """Smallest cos(phi) cos(theta) at which every rotor at its eq. 1 upper limit, at the design
+    battery voltage, lifts (1 + thrust_margin) x the weight."""
+    mv_max = vehicle.mv_limits()[1]
+    speed = np.minimum(np.sqrt(vehicle.battery_gain(settings.design_voltage_v) * mv_max), vehicle.speed_max_rps)
+    full_thrust_n = float(vehicle.thrust_coeff @ speed**2)
+    return (1 + settings.thrust_margin) * vehicle.mass_kg * vehicle.gravity_mps2 / full_thrust_n
+
+
 class MpcController:
     """The paper's MPC: configure once (``__init__``), then ``step(x, r)`` every period."""
 
@@ -139,6 +187,9 @@ class MpcController:
             self._osqp = _OsqpSolver(self.qp, solver)
             self.certificate, self.dual_bound, self.iteration_bound = None, 0.0, 0
         self.iteration_limit = solver.max_iter
+        self._inertia, self._gravity = np.asarray(vehicle.inertia_kgm2, dtype=float), vehicle.gravity_mps2
+        self._cos_min = lift_cos_min(vehicle, settings) if settings.thrust_margin > 0 else None
+        self._accel_inverse = np.linalg.pinv(self.model.B_accel)   # (6, 4): accelerations -> minimum-norm input
         self._observer = observer or ObserverSettings()
         self._setup_observer()
         self.reset()
@@ -160,6 +211,9 @@ class MpcController:
     def reset(self) -> None:
         """Forget the observer state, the previous input and the solver's warm start."""
         self._xa = None
+        self._known = np.zeros(4)
+        self._leak = np.zeros(4)   # yaw acceleration the last command's pitch torque leaks (euler_input_map)
+        self._released_tilt = None
         self.u_prev = np.zeros(N_U)
         if self.solver_settings.solver == "gpad":
             self._gpad.reset_duals()
@@ -169,14 +223,43 @@ class MpcController:
         return np.zeros(4) if self._xa is None else self._xa[N_X:].copy()
 
     def _observe(self, x: np.ndarray) -> np.ndarray:
+        """The disturbance d the prediction carries: the known coupling of the state (eq. 4's f,
+        when enabled) plus the observer's estimate of the rest."""
+        known_prev = self._known
+        self._known = (coupling_accelerations(x, self._inertia, self._gravity) + self._leak
+                       if self.settings.coupling_feedforward else np.zeros(4))
         if not self._observer.enabled:
-            return np.zeros(4)
+            return self._known.copy()
         if self._xa is None:
             self._xa = np.concatenate([x, np.zeros(4)])
         else:
             pred = self._Aa @ self._xa + self._Ba @ self.u_prev
+            pred[:N_X] += self.model.E @ known_prev
             self._xa = pred + self._L @ (x - self._C @ pred)
-        return self._xa[N_X:]
+        return self._xa[N_X:] + self._known
+
+    def _takeoff_reference(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
+        """Landed phase (as the PID's): below takeoff_altitude_m the gear holds the vehicle, so a
+        tilt reference could only wind the observer up and spend the rotors' range on torques
+        that cannot act: roll and pitch references are level and the observer is held. After
+        lift-off they return to the shaped reference at the shaper's slew rate (a released 0.4 rad
+        step overshot 20 %)."""
+        r = r.copy()
+        if x[6] < self.settings.takeoff_altitude_m:
+            self._xa = None
+            self._released_tilt = np.zeros(2)
+            r[:4] = 0.0
+            return r
+        if self._released_tilt is None:
+            return r
+        step = self.settings.takeoff_tilt_rate_radps * self.settings.sample_time_s
+        wanted = r[[0, 2]]
+        moved = self._released_tilt + np.clip(wanted - self._released_tilt, -step, step)
+        rate = (moved - self._released_tilt) / self.settings.sample_time_s
+        self._released_tilt = None if np.allclose(moved, wanted, atol=1e-12) else moved
+        if self._released_tilt is not None:
+            r[[0, 2]], r[[1, 3]] = moved, rate
+        return r
 
     # --- one step ---------------------------------------------------------------------------
     def failsafe(self, reason: str) -> ControlResult:
@@ -196,9 +279,15 @@ class MpcController:
             return self.failsafe(f"{bad[0]} has NaN/inf")
         x = x.copy()
         x[4] = r[4] + math.remainder(x[4] - r[4], 2 * math.pi)  # yaw error the short way round
+        if self.settings.takeoff_altitude_m > 0:
+            r = self._takeoff_reference(x, r)
         d = self._observe(x)
         c = self.qp.linear_term(x, r, d, self.u_prev)
-        b = self.qp.bounds(x, d)
+        b = self.qp.bounds(x, d, self._known[3])
+        if self._cos_min is not None:
+            limits = lift_limited_tilt(r[[0, 2]], self.settings.max_tilt_rad, self._cos_min)
+            tilt = self.qp.tilt_axis
+            b[tilt >= 0] += limits[tilt[tilt >= 0]] - self.settings.max_tilt_rad
         if self.solver_settings.solver == "gpad":
             w, info = self._gpad.solve(c.astype(self._dtype), b.astype(self._dtype))
             status = {gpad.SOLVED: SOLVER_SOLVED, gpad.MAX_ITERATIONS: SOLVER_MAX_ITERATIONS,
@@ -214,6 +303,14 @@ class MpcController:
             return result
         w = np.asarray(w, dtype=float)
         u = w[:N_U]
+        if self.settings.euler_input_map:
+            # the same planned accelerations, as body torques at this attitude (body_accelerations)
+            planned = self.model.B_accel @ u
+            body = body_accelerations(x, planned[:3])
+            u = u + self._accel_inverse[:, :3] @ (body - planned[:3])
+            # what that body pitch torque does to yaw at this roll: known to the next prediction
+            sp, cp, ct = math.sin(x[0]), math.cos(x[0]), math.cos(x[2])
+            self._leak[2] = (sp * body[1] + cp * body[2]) / ct - planned[2]
         mv_raw = self.model.mv_from_normalised(u)
         mv = np.clip(mv_raw, self.model.mv_min, self.model.mv_max)  # hard limits hold, whatever the solver did
         saturated = bool(np.any(np.abs(mv - mv_raw) > 1e-9 * self.model.mv_half_range))

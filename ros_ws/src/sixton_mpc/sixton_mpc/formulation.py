@@ -39,7 +39,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import expm
+from scipy.linalg import expm, solve_discrete_are
 
 N_X, N_U = 8, 6
 STATE_NAMES = ("phi", "phi_dot", "theta", "theta_dot", "psi", "psi_dot", "h", "h_dot")
@@ -71,6 +71,19 @@ class MpcSettings:
     terminal_rows: str = "auto"       # "auto": one terminal h row iff Ncy == N (the paper's 343); "none"
     remove_redundant_rows: bool = False  # keep each distinct hard input row once (Nu = 1: once in all)
     reference_extrapolation: bool = True  # r(k) = r + k Ts r_dot for angles and altitude
+    # --- what the flight profile adds (the paper's values leave each off) ---
+    terminal_cost: str = "none"       # "none" (paper) | "lqr": x(N) - r(N) weighted by the DARE solution
+    soft_stages: str = "first"        # soft rows at stages 0..Ncy-1 ("first", paper) or "spread": Ncy stages in 1..N
+    slack_linear_weight: float = 0.0  # exact-penalty term on eps1, eps2 [per rad or m] beside rho eps^2
+    # > 0: hard rows |eq. 3 acceleration of u| <= limit per channel roll, pitch, yaw [rad/s^2],
+    # vertical [m/s^2]: what one channel may take of the rotors' range, the rest stays for the others
+    acceleration_limits: tuple = (0.0, 0.0, 0.0, 0.0)
+    takeoff_altitude_m: float = 0.0   # > 0: below this h, level tilt references and the observer held
+    takeoff_tilt_rate_radps: float = 1.0  # after lift-off the tilt references return at this rate [rad/s]
+    coupling_feedforward: bool = False  # eq. 4's f: the Euler-rate coupling and tilt lift loss of the state
+    euler_input_map: bool = False     # command the body torques that give the planned Euler roll/pitch accelerations
+    thrust_margin: float = 0.0        # > 0: tilt limits tightened to keep (1 + margin) x weight of lift
+    design_voltage_v: float = 11.9    # the battery voltage that lift is kept at [V] (paper's low)
 
     def validate(self) -> None:
         def need(cond: bool, name: str, text: str) -> None:
@@ -97,6 +110,28 @@ class MpcSettings:
         need(0 < self.max_tilt_rad < math.pi / 2, "max_tilt_rad", "must be in (0, pi/2)")
         need(math.isfinite(self.min_altitude_m), "min_altitude_m", "must be finite")
         need(self.terminal_rows in ("auto", "none", "altitude"), "terminal_rows", "must be auto, none or altitude")
+        need(self.terminal_cost in ("none", "lqr"), "terminal_cost", "must be none or lqr")
+        need(self.soft_stages in ("first", "spread"), "soft_stages", "must be first or spread")
+        need(math.isfinite(self.slack_linear_weight) and self.slack_linear_weight >= 0, "slack_linear_weight",
+             "must be >= 0")
+        need(len(self.acceleration_limits) == 4 and all(math.isfinite(a) and a >= 0 for a in self.acceleration_limits),
+             "acceleration_limits", "must be 4 finite numbers >= 0 (0: no rows for that channel)")
+        need(math.isfinite(self.takeoff_altitude_m) and self.takeoff_altitude_m >= 0, "takeoff_altitude_m",
+             "must be >= 0 (0: no landed phase)")
+        need(math.isfinite(self.takeoff_tilt_rate_radps) and self.takeoff_tilt_rate_radps > 0,
+             "takeoff_tilt_rate_radps", "must be > 0")
+        need(math.isfinite(self.thrust_margin) and 0 <= self.thrust_margin < 1, "thrust_margin",
+             "must be in [0, 1) (0: tilt limits not tightened)")
+        need(math.isfinite(self.design_voltage_v) and self.design_voltage_v > 0, "design_voltage_v", "must be > 0 V")
+
+    def soft_row_stages(self) -> list[int]:
+        """The prediction stages that carry the soft state rows (Ncy of them)."""
+        if self.soft_stages == "first":
+            return list(range(self.constraint_horizon))
+        stages = np.unique(np.round(np.geomspace(1, self.horizon, self.constraint_horizon)).astype(int))
+        # geometric spacing repeats small stages: fill from the front with the next free ones
+        free = [k for k in range(1, self.horizon + 1) if k not in stages]
+        return sorted({*stages.tolist(), *free[:self.constraint_horizon - len(stages)]})
 
 
 @dataclass(frozen=True)
@@ -110,6 +145,7 @@ class PredictionModel:
     mv_half_range: np.ndarray
     mv_min: np.ndarray
     mv_max: np.ndarray
+    B_accel: np.ndarray = None  # (4, 6) eq. 3 accelerations (roll, pitch, yaw, vertical) per normalised input
 
     def mv_from_normalised(self, u_n: np.ndarray) -> np.ndarray:
         return self.mv_trim + self.mv_half_range * u_n
@@ -135,7 +171,54 @@ def prediction_model(vehicle, sample_time_s: float) -> PredictionModel:
     M[:N_X, :N_X], M[:N_X, N_X:N_X + N_U], M[:N_X, N_X + N_U:] = A_c, B_n, E_c
     Md = expm(M * sample_time_s)
     return PredictionModel(A=Md[:N_X, :N_X], B=Md[:N_X, N_X:N_X + N_U], E=Md[:N_X, N_X + N_U:],
-                           mv_trim=trim, mv_half_range=half, mv_min=mv_min, mv_max=mv_max)
+                           mv_trim=trim, mv_half_range=half, mv_min=mv_min, mv_max=mv_max,
+                           B_accel=B_n[list(ACCEL_ROWS)].copy())
+
+
+def coupling_accelerations(x: np.ndarray, inertia_kgm2: np.ndarray, gravity_mps2: float) -> np.ndarray:
+    """What eq. 3 leaves out at state x, as the accelerations of d (roll, pitch, yaw [rad/s^2],
+    vertical [m/s^2]) with the rotors at trim: the affine term f of eq. 4, held over the horizon.
+
+    Eq. 3 takes the Euler accelerations for the body ones (exact at hover). Away from it,
+    eta_dd = W(eta) w_dot + W_dot w with w = W^-1 eta_dot (ZYX Euler angles, body rates
+    w [rad/s]) and J w_dot = tau - w x J w: at zero torque the remainder is the drift below. A yaw
+    turn while rolled and pitched drives roll and pitch through it (the eq. 7 step: 20 % roll
+    overshoot without it, measured in scripts/bench_flight.py). Vertically, thrust tilted by
+    (phi, theta) lifts cos(phi) cos(theta) of itself: at trim that is g (cos phi cos theta - 1).
+    """
+    phi, phi_dot, theta, theta_dot, _, psi_dot = x[:6]
+    sp, cp, st, ct = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+    tt = st / ct
+    W = np.array([[1.0, sp * tt, cp * tt], [0.0, cp, -sp], [0.0, sp / ct, cp / ct]])
+    eta_dot = np.array([phi_dot, theta_dot, psi_dot])
+    w = np.array([[1.0, 0.0, -st], [0.0, cp, sp * ct], [0.0, -sp, cp * ct]]) @ eta_dot
+    dW_dphi = np.array([[0.0, cp * tt, -sp * tt], [0.0, -sp, -cp], [0.0, cp / ct, -sp / ct]])
+    dW_dtheta = np.array([[0.0, sp / ct**2, cp / ct**2], [0.0, 0.0, 0.0],
+                          [0.0, sp * st / ct**2, cp * st / ct**2]])
+    J = np.asarray(inertia_kgm2, dtype=float)
+    w_dot = -np.cross(w, J * w) / J
+    out = np.empty(4)
+    out[:3] = W @ w_dot + (dW_dphi * phi_dot + dW_dtheta * theta_dot) @ w
+    out[3] = gravity_mps2 * (cp * ct - 1.0)
+    return out
+
+
+def body_accelerations(x: np.ndarray, euler_accel: np.ndarray) -> np.ndarray:
+    """Body angular accelerations [rad/s^2] that give the planned Euler roll and pitch
+    accelerations exactly at state x, with the planned yaw acceleration as the body's.
+
+    Eq. 3 takes eta_dd for w_dot; in fact eta_dd = W(eta) w_dot + drift (coupling_accelerations
+    has the drift). Solving the roll and pitch rows of W for w_dot_x, w_dot_y keeps a pitch command
+    at 0.5 rad of roll from leaking a quarter of itself into roll. W's yaw row is left alone: it
+    would ask the body yaw torque to cancel what pitching at a roll angle does to the heading, far
+    beyond the rotors' drag torques (~1.5 rad/s^2): tried, the 0.5 rad cases then overshot roll
+    by 79 %. That leak is fed forward to the next prediction instead (MpcController)."""
+    phi, theta = x[0], x[2]
+    sp, cp, tt = math.sin(phi), math.cos(phi), math.tan(theta)
+    a_phi, a_theta, a_psi = euler_accel
+    w_dot_y = (a_theta + sp * a_psi) / cp
+    w_dot_x = a_phi - sp * tt * w_dot_y - cp * tt * a_psi
+    return np.array([w_dot_x, w_dot_y, a_psi])
 
 
 def null_space(B: np.ndarray) -> np.ndarray:
@@ -158,6 +241,9 @@ class CondensedQP:
     b_x: np.ndarray
     b_d: np.ndarray
     n_inputs: int                  # 6 * Nu
+    c0: np.ndarray | None = None   # constant part of c (the slacks' linear penalty)
+    tilt_axis: np.ndarray | None = None  # per row: 0 a |phi| row, 1 a |theta| row, -1 neither
+    b_lift: np.ndarray | None = None  # (m,) b per m/s^2 of vertical coupling drift (coupling_accelerations[3])
     row_kinds: list = field(default_factory=list)  # "hard", "soft", "terminal", "slack" per row
     # prediction pieces, for tests and for reading the plan
     Phi: np.ndarray | None = None  # (N*8, 8): stacked x(1..N) from x0
@@ -173,10 +259,14 @@ class CondensedQP:
         return self.G.shape[0]
 
     def linear_term(self, x0, r, d, u_prev) -> np.ndarray:
-        return self.c_x @ x0 + self.c_r @ r + self.c_d @ d + self.c_u @ u_prev
+        c = self.c_x @ x0 + self.c_r @ r + self.c_d @ d + self.c_u @ u_prev
+        return c if self.c0 is None else c + self.c0
 
-    def bounds(self, x0, d) -> np.ndarray:
-        return self.b0 + self.b_x @ x0 + self.b_d @ d
+    def bounds(self, x0, d, lift_drift: float = 0.0) -> np.ndarray:
+        """b of this step; ``lift_drift`` [m/s^2]: the vertical coupling drift of the state (<= 0),
+        which shifts the vertical acceleration rows so that they bound the net acceleration."""
+        b = self.b0 + self.b_x @ x0 + self.b_d @ d
+        return b if self.b_lift is None else b + self.b_lift * lift_drift
 
 
 def reference_matrix(settings: MpcSettings) -> np.ndarray:
@@ -214,6 +304,8 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
             Psi[rows] += powers[k - 1 - j] @ E
     # cost
     Wx = np.diag(np.tile(np.square(settings.state_weights), N))
+    if settings.terminal_cost == "lqr":
+        Wx[-N_X:, -N_X:] += terminal_weight(model, settings)
     R_stack = reference_matrix(settings)
     Gw = np.hstack([Gam, np.zeros((N * N_X, 2))])
     H = 2 * Gw.T @ Wx @ Gw
@@ -234,6 +326,8 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
 
     # constraints
     G_rows, b0, bx, bd, kinds = [], [], [], [], []
+    axes: dict[int, int] = {}
+    lift_rows: dict[int, float] = {}
     u_lo = model.normalised_from_mv(model.mv_min)
     u_hi = model.normalised_from_mv(model.mv_max)
 
@@ -269,13 +363,35 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
             bx.append(-sel[i] @ Sx)
             bd.append(-sel[i] @ Sd)
             kinds.append(kind)
+            if i < 4:
+                axes[len(G_rows) - 1] = i // 2
+
+    def acceleration_rows(block: int) -> None:
+        # the channel's eq. 3 acceleration of the input block within +-limit: hard, like the rotor
+        # rows. Upwards the limit is on the net acceleration: the lift a tilt costs (the coupling
+        # drift, <= 0) is added to what the rotors may give (a tilted hover still climbs)
+        for channel, (accel, limit) in enumerate(zip(model.B_accel, settings.acceleration_limits, strict=True)):
+            if limit <= 0:
+                continue
+            for sign in (1.0, -1.0):
+                row = np.zeros(nvar)
+                row[block * N_U:(block + 1) * N_U] = sign * accel
+                G_rows.append(row)
+                b0.append(limit)
+                bx.append(np.zeros(N_X))
+                bd.append(np.zeros(4))
+                kinds.append("hard")
+                if channel == 3 and sign > 0 and settings.coupling_feedforward:
+                    lift_rows[len(G_rows) - 1] = -1.0
 
     emitted_blocks = set()
     for k in range(Ncy):
         block = min(k, Nu - 1)
         if not (settings.remove_redundant_rows and block in emitted_blocks):
             hard_rows(block)
+            acceleration_rows(block)
             emitted_blocks.add(block)
+    for k in settings.soft_row_stages():
         state_rows(k, nu_tot, "soft")
     terminal = settings.terminal_rows
     if terminal == "altitude" or (terminal == "auto" and Ncy == N):
@@ -288,6 +404,49 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
         bx.append(np.zeros(N_X))
         bd.append(np.zeros(4))
         kinds.append("slack")
+    tilt_axis = np.full(len(G_rows), -1)
+    tilt_axis[list(axes)] = list(axes.values())
+    b_lift = None
+    if lift_rows:
+        b_lift = np.zeros(len(G_rows))
+        b_lift[list(lift_rows)] = list(lift_rows.values())
+    c0 = None
+    if settings.slack_linear_weight > 0:
+        c0 = np.zeros(nvar)
+        c0[nu_tot:] = settings.slack_linear_weight
     return CondensedQP(H=H, G=np.array(G_rows), c_x=c_x, c_r=c_r, c_d=c_d, c_u=c_u, b0=np.array(b0),
-                       b_x=np.array(bx), b_d=np.array(bd), n_inputs=nu_tot, row_kinds=kinds,
+                       b_x=np.array(bx), b_d=np.array(bd), n_inputs=nu_tot, c0=c0, tilt_axis=tilt_axis, b_lift=b_lift, row_kinds=kinds,
                        Phi=Phi, Gam=Gam, Psi=Psi)
+
+
+def lift_limited_tilt(reference_tilt: np.ndarray, max_tilt_rad: float, cos_min: float,
+                      floor_rad: float = 0.05) -> np.ndarray:
+    """Per-axis tilt limits [phi, theta] [rad] within max_tilt_rad such that cos(phi) cos(theta)
+    >= cos_min at the limits: the tilt at which the rotors at full speed still lift the vehicle
+    with the chosen margin. The budget is shared in proportion to the reference's tilts (each at
+    least floor_rad), so a roll-only set-point keeps the roll range."""
+    want = np.maximum(np.minimum(np.abs(np.asarray(reference_tilt, dtype=float)), max_tilt_rad), floor_rad)
+    limits = np.full(2, max_tilt_rad)
+    if math.cos(want[0]) * math.cos(want[1]) < cos_min:
+        lo, hi = 0.0, 1.0          # cos(s a) cos(s b) = cos_min, decreasing in s
+        for _ in range(40):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if math.cos(mid * want[0]) * math.cos(mid * want[1]) >= cos_min else (lo, mid)
+        limits = np.minimum(lo * want, max_tilt_rad)
+    # and neither axis alone beyond what lift allows
+    return np.minimum(limits, math.acos(min(1.0, cos_min)))
+
+
+def input_weight_matrix(model: PredictionModel, settings: MpcSettings) -> np.ndarray:
+    """(6, 6) weight of one normalised input in the stage cost (deviation, null space, increment)."""
+    null = null_space(model.B)
+    return (settings.input_weight**2 + settings.input_rate_weight**2) * np.eye(N_U) \
+        + settings.null_space_weight**2 * null @ null.T
+
+
+def terminal_weight(model: PredictionModel, settings: MpcSettings) -> np.ndarray:
+    """P of the infinite-horizon LQR of the same model and weights (the cost-to-go after x(N)):
+    P = A'PA - A'PB (R + B'PB)^-1 B'PA + Q with Q = diag(W^2), R the input weight (increments
+    counted as deviations: after the horizon the LQR's inputs settle at trim)."""
+    Q = np.diag(np.square(settings.state_weights))
+    return solve_discrete_are(model.A, model.B, Q, input_weight_matrix(model, settings))

@@ -16,7 +16,7 @@ import sys
 import time
 
 import numpy as np
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -57,6 +57,9 @@ class SimNode(Node):
         d("attitude_noise_rad", 0.0, ParameterDescriptor(description="std of angle noise [rad]", read_only=True,
                                                          floating_point_range=_range(0.0, 1.0)))
         d("noise_seed", 0, ParameterDescriptor(description="seed of the sensor noise", read_only=True))
+        d("command_delay_steps", 0, ParameterDescriptor(
+            description="transport delay: a motor command acts this many periods after its state [steps]",
+            read_only=True, integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
         d("command_timeout_s", 0.05, ParameterDescriptor(
             description="sim time without a valid command before the ESC fallback [s]",
             floating_point_range=_range(0.0, 10.0)))
@@ -93,7 +96,8 @@ class SimNode(Node):
         period, substep = gp("period_s").value, gp("substep_s").value
         if substep > period:
             raise SimParameterError(f"parameter 'substep_s' ({substep}) must not exceed 'period_s' ({period})")
-        self.sim = SixtonSimulator(params, disturbances, period_s=period, substep_s=substep)
+        self.sim = SixtonSimulator(params, disturbances, period_s=period, substep_s=substep,
+                                   command_delay_steps=gp("command_delay_steps").value)
         self.command_timeout_s = gp("command_timeout_s").value
         self.timeout_mv = gp("timeout_mv_scale").value * params.hover_mv(params.nominal_voltage_v)
         self.resend_s = gp("lockstep_resend_s").value

@@ -2,6 +2,7 @@
 motor limits and battery map, ground contact, disturbance profiles and sensor noise (no ROS)."""
 from __future__ import annotations
 
+import collections
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -109,9 +110,13 @@ class SixtonSimulator:
     """The vehicle from rest on the ground; ``step(mv)`` advances one control period."""
 
     def __init__(self, params: VehicleParams, disturbances: Disturbances | None = None,
-                 period_s: float = 0.01, substep_s: float = 0.001, initial_yaw_rad: float = 0.0):
+                 period_s: float = 0.01, substep_s: float = 0.001, initial_yaw_rad: float = 0.0,
+                 command_delay_steps: int = 0):
         if not (period_s > 0 and substep_s > 0 and substep_s <= period_s):
             raise ValueError(f"need 0 < substep_s <= period_s, got {substep_s}, {period_s}")
+        if isinstance(command_delay_steps, bool) or not isinstance(command_delay_steps, int) \
+                or command_delay_steps < 0:
+            raise ValueError(f"command_delay_steps must be an int >= 0, got {command_delay_steps!r}")
         self.params = params
         self.disturbances = disturbances or Disturbances()
         self.period_s = period_s
@@ -126,6 +131,17 @@ class SixtonSimulator:
         self.on_ground = True
         self.mv_min, self.mv_max = params.mv_limits()
         self._dynamics_params = params.dynamics_vector()
+        # transport delay between controller and ESCs: a command acts command_delay_steps periods
+        # after it is given; until then the motors idle at their lower limit (rest on the ground)
+        self.command_delay_steps = command_delay_steps
+        self._queued = collections.deque([self.mv_min.copy()] * command_delay_steps)
+
+    def _delayed(self, mv: np.ndarray) -> np.ndarray:
+        """The command that acts this period (mv itself without a delay)."""
+        if not self.command_delay_steps:
+            return mv
+        self._queued.append(mv)
+        return self._queued.popleft()
 
     def place_hovering(self, altitude_m: float) -> None:
         """Put the vehicle in the air at rest, rotors at their hover speeds (for tests and trims)."""
@@ -171,14 +187,14 @@ class SixtonSimulator:
     def step(self, mv) -> None:
         """Advance one period with the command held (zero-order hold), RK4 substeps: in C
         (csrc/sixton_dynamics.c, about 40x faster than step_reference, which it is tested against)."""
-        cmd, wind, h = self._substep_inputs(self.check_command(mv))
+        cmd, wind, h = self._substep_inputs(self._delayed(self.check_command(mv)))
         self.on_ground = _dynamics.rk4_substeps(self.x, self._dynamics_params, self.substeps, h, cmd.ravel(),
                                                 wind.ravel(), self.on_ground)
         self._end_period()
 
     def step_reference(self, mv) -> None:
         """The same period in Python (vehicle.derivative): the reference of the C step."""
-        cmd, wind, h = self._substep_inputs(self.check_command(mv))
+        cmd, wind, h = self._substep_inputs(self._delayed(self.check_command(mv)))
         p = self.params
         for j in range(self.substeps):
             wind0, wind_h, wind1 = (np.array([0.0, 0.0, v]) for v in wind[j])

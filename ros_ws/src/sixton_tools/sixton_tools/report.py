@@ -24,6 +24,8 @@ class ChannelMetrics:
     settling_time_s: float      # last entry into +-2 % (of the step, at least 0.01) band (nan if never)
     overshoot_pct: float        # beyond the target, % of the step
     steady_state_error: float   # mean |error| over the last 2 s [rad or m]
+    iae: float = math.nan       # integral of |set-point - value| over the run [rad s or m s]
+    disturbance_deviation: float = math.nan  # largest |set-point - value| while wind or battery change [rad or m]
 
 
 @dataclass
@@ -45,6 +47,7 @@ class RunMetrics:
     iteration_limit: int        # the solver's cap (0: no solver)
     iteration_bound: int        # GPAD's certified bound over the operating envelope (0: none)
     certified_steps_pct: float  # steps inside that envelope [%] (nan without a bound)
+    envelope: dict = None       # constraint-envelope figures (envelope_metrics)
 
 
 def channel_metrics(t: np.ndarray, y: np.ndarray, target: float) -> ChannelMetrics:
@@ -70,12 +73,72 @@ def channel_metrics(t: np.ndarray, y: np.ndarray, target: float) -> ChannelMetri
     return ChannelMetrics(target, float(t90 - t10), settling, overshoot, sse)
 
 
+TILT_LIMIT_RAD = math.pi / 4  # eq. 2a-b
+
+
+def setpoint_at(data: RunData, key: str) -> np.ndarray:
+    """The raw set-point in force at each state time (the last one published at or before it)."""
+    sp, t = data.setpoint, data.state.t
+    if not len(sp):
+        return np.full(len(t), data.reference[key][-1])
+    index = np.searchsorted(sp.t, t + 1e-9, side="right") - 1
+    return sp[key][np.maximum(index, 0)]
+
+
+def disturbance_window(data: RunData, after_s: float = 5.0) -> np.ndarray:
+    """Mask of the states from the first change of wind or battery to after_s past the last one."""
+    st = data.state
+    changing = np.zeros(len(st.t), dtype=bool)
+    for key in ("wind_up", "battery_voltage"):
+        if key in st.values:
+            changing[1:] |= np.abs(np.diff(st[key])) > 1e-12
+    if not changing.any():
+        return changing
+    index = np.where(changing)[0]
+    return (st.t >= st.t[index[0]] - 1e-9) & (st.t <= st.t[index[-1]] + after_s)
+
+
+def envelope_metrics(data: RunData, limit_rad: float = TILT_LIMIT_RAD) -> dict:
+    """Figures of the constraint envelope: tilt beyond the soft limit (largest excess [rad], time
+    beyond it [s], time beyond limit + 0.02 rad [s]), the lowest altitude after take-off [m],
+    ground contacts after take-off, steps with a rotor command at a hard limit, the tilt-channel
+    IAE against the set-points clipped to the limit [rad s]."""
+    st = data.state
+    dt = float(np.median(np.diff(st.t))) if len(st.t) > 1 else 0.01
+    tilt = np.maximum(np.abs(st["roll"]), np.abs(st["pitch"]))
+    airborne = np.where(st["altitude"] > 0.3)[0]
+    after = airborne[0] if len(airborne) else len(st.t)
+    on_ground = np.asarray(st.values.get("on_ground", np.zeros(len(st.t))), dtype=bool)
+    touch = int(np.sum(on_ground[after:] & ~np.r_[False, on_ground[after:-1]])) if after < len(st.t) else 0
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    lo, hi = VehicleParams.from_yaml(default_params_path()).mv_limits()
+    mv = data.command["mv"]
+    at_limit = np.any((mv <= lo + 1e-6 * (hi - lo)) | (mv >= hi - 1e-6 * (hi - lo)), axis=1) if len(mv) else []
+    return {"tilt_beyond_limit_rad": float(max(0.0, tilt.max() - limit_rad)),
+            "time_beyond_limit_s": float(np.sum(tilt > limit_rad) * dt),
+            "time_beyond_limit_tolerance_s": float(np.sum(tilt > limit_rad + 0.02) * dt),
+            "lowest_altitude_after_takeoff_m": float(st["altitude"][after:].min()) if after < len(st.t) else math.nan,
+            "ground_contacts": touch,
+            "hard_limit_steps": int(np.sum(at_limit)),
+            "tilt_iae_clipped": float(sum(np.sum(np.abs(np.clip(setpoint_at(data, k), -limit_rad, limit_rad)
+                                                         - st[k])) * dt for k in ("roll", "pitch")))}
+
+
 def run_metrics(data: RunData, name: str) -> RunMetrics:
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
     st = data.state
     targets = {k: (data.setpoint[k][-1] if len(data.setpoint) else data.reference[k][-1]) for k, _ in CHANNELS}
     channels = {k: asdict(channel_metrics(st.t, st[k], targets[k])) for k, _ in CHANNELS}
+    window = disturbance_window(data)
+    dt = float(np.median(np.diff(st.t))) if len(st.t) > 1 else 0.01
+    for k, _ in CHANNELS:
+        error = np.abs(setpoint_at(data, k) - st[k])
+        if k == "yaw":
+            error = np.abs(np.remainder(error + math.pi, 2 * math.pi) - math.pi)
+        channels[k]["iae"] = float(np.sum(error) * dt)
+        channels[k]["disturbance_deviation"] = float(error[window].max()) if window.any() else math.nan
     lo, hi = VehicleParams.from_yaml(default_params_path()).mv_limits()
     mv = data.command["mv"]
     hard = float(max(0.0, np.max(mv - hi), np.max(lo - mv))) if len(mv) else 0.0
@@ -90,7 +153,7 @@ def run_metrics(data: RunData, name: str) -> RunMetrics:
                       iterations_max=float(np.max(its)), solve_time_p50_us=float(np.percentile(us, 50)),
                       solve_time_p99_us=float(np.percentile(us, 99)), solve_time_max_us=float(np.max(us)),
                       failsafe_steps=int(np.sum(data.status["failsafe_active"])) if len(data.status) else 0,
-                      **certification(data))
+                      envelope=envelope_metrics(data), **certification(data))
 
 
 def certification(data: RunData) -> dict:
@@ -137,12 +200,14 @@ def _figure(runs: list[tuple[str, RunData]], path: Path) -> None:
 
 
 def _table(metrics: list[RunMetrics]) -> str:
-    lines = ["| run | controller | channel | rise [s] | settling [s] | overshoot [%] | ss error |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| run | controller | channel | rise [s] | settling [s] | overshoot [%] | ss error | IAE | "
+             "disturbance deviation |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for m in metrics:
         for k, c in m.channels.items():
             lines.append(f"| {m.run} | {m.controller} | {k} | {c['rise_time_s']:.2f} | {c['settling_time_s']:.2f} | "
-                         f"{c['overshoot_pct']:.1f} | {c['steady_state_error']:.4f} |")
+                         f"{c['overshoot_pct']:.1f} | {c['steady_state_error']:.4f} | {c['iae']:.3f} | "
+                         f"{c['disturbance_deviation']:.4f} |")
     lines += ["", "| run | hard limit violation [(RPS)^2] | tilt beyond pi/4 [rad] | h below 0 [m] | "
                   "iterations p50/p99/max | cap / certified bound | steps in certified envelope [%] | "
                   "solve time p50/p99/max [us] | failsafe steps |",
@@ -155,6 +220,14 @@ def _table(metrics: list[RunMetrics]) -> str:
                      f"{s['altitude_below_0_m']:.3g} | {m.iterations_p50:.0f}/{m.iterations_p99:.0f}/"
                      f"{m.iterations_max:.0f} | {bound} | {inside} | {m.solve_time_p50_us:.0f}/"
                      f"{m.solve_time_p99_us:.0f}/{m.solve_time_max_us:.0f} | {m.failsafe_steps} |")
+    lines += ["", "| run | largest tilt beyond pi/4 [rad] | time beyond [s] | beyond + 0.02 rad [s] | "
+                  "lowest h after take-off [m] | ground contacts | steps at a hard limit |",
+              "|---|---|---|---|---|---|---|"]
+    for m in metrics:
+        e = m.envelope
+        lines.append(f"| {m.run} | {e['tilt_beyond_limit_rad']:.3f} | {e['time_beyond_limit_s']:.2f} | "
+                     f"{e['time_beyond_limit_tolerance_s']:.2f} | {e['lowest_altitude_after_takeoff_m']:.2f} | "
+                     f"{e['ground_contacts']} | {e['hard_limit_steps']} |")
     return "\n".join(lines) + "\n"
 
 

@@ -98,6 +98,7 @@ def _load_run(bag: Path, recover: bool) -> RunData:
     state.values["rotor_speed_rpm"] = np.array([list(s.rotor_speed_rpm) for s in st])
     state.values["wind_up"] = np.array([s.wind_velocity.z for s in st])
     state.values["sequence"] = np.array([s.sequence for s in st])
+    state.values["on_ground"] = np.array([s.on_ground for s in st], dtype=bool)
 
     def refs(msgs, keys) -> Series:
         return Series(np.array([_stamp(r) for r in msgs]),

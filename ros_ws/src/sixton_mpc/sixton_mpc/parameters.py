@@ -1,0 +1,160 @@
+"""The MPC node's parameters as one schema (no ROS): name, description, range, and the default
+taken from the chosen profile's settings dataclasses, never written twice.
+
+A profile (``profile`` parameter, read at start-up) picks the defaults of every law parameter:
+``paper`` is the paper's formulation exactly, ``flight`` the node's default (formulation.PROFILES
+says what it adds and why). Any parameter given explicitly overrides the profile's value.
+``build_controller`` turns a flat parameter mapping (a YAML ``ros__parameters`` block, a
+scenario's ``mpc:`` block, the node's declared values) into an MpcController; an unknown name or
+a wrong type is an MpcConfigError naming it and the allowed names.
+"""
+from __future__ import annotations
+
+import math
+
+from .certification import OperatingEnvelope
+from .controller import PROFILES, MpcController, ObserverSettings, SolverSettings
+from .formulation import MpcConfigError, MpcSettings
+
+# name: (description with unit, (min, max) or None, integer)
+MPC_FIELDS = {
+    "horizon": ("prediction horizon N [steps]", (1, 200), True),
+    "control_horizon": ("control horizon Nu [steps]", (1, 200), True),
+    "constraint_horizon": ("constraint horizon Ncy: stages with soft state rows [steps]", (1, 200), True),
+    "sample_time_s": ("sampling time Ts [s]", (1e-4, 1.0), False),
+    "state_weights": ("W for phi, phi_dot, theta, theta_dot, psi, psi_dot, h, h_dot [1/unit]", None, False),
+    "null_space_weight": ("weight on the inputs' null-space component (moves no state) [-]", (0.0, 1e3), False),
+    "input_weight": ("weight on the normalised MV deviation from trim [-]", (0.0, 1e3), False),
+    "input_rate_weight": ("weight on normalised MV increments (eq. 4's P_z du) [-]", (0.0, 1e3), False),
+    "rho_stage": ("rho1, weight of the stage slack eps1^2 [1/rad^2]", (1e-6, 1e12), False),
+    "rho_terminal": ("rho2, weight of the terminal slack eps2^2 [1/m^2]", (1e-6, 1e12), False),
+    "max_tilt_rad": ("soft |phi|, |theta| limit [rad]", (0.01, 1.5), False),
+    "min_altitude_m": ("soft h lower limit, in the sensor's convention (0.10 m on the ground) [m]",
+                       (-100.0, 1000.0), False),
+    "terminal_rows": ("auto (one terminal h row iff Ncy == N) | none | altitude", None, False),
+    "remove_redundant_rows": ("emit each distinct hard input row once", None, False),
+    "reference_extrapolation": ("extrapolate the reference with its rates over the horizon", None, False),
+    "terminal_cost": ("none (paper) | lqr: x(N) - r(N) weighted by the DARE solution of the model", None, False),
+    "soft_stages": ("first: soft rows at stages 0..Ncy-1 (paper) | spread: Ncy stages over 1..N", None, False),
+    "slack_linear_weight": ("exact-penalty weight on eps1 and eps2 beside rho eps^2 [1/rad or 1/m]",
+                            (0.0, 1e9), False),
+    "acceleration_limits": ("hard rows |eq. 3 acceleration| <= limit: roll, pitch, yaw [rad/s^2], "
+                            "vertical [m/s^2]; 0: no row", None, False),
+    "takeoff_altitude_m": ("below this h: tilt references level, observer held; 0: no landed phase [m]",
+                           (0.0, 100.0), False),
+    "takeoff_tilt_rate_radps": ("after lift-off the tilt references return at this rate [rad/s]", (1e-3, 100.0),
+                                False),
+    "coupling_feedforward": ("eq. 4's f: Euler-rate coupling and tilt lift loss of the measured state",
+                             None, False),
+    "euler_input_map": ("command the body torques that give the planned Euler roll and pitch accelerations",
+                        None, False),
+    "thrust_margin": ("tilt limit tightened so that the rotors still lift (1 + margin) x weight at the "
+                      "design voltage; 0: off [-]", (0.0, 1.0), False),
+    "design_voltage_v": ("battery voltage the thrust margin is kept at [V]", (1.0, 100.0), False),
+}
+SOLVER_FIELDS = {
+    "solver": ("gpad | osqp", None, False),
+    "precision": ("GPAD build: double | float", None, False),
+    "eps": ("solver tolerance (GPAD eps_g = eps_v; OSQP eps_abs = eps_rel)", (1e-12, 0.5), False),
+    "max_iter": ("iteration cap", (1, 10_000_000), True),
+    "warm_start": ("warm-start the duals from the previous step", None, False),
+    "scale_variables": ("GPAD variable scaling", None, False),
+    "scale_rows": ("GPAD constraint-row scaling", None, False),
+    "remove_duplicates": ("GPAD merges duplicate rows", None, False),
+    "jacobi": ("GPAD Jacobi dual preconditioning", None, False),
+    "adaptive_restart": ("GPAD adaptive restart", None, False),
+}
+OBSERVER_FIELDS = {
+    "observer_enabled": ("disturbance observer for offset-free tracking", None, False),
+    "observer_disturbance_std": ("observer: random-walk std of d per step, roll, pitch, yaw [rad/s^2], "
+                                 "vertical [m/s^2]", None, False),
+    "observer_measurement_std": ("observer: measurement noise std per state [rad, rad/s, m, m/s]", (1e-9, 10.0),
+                                 False),
+}
+_UNITS = "[rad, rad/s, rad, rad/s, rad, rad/s, m, m/s]"
+ENVELOPE_FIELDS = {
+    "envelope_error_max": (f"certified envelope: largest |x - r| per state {_UNITS}", None, False),
+    "envelope_reference_min": (f"certified envelope: lowest reference per state {_UNITS}", None, False),
+    "envelope_reference_max": (f"certified envelope: highest reference per state {_UNITS}", None, False),
+    "envelope_state_min": (f"certified envelope: lowest measured state {_UNITS}", None, False),
+    "envelope_state_max": (f"certified envelope: highest measured state {_UNITS}", None, False),
+    "envelope_disturbance_max": ("certified envelope: largest |d|: roll, pitch, yaw [rad/s^2], vertical [m/s^2]",
+                                 None, False),
+}
+LAW_FIELDS = {**MPC_FIELDS, **SOLVER_FIELDS, **OBSERVER_FIELDS, **ENVELOPE_FIELDS}
+
+
+def _plain(value):
+    return list(value) if isinstance(value, tuple) else value
+
+
+def defaults(profile: str = "flight") -> dict:
+    """Every law parameter's default under ``profile``, as ROS parameter values."""
+    if profile not in PROFILES:
+        raise MpcConfigError(f"parameter 'profile' must be one of {sorted(PROFILES)}, got {profile!r}")
+    settings, solver, observer = PROFILES[profile]
+    out = {name: _plain(getattr(settings, name)) for name in MPC_FIELDS}
+    out.update({name: _plain(getattr(solver, name)) for name in SOLVER_FIELDS})
+    out.update({name: _plain(getattr(observer, name.removeprefix("observer_"))) for name in OBSERVER_FIELDS})
+    envelope = OperatingEnvelope()
+    out.update({name: list(getattr(envelope, name.removeprefix("envelope_"))) for name in ENVELOPE_FIELDS})
+    return out
+
+
+def _checked(name: str, value, default):
+    """value converted to the default's type, or MpcConfigError naming the parameter."""
+    if isinstance(default, bool):
+        if not isinstance(value, bool):
+            raise MpcConfigError(f"parameter '{name}' must be true or false, got {value!r}")
+        return value
+    if isinstance(default, int):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise MpcConfigError(f"parameter '{name}' must be an integer, got {value!r}")
+    elif isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise MpcConfigError(f"parameter '{name}' must be a finite number, got {value!r}")
+        value = float(value)
+    elif isinstance(default, str):
+        if not isinstance(value, str):
+            raise MpcConfigError(f"parameter '{name}' must be a string, got {value!r}")
+    elif isinstance(default, list):
+        if not isinstance(value, (list, tuple)) or len(value) != len(default) or not all(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value):
+            raise MpcConfigError(f"parameter '{name}' must be a list of {len(default)} finite numbers, got {value!r}")
+        value = [float(v) for v in value]
+    span = LAW_FIELDS[name][1]
+    if span is not None and not span[0] <= value <= span[1]:
+        raise MpcConfigError(f"parameter '{name}' must be in [{span[0]}, {span[1]}], got {value!r}")
+    return value
+
+
+def resolve(params: dict) -> dict:
+    """The full law parameter set: the profile's defaults, then ``params`` (checked names and types)."""
+    params = dict(params)
+    profile = params.pop("profile", "flight")
+    base = defaults(profile)
+    unknown = sorted(set(params) - set(base))
+    if unknown:
+        raise MpcConfigError(f"unknown MPC parameter(s) {unknown}; allowed: {sorted(['profile', *base])}")
+    base.update({name: _checked(name, value, base[name]) for name, value in params.items()})
+    return base
+
+
+def build_controller(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> MpcController:
+    """An MpcController from a flat parameter mapping (see the module docstring)."""
+    p = resolve(params)
+    settings = MpcSettings(**{name: tuple(p[name]) if isinstance(p[name], list) else p[name]
+                              for name in MPC_FIELDS})
+    solver = SolverSettings(**{name: p[name] for name in SOLVER_FIELDS})
+    envelope = OperatingEnvelope(**{name.removeprefix("envelope_"): tuple(p[name]) for name in ENVELOPE_FIELDS})
+    observer = ObserverSettings(**{name.removeprefix("observer_"): tuple(p[name]) if isinstance(p[name], list)
+                                   else p[name] for name in OBSERVER_FIELDS})
+    return MpcController(vehicle, settings, solver, observer,
+                         failsafe_mv_scale=failsafe_mv_scale, envelope=envelope)
+
+
+def profile_differences(profile: str = "flight") -> dict:
+    """What ``profile`` changes against the paper's settings: {name: (paper, profile)}."""
+    paper, other = defaults("paper"), defaults(profile)
+    return {k: (paper[k], other[k]) for k in paper if paper[k] != other[k]}
+

@@ -1,0 +1,146 @@
+#!/usr/bin/env python3
+"""Benchmark: flight quality of the MPC's profiles against the PID on the shipped scenarios,
+flown in process (scripts/orchestration/inprocess.py: the nodes' own objects without the
+transport, deterministic).
+
+For every paper scenario (nominal, wind, battery and the aggressive variants) and every stress
+scenario (envelope_*): overshoot, 2 % settling time, IAE and disturbance-window deviation per
+channel; the constraint-envelope figures; GPAD's iterations. Checks the flight profile's
+targets (issue "An MPC that flies better than the PID") and says which hold.
+
+  scripts/bench_flight.py [--scenarios nominal wind ...] [--out bench_out]
+  scripts/bench_flight.py --ablation      # the causes, one flight-profile change off at a time
+
+Writes bench_out/flight.json (read by scripts/results.py) and prints tables.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from orchestration import inprocess  # noqa: E402
+from orchestration import scenario as scenarios  # noqa: E402
+
+PAPER_CASES = ("nominal", "wind", "battery", "aggressive_wind", "aggressive_battery")
+CHANNELS = ("roll", "pitch", "yaw", "altitude")
+OVERSHOOT_TARGET_PCT = 5.0
+# settling and IAE "no worse than the PID's": equal within this relative tolerance (rounding of
+# the report's 10 ms grid)
+TOLERANCE = 0.02
+# The causes (README "Why the paper's MPC overshot"): each flight-profile change taken back alone
+ABLATION = {
+    "flight": {},
+    "without terminal cost": {"terminal_cost": "none"},
+    "with reference extrapolation": {"reference_extrapolation": True},
+    "without acceleration rows": {"acceleration_limits": [0.0, 0.0, 0.0, 0.0]},
+    "paper weights": {"state_weights": [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5], "input_rate_weight": 1.0},
+    "without landed phase": {"takeoff_altitude_m": 0.0},
+    "without coupling feed-forward": {"coupling_feedforward": False},
+    "soft rows at the first stages": {"soft_stages": "first"},
+    "paper profile": {"profile": "paper"},
+}
+
+
+def metrics_of(data, name: str) -> dict:
+    from dataclasses import asdict
+
+    from sixton_tools.report import run_metrics
+
+    return asdict(run_metrics(data, name))
+
+
+def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None) -> dict:
+    sc = scenarios.load(f"{case}_mpc" if scenarios.SCENARIO_DIR.joinpath(f"{case}_mpc.yaml").exists()
+                        else case).with_overrides(controller=controller)
+    data = inprocess.fly(sc, vehicle=vehicle, law_overrides=overrides)
+    return metrics_of(data, f"{case}_{controller}")
+
+
+def compare(flight: dict, pid: dict, paper: dict) -> list[str]:
+    """What the flight profile misses of its targets against the PID (and against today's MPC for
+    disturbance rejection); empty when all hold."""
+    misses = []
+    for ch in CHANNELS:
+        f, p, old = flight["channels"][ch], pid["channels"][ch], paper["channels"][ch]
+        if f["overshoot_pct"] > OVERSHOOT_TARGET_PCT:
+            misses.append(f"{ch} overshoot {f['overshoot_pct']:.1f} % > {OVERSHOOT_TARGET_PCT}")
+        for key in ("settling_time_s", "iae"):
+            if not (f[key] <= p[key] * (1 + TOLERANCE) + 1e-9):
+                misses.append(f"{ch} {key} {f[key]:.3f} > PID {p[key]:.3f}")
+        dev, dev_old = f["disturbance_deviation"], old["disturbance_deviation"]
+        if not math.isnan(dev) and dev > max(dev_old * (1 + TOLERANCE), dev_old + 1e-3):
+            misses.append(f"{ch} disturbance deviation {dev:.4f} > paper profile's {dev_old:.4f}")
+    if flight["hard_limit_violation"] > 0:
+        misses.append("hard limit violated")
+    return misses
+
+
+def row(m: dict) -> str:
+    cells = []
+    for ch in CHANNELS:
+        c = m["channels"][ch]
+        cells.append(f"{c['overshoot_pct']:5.1f}% {c['settling_time_s']:5.2f}s {c['iae']:6.3f}")
+    e = m["envelope"]
+    return (f"{m['run']:28s} " + " | ".join(cells)
+            + f" | its {m['iterations_p50']:.0f}/{m['iterations_p99']:.0f}/{m['iterations_max']:.0f}"
+            + f" | tilt+ {e['tilt_beyond_limit_rad']:.3f} hmin {e['lowest_altitude_after_takeoff_m']:.2f}"
+            + f" ground {e['ground_contacts']}"
+            + f" | dist dev h {m['channels']['altitude']['disturbance_deviation']:.4f}")
+
+
+HEADER = (f"{'run':28s} " + " | ".join(f"{ch + ' ov/settle/IAE':^22s}" for ch in CHANNELS)
+          + " | its p50/p99/max | envelope")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--scenarios", nargs="*", help="case names (default: the paper cases and every envelope_*)")
+    parser.add_argument("--ablation", action="store_true", help="also fly each cause's ablation (nominal)")
+    parser.add_argument("--out", default="bench_out")
+    args = parser.parse_args()
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    vehicle = VehicleParams.from_yaml(default_params_path())
+    stress = sorted({n.removesuffix("_mpc").removesuffix("_pid") for n in scenarios.available()
+                     if n.startswith("envelope_")})
+    cases = args.scenarios or [*PAPER_CASES, *stress]
+    results, verdicts = {}, {}
+    print(HEADER)
+    for case in cases:
+        flight = fly(case, "mpc", vehicle=vehicle)
+        paper = fly(case, "mpc", {"profile": "paper"}, vehicle=vehicle)
+        pid = fly(case, "pid", vehicle=vehicle)
+        paper["run"] = f"{case}_mpc_paper"
+        results[case] = {"mpc_flight": flight, "mpc_paper": paper, "pid": pid}
+        for m in (flight, paper, pid):
+            print(row(m), flush=True)
+        if case in PAPER_CASES:
+            verdicts[case] = compare(flight, pid, paper)
+            print(f"  flight profile targets: {'all met' if not verdicts[case] else '; '.join(verdicts[case])}")
+    ablation = {}
+    if args.ablation:
+        print("\nCauses (nominal; one flight-profile change taken back at a time)")
+        print(HEADER)
+        for label, overrides in ABLATION.items():
+            m = fly("nominal", "mpc", overrides, vehicle=vehicle)
+            m["run"] = label
+            ablation[label] = m
+            print(row(m), flush=True)
+    out = Path(args.out)
+    out.mkdir(exist_ok=True)
+    payload = {"cases": results, "targets_missed": verdicts, "ablation": ablation,
+               "overshoot_target_pct": OVERSHOOT_TARGET_PCT, "tolerance": TOLERANCE}
+    (out / "flight.json").write_text(json.dumps(payload, indent=1, default=float))
+    print(f"\nwrote {out / 'flight.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    np.seterr(all="ignore")
+    sys.exit(main())

@@ -1,0 +1,162 @@
+"""A scenario flown in one process: the simulator, the reference shaper and the controller law
+(the same objects the nodes wrap) stepped in the lockstep order of the ROS graph, without the
+transport. Deterministic; a 30 s flight takes about a second.
+
+The order per step k is the graph's: the simulator's state k; the shaper's reference stamped for
+state k (it starts from the first state's attitude and altitude and steps once per state); the
+controller's command answering (state k, reference k); the simulator advances with it.
+
+The result is a sixton_tools RunData, so the report's metrics and figures work on it unchanged.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from .scenario import Scenario
+
+# parameters of the controller nodes that configure the node, not the control law
+NODE_KEYS = {"vehicle_params_file", "stale_timeout_s", "failsafe_mv_scale", "autostart", "queue_depth",
+             "sync_reference", "use_sim_time"}
+SHAPER_NODE_KEYS = {"sample_time_s", "use_sim_time", "schedule"}
+
+
+def _package_parameters(package: str, file_name: str, node_name: str) -> dict:
+    from ament_index_python.packages import get_package_share_directory
+
+    path = Path(get_package_share_directory(package)) / "config" / file_name
+    return dict(yaml.safe_load(path.read_text())[node_name]["ros__parameters"])
+
+
+def controller_parameters(scenario: Scenario) -> dict:
+    """The controller node's parameters as it gets them: package YAML, then the scenario's block."""
+    if scenario.controller == "mpc":
+        return {**_package_parameters("sixton_mpc", "mpc.yaml", "sixton_mpc"), **scenario.mpc}
+    return {**_package_parameters("sixton_baseline", "pid.yaml", "sixton_pid"), **scenario.pid}
+
+
+def build_law(scenario: Scenario, vehicle, overrides: dict | None = None):
+    """The scenario's control law (MpcController or CascadedPid), as its node would build it."""
+    params = {**controller_parameters(scenario), **(overrides or {})}
+    scale = float(params.get("failsafe_mv_scale", 0.97))
+    law_params = {k: v for k, v in params.items() if k not in NODE_KEYS}
+    if scenario.controller == "mpc":
+        from sixton_mpc.parameters import build_controller
+
+        return build_controller(vehicle, law_params, failsafe_mv_scale=scale)
+    from sixton_baseline.pid import build_pid
+
+    return build_pid(vehicle, law_params, failsafe_mv_scale=scale)
+
+
+def build_shaper(scenario: Scenario):
+    from sixton_baseline.reference_shaper import ReferenceShaper, ShaperSettings
+
+    params = {**_package_parameters("sixton_baseline", "shaper.yaml", "sixton_reference_shaper"), **scenario.shaper}
+    return ReferenceShaper(ShaperSettings(**{k: tuple(v) if isinstance(v, list) else v
+                                             for k, v in params.items() if k not in SHAPER_NODE_KEYS}))
+
+
+def build_simulator(scenario: Scenario, vehicle):
+    from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
+
+    disturbances = Disturbances(wind_up_mps=Profile.from_points(scenario.wind_up, "wind_up"),
+                                battery_voltage_v=Profile.from_points(scenario.battery, "battery"),
+                                altitude_noise_m=scenario.altitude_noise_m,
+                                attitude_noise_rad=scenario.attitude_noise_rad, seed=scenario.noise_seed)
+    return SixtonSimulator(vehicle, disturbances, command_delay_steps=scenario.command_delay_steps)
+
+
+def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None = None):
+    """Fly ``scenario`` in process; returns a sixton_tools.run_data.RunData (bag: None)."""
+    from sixton_baseline.reference_shaper import as_state_reference
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    vehicle = vehicle or VehicleParams.from_yaml(default_params_path())
+    law = law or build_law(scenario, vehicle, law_overrides)
+    sim = build_simulator(scenario, vehicle)
+    shaper = build_shaper(scenario)
+    steps = round(scenario.duration_s / sim.period_s)
+    schedule = [(sp["time_s"], np.array([sp["roll"], sp["pitch"], sp["yaw"], sp["altitude"]]))
+                for sp in scenario.setpoints]
+    rec = _Recorder(steps + 1)
+    first = sim.measurement()
+    shaper.reset([first.roll, first.pitch, first.yaw, first.altitude])
+    target = None
+    for k in range(steps + 1):
+        m = sim.measurement()
+        active = [v for t, v in schedule if t <= m.time_s + 1e-9]
+        target = active[-1] if active else (target if target is not None else shaper.value)
+        value, rate = shaper.step(target, sim.period_s)
+        reference = as_state_reference(value, rate)
+        result = law.step(m.mpc_state(), reference)
+        rec.add(k, m, reference, target, result)
+        if k < steps:
+            sim.step(result.mv)
+    return rec.run_data(scenario, law)
+
+
+class _Recorder:
+    """Preallocated columns of one flight, turned into a RunData at the end."""
+
+    STATE = ("roll", "pitch", "yaw", "altitude", "roll_rate", "pitch_rate", "yaw_rate", "climb_rate",
+             "battery_voltage", "wind_up", "on_ground")
+    STATUS = ("iterations", "solve_time", "solver_status", "cost", "constraint_violation", "slack_attitude",
+              "slack_terminal")
+
+    def __init__(self, n: int):
+        self.t = np.zeros(n)
+        self.state = {k: np.zeros(n) for k in self.STATE}
+        self.position = np.zeros((n, 3))
+        self.orientation = np.zeros((n, 4))
+        self.rotor_speed = np.zeros((n, 6))
+        self.reference = np.zeros((n, 8))
+        self.setpoint = np.zeros((n, 4))
+        self.mv = np.zeros((n, 6))
+        self.status = {k: np.zeros(n) for k in self.STATUS}
+        self.flags = {k: np.zeros(n, dtype=bool) for k in ("failsafe_active", "saturated",
+                                                            "within_certified_envelope")}
+
+    def add(self, k: int, m, reference: np.ndarray, target: np.ndarray, result) -> None:
+        self.t[k] = m.time_s
+        x = m.mpc_state()
+        for name, value in zip(self.STATE[:8], (x[0], x[2], x[4], x[6], x[1], x[3], x[5], x[7]), strict=True):
+            self.state[name][k] = value
+        self.state["battery_voltage"][k] = m.battery_voltage_v
+        self.state["wind_up"][k] = m.wind_mps[2]
+        self.state["on_ground"][k] = m.on_ground
+        self.position[k] = m.position_m
+        w, xq, yq, zq = m.orientation_wxyz
+        self.orientation[k] = (xq, yq, zq, w)
+        self.rotor_speed[k] = m.rotor_speed_rpm
+        self.reference[k] = reference
+        self.setpoint[k] = target
+        self.mv[k] = result.mv
+        for name, value in zip(self.STATUS, (result.iterations, result.solve_time_s, result.solver_status,
+                                             result.cost, result.violation, result.slack_stage,
+                                             result.slack_terminal), strict=True):
+            self.status[name][k] = value
+        self.flags["failsafe_active"][k] = bool(result.failsafe_reason)
+        self.flags["saturated"][k] = result.saturated
+        self.flags["within_certified_envelope"][k] = result.within_envelope
+
+    def run_data(self, scenario: Scenario, law):
+        from sixton_tools.run_data import RunData, Series
+
+        state = Series(self.t, dict(self.state))
+        state.values["position"] = self.position
+        state.values["orientation_xyzw"] = self.orientation
+        state.values["rotor_speed_rpm"] = self.rotor_speed
+        state.values["sequence"] = np.arange(len(self.t))
+        names = ("roll", "roll_rate", "pitch", "pitch_rate", "yaw", "yaw_rate", "altitude", "climb_rate")
+        reference = Series(self.t, {n: self.reference[:, i] for i, n in enumerate(names)})
+        setpoint = Series(self.t, {n: self.setpoint[:, i] for i, n in enumerate(("roll", "pitch", "yaw", "altitude"))})
+        status = Series(self.t, {**self.status, **self.flags})
+        status.values["iteration_limit"] = np.full(len(self.t), float(law.iteration_limit))
+        status.values["iteration_bound"] = np.full(len(self.t), float(law.iteration_bound))
+        status.values["compute_time"] = np.full(len(self.t), np.nan)
+        return RunData(bag=None, state=state, reference=reference, setpoint=setpoint,
+                       command=Series(self.t, {"mv": self.mv}), status=status, controller=scenario.controller,
+                       solver=law.solver_name, counts={})
