@@ -24,8 +24,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import inprocess  # noqa: E402
-from orchestration import scenario as scenarios  # noqa: E402
+from orchestration import inprocess
+from orchestration import scenario as scenarios
 
 PAPER_CASES = ("nominal", "wind", "battery", "aggressive_wind", "aggressive_battery")
 CHANNELS = ("roll", "pitch", "yaw", "altitude")
@@ -38,11 +38,13 @@ ABLATION = {
     "flight": {},
     "without terminal cost": {"terminal_cost": "none"},
     "with reference extrapolation": {"reference_extrapolation": True},
-    "without acceleration rows": {"acceleration_limits": [0.0, 0.0, 0.0, 0.0]},
-    "paper weights": {"state_weights": [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5], "input_rate_weight": 1.0},
-    "without landed phase": {"takeoff_altitude_m": 0.0},
-    "without coupling feed-forward": {"coupling_feedforward": False},
+    "hover kinematics (Euler rates as states)": {"kinematics": "hover"},
+    "without acceleration rows": {"acceleration_limits": [0.0, 0.0, 0.0, 0.0], "takeoff_climb_accel_mps2": 0.0},
+    "without yaw reference limiter": {"yaw_reference_limits": [0.0, 0.0]},
+    "without landed phase": {"takeoff_altitude_m": 0.0, "takeoff_climb_accel_mps2": 0.0},
     "soft rows at the first stages": {"soft_stages": "first"},
+    "paper observer": {"observer_disturbance_std": [0.5, 0.5, 0.5, 0.5]},
+    "paper weights": {"state_weights": [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5], "input_rate_weight": 1.0},
     "paper profile": {"profile": "paper"},
 }
 
@@ -125,13 +127,14 @@ def main() -> int:
             print(f"  flight profile targets: {'all met' if not verdicts[case] else '; '.join(verdicts[case])}")
     ablation = {}
     if args.ablation:
-        print("\nCauses (nominal; one flight-profile change taken back at a time)")
-        print(HEADER)
-        for label, overrides in ABLATION.items():
-            m = fly("nominal", "mpc", overrides, vehicle=vehicle)
-            m["run"] = label
-            ablation[label] = m
-            print(row(m), flush=True)
+        for case in ("nominal", "aggressive_wind"):
+            print(f"\nCauses ({case}; one flight-profile change taken back at a time)")
+            print(HEADER)
+            for label, overrides in ABLATION.items():
+                m = fly(case, "mpc", overrides, vehicle=vehicle)
+                m["run"] = label
+                ablation.setdefault(case, {})[label] = m
+                print(row(m), flush=True)
     out = Path(args.out)
     out.mkdir(exist_ok=True)
     payload = {"cases": results, "targets_missed": verdicts, "ablation": ablation,

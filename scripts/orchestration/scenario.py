@@ -162,7 +162,8 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         battery=_profile(dist["battery"], "disturbances.battery") if "battery" in dist else [[0.0, 14.0]],
         altitude_noise_m=_number(dist.get("altitude_noise_m", 0.0), "disturbances.altitude_noise_m", 0.0),
         attitude_noise_rad=_number(dist.get("attitude_noise_rad", 0.0), "disturbances.attitude_noise_rad", 0.0),
-        noise_seed=seed, command_delay_steps=delay, shaper=shaper, mpc=dict(data.get("mpc") or {}), pid=dict(data.get("pid") or {}),
+        noise_seed=seed, command_delay_steps=delay, shaper=shaper, mpc=dict(data.get("mpc") or {}),
+        pid=dict(data.get("pid") or {}),
         expect=dict(data.get("expect") or {}), source=source)
 
 

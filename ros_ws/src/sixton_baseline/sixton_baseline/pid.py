@@ -250,3 +250,41 @@ def build_pid(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> Cascade
             raise PidConfigError(f"parameter '{name}' must be a number, got {value!r}")
         gains[name] = value
     return CascadedPid(vehicle, PidGains(**gains), sample_time_s=float(dt), failsafe_mv_scale=failsafe_mv_scale)
+
+
+def pid_linear_law(pid: CascadedPid) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(A, B, C, D) of the cascade linearised at hover, unsaturated and airborne: q+ = A q + B x,
+    u = C q + D x, x the measured state (MpcController's order), u the command as normalised MV
+    deviations (MV - trim) / half range, positive feedback convention (u = K(z) x). States q: the
+    three rate-loop integrals, their three derivative filters and last rates, the climb integral.
+    The tilt compensation 1/(cos phi cos theta) has zero slope at hover."""
+    g, dt = pid.gains, pid.dt
+    alpha = dt / (g.derivative_filter_s + dt)
+    nq, nx = 10, 8
+    A, B = np.zeros((nq, nq)), np.zeros((nq, nx))
+    C_acc, D_acc = np.zeros((4, nq)), np.zeros((4, nx))
+    for axis in range(3):
+        i_int, i_der, i_last = axis, 3 + axis, 6 + axis
+        angle, rate = 2 * axis, 2 * axis + 1
+        # e = rate set-point - rate = -kp_angle * angle - rate (zero reference)
+        e_x = np.zeros(nx)
+        e_x[angle], e_x[rate] = -g.angle_kp[axis], -1.0
+        A[i_int, i_int] = 1.0
+        B[i_int] = dt * e_x
+        kd = g.rate_kd[axis]
+        # D_k = (1 - alpha) D_(k-1) + alpha (-(rate_k - last) / dt)
+        A[i_der, i_der], A[i_der, i_last] = 1 - alpha, alpha / dt
+        B[i_der, rate] = -alpha / dt
+        B[i_last, rate] = 1.0
+        C_acc[axis, i_int] = g.rate_ki[axis]
+        C_acc[axis, [i_der, i_last]] = kd * A[i_der, [i_der, i_last]]
+        D_acc[axis] = g.rate_kp[axis] * e_x
+        D_acc[axis, rate] += kd * B[i_der, rate]
+    e_z = np.zeros(nx)
+    e_z[6], e_z[7] = -g.altitude_kp, -1.0
+    A[9, 9] = 1.0
+    B[9] = dt * e_z
+    C_acc[3, 9] = g.climb_ki
+    D_acc[3] = g.climb_kp * e_z
+    mix = pid.mixer.inverse / pid.mixer.half_range[:, None]   # accelerations -> normalised MVs
+    return A, B, mix @ C_acc, mix @ D_acc

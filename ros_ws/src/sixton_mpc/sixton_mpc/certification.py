@@ -111,9 +111,19 @@ def _affine_range(offset: np.ndarray, gain: np.ndarray, centre: np.ndarray, radi
     return mid - spread, mid + spread
 
 
+def angle_drift_bound(envelope: OperatingEnvelope) -> np.ndarray:
+    """Largest |v| = |eta_dot - w| [rad/s] (RigidBodyTerms.angle_drift) of a state in the envelope:
+    |v| <= |eta_dot| + |w|, with |w| = |W^-1 eta_dot| bounded row by row (|sin|, |cos| <= 1)."""
+    x_lo, x_hi = envelope.state_box()
+    rate = np.maximum(np.abs(x_lo[[1, 3, 5]]), np.abs(x_hi[[1, 3, 5]]))
+    w_max = np.array([rate[0] + rate[2], rate[1] + rate[2], rate[1] + rate[2]])
+    return rate + w_max
+
+
 def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope):
-    """c over theta_c = [e, r, d, u_prev] and b over theta_b = [x, d]: (centre, radius, map) each,
-    and the rotor box. c depends on e and r (and cancels in what only moves the error), b on x."""
+    """c over theta_c = [e, r, d, u_prev (, v)] and b over theta_b = [x, d (, v)]: (centre, radius,
+    map) each, and the rotor box. c depends on e and r (and cancels in what only moves the error),
+    b on x; v is the angle drift of the "body" kinematics."""
     u_lo = model.normalised_from_mv(model.mv_min)
     u_hi = model.normalised_from_mv(model.mv_max)
     r_lo, r_hi = np.asarray(envelope.reference_min, float), np.asarray(envelope.reference_max, float)
@@ -124,12 +134,23 @@ def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: Operatin
              np.hstack([qp.c_x, qp.c_x + qp.c_r, qp.c_d, qp.c_u]))
     b_box = (np.concatenate([(x_lo + x_hi) / 2, np.zeros(4)]), np.concatenate([(x_hi - x_lo) / 2, d_max]),
              np.hstack([qp.b_x, qp.b_d]))
+    if qp.c_v is not None:
+        v_max = angle_drift_bound(envelope)
+        c_box = (np.concatenate([c_box[0], np.zeros(3)]), np.concatenate([c_box[1], v_max]),
+                 np.hstack([c_box[2], qp.c_v]))
+        b_box = (np.concatenate([b_box[0], np.zeros(3)]), np.concatenate([b_box[1], v_max]),
+                 np.hstack([b_box[2], qp.b_v]))
     return c_box, b_box, u_lo, u_hi
 
 
-def _lowest_bounds(qp: CondensedQP, b_box, envelope: OperatingEnvelope | None = None) -> np.ndarray:
+def _lowest_bounds(qp: CondensedQP, b_box, envelope: OperatingEnvelope, lowest_tilt_rad: float | None) -> np.ndarray:
+    """The smallest b_i over the envelope; ``lowest_tilt_rad``: the tightest tilt limit the
+    controller may put in the tilt rows' place (MpcSettings.thrust_margin), None if it keeps them."""
     centre, radius, gain = b_box
     low = _affine_range(qp.b0, gain, centre, radius)[0]
+    if lowest_tilt_rad is not None:
+        tilt = qp.tilt_axis >= 0
+        low[tilt] -= qp.b0[tilt] - lowest_tilt_rad     # those rows' b0 is the soft tilt limit
     if qp.b_lift is not None:
         # the lift drift g (cos phi cos theta - 1) of a state in the envelope lies in [drift_min, 0]
         x_lo, x_hi = envelope.state_box()
@@ -140,7 +161,7 @@ def _lowest_bounds(qp: CondensedQP, b_box, envelope: OperatingEnvelope | None = 
 
 
 def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
-                       slack: float) -> SlaterCertificate | None:
+                       slack: float, lowest_tilt_rad: float | None = None) -> SlaterCertificate | None:
     """The certificate for the Slater point with both slacks at ``slack``; None if that point is
     not strictly feasible over the whole envelope."""
     envelope.validate()
@@ -148,7 +169,7 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
     nu = qp.n_inputs
     blocks = nu // N_U
     w_hat = np.concatenate([np.tile((u_lo + u_hi) / 2, blocks), [slack, slack]])
-    b_low = _lowest_bounds(qp, b_box, envelope)
+    b_low = _lowest_bounds(qp, b_box, envelope, lowest_tilt_rad)
     row_margin = b_low - qp.G @ w_hat
     if not np.all(row_margin > 0):
         return None
@@ -170,12 +191,13 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
                              slack_max=slack_max)
 
 
-def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope):
+def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
+                   lowest_tilt_rad: float | None = None):
     """Certify ``solver`` (a gpad.Solver of this QP) over the envelope with the Slater slack that
     gives the smallest iteration bound; returns (certificate, dual_bound). The solver keeps it."""
     envelope.validate()
     _, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope)
-    b_low = _lowest_bounds(qp, b_box, envelope)
+    b_low = _lowest_bounds(qp, b_box, envelope, lowest_tilt_rad)
     # the slack must cover the worst soft-row excess of the mid-range input over the envelope
     u_mid = np.tile((u_lo + u_hi) / 2, qp.n_inputs // N_U)
     soft = np.array([kind in ("soft", "terminal") for kind in qp.row_kinds])
@@ -184,7 +206,7 @@ def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: Op
     shrink = 1 - 8 * float(np.finfo(solver.dtype).eps)
     best = None
     for extra in np.geomspace(1e-3, 1e2, 61):
-        cert = slater_certificate(qp, model, envelope, floor + extra)
+        cert = slater_certificate(qp, model, envelope, floor + extra, lowest_tilt_rad)
         if cert is None:
             continue
         dual_bound = solver.certify(cert.row_margin * shrink, cert.gap_bound / shrink)

@@ -22,11 +22,11 @@ from .formulation import (
     CondensedQP,
     MpcConfigError,
     MpcSettings,
+    body_rates,
     condense,
-    body_accelerations,
-    coupling_accelerations,
     lift_limited_tilt,
     prediction_model,
+    rigid_body_terms,
 )
 
 # ControllerStatus.solver_status values (sixton_msgs/ControllerStatus)
@@ -84,22 +84,40 @@ FLIGHT_SETTINGS = MpcSettings(
     terminal_cost="lqr",
     # the shaper's reference stops at the set-point: extrapolating its rate over 0.2 s aims past it
     reference_extrapolation=False,
+    # body rates as the rate states, the rest of the rigid-body kinematics as eq. 4's f: a yaw turn
+    # while tilted moves roll and pitch, pitching while rolled moves the heading
+    kinematics="body",
     # priorities under saturation: yaw and climb may take only part of the rotors' range, the rest
     # stays for roll and pitch (a climb or a yaw turn with every rotor at a limit cannot tilt)
-    acceleration_limits=(0.0, 0.0, 1.5, 2.5),
-    # damped altitude (its error otherwise dominates the cost at take-off), yaw at the paper's weight
-    state_weights=(10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 3.0, 1.0),
-    input_rate_weight=0.6,
-    takeoff_altitude_m=0.2,           # the PID's landed logic
-    coupling_feedforward=True,        # the yaw turn's coupling into roll and pitch, lift lost to tilt
-    euler_input_map=True,             # roll/pitch torques that give the planned Euler accelerations
+    acceleration_limits=(0.0, 0.0, 1.75, 3.5),
+    # the heading followed within what the drag torques can brake inside the horizon
+    yaw_reference_limits=(0.9, 1.5),
+    # weights found by scripts/bench_flight.py's targets (the altitude error otherwise dominates
+    # the cost at take-off; pitch moves the heavier arm B)
+    state_weights=(10.0, 0.2, 10.0, 0.6, 20.0, 1.0, 2.0, 1.0),
+    input_rate_weight=0.2,
+    # the PID's landed logic; while landed the climb rows allow 1.25 m/s^2 (the heading first),
+    # after lift-off the tilt references return at 3 rad/s
+    takeoff_altitude_m=0.2,
+    takeoff_climb_accel_mps2=1.25,
+    takeoff_tilt_rate_radps=3.0,
     soft_stages="spread",             # the soft rows see the whole horizon, not its first 50 ms
-    slack_linear_weight=1e3,          # exact penalty: the soft limits hold in steady state
+    # the feasible target holds the soft limits in steady state, so the slacks need neither an
+    # exact penalty nor the paper's rho = 1e4: with them GPAD's p99 on the stress scenarios was
+    # 650-1350 iterations, with rho = 1e3 and no linear term 50-90 (scripts/bench_flight.py)
+    rho_stage=1e3,
     min_altitude_m=0.1,               # the ground, in the altitude sensor's convention
     thrust_margin=0.1,                # keep tilting within what the rotors can still lift
+    feasible_target=True,             # and aim at that tilt, not beyond it
+    descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
 )
+# the observer's vertical disturbance random walk 32x the paper profile's: the wind gust's
+# altitude error back to the paper profile's 1.2 mm (scripts/bench_flight.py)
+FLIGHT_OBSERVER = ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 16.0))
 PROFILES = {"paper": (MpcSettings(), SolverSettings(), ObserverSettings()),
-            "flight": (FLIGHT_SETTINGS, SolverSettings(), ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 16.0)))}
+            # variable scaling on: with the flight profile's rows it halves GPAD's p99 on the stress
+            # scenarios (scripts/bench_flight.py)
+            "flight": (FLIGHT_SETTINGS, SolverSettings(scale_variables=True), FLIGHT_OBSERVER)}
 
 
 @dataclass
@@ -148,6 +166,9 @@ class _OsqpSolver:
         return res.x, names.get(status, SOLVER_INVALID_INPUT), int(res.info.iter), elapsed
 
 
+TILT_FLOOR_RAD = 0.1  # a lift-limited tilt axis keeps at least this share of the budget (lift_limited_tilt)
+
+
 def lift_cos_min(vehicle, settings: MpcSettings) -> float:
     """Smallest cos(phi) cos(theta) at which every rotor at its eq. 1 upper limit, at the design
     battery voltage, lifts (1 + thrust_margin) x the weight."""
@@ -170,6 +191,14 @@ class MpcController:
         self.settings, self.solver_settings = settings, solver
         self.model = prediction_model(vehicle, settings.sample_time_s)
         self.qp = condense(self.model, settings)
+        self._cos_min = lift_cos_min(vehicle, settings) if settings.thrust_margin > 0 else None
+        self._yaw_filter = None
+        if max(settings.yaw_reference_limits) > 0:
+            from sixton_baseline.reference_shaper import ReferenceShaper, ShaperSettings
+
+            rate, accel = settings.yaw_reference_limits
+            self._yaw_filter = ReferenceShaper(ShaperSettings(mode="second_order", rate_limits=(rate, 1, 1, 1),
+                                                              acceleration_limits=(accel, 1, 1, 1)))
         self.failsafe_mv = failsafe_mv_scale * self.model.mv_trim
         self.solver_name = "osqp" if solver.solver == "osqp" else (
             "gpad" if solver.precision == "double" else "gpad_float")
@@ -181,15 +210,17 @@ class MpcController:
                                      adaptive_restart=solver.adaptive_restart)
             self._dtype = self._gpad.dtype
             # GPAD's complexity estimate over the operating envelope (see certification.py)
-            self.certificate, self.dual_bound = certify_solver(self._gpad, self.qp, self.model, self.envelope)
+            lowest = None if self._cos_min is None else float(
+                np.min(lift_limited_tilt([settings.max_tilt_rad] * 2, settings.max_tilt_rad, self._cos_min)) *
+                TILT_FLOOR_RAD / settings.max_tilt_rad)
+            self.certificate, self.dual_bound = certify_solver(self._gpad, self.qp, self.model, self.envelope,
+                                                               lowest)
             self.iteration_bound = self._gpad.iteration_bound
         else:
             self._osqp = _OsqpSolver(self.qp, solver)
             self.certificate, self.dual_bound, self.iteration_bound = None, 0.0, 0
         self.iteration_limit = solver.max_iter
         self._inertia, self._gravity = np.asarray(vehicle.inertia_kgm2, dtype=float), vehicle.gravity_mps2
-        self._cos_min = lift_cos_min(vehicle, settings) if settings.thrust_margin > 0 else None
-        self._accel_inverse = np.linalg.pinv(self.model.B_accel)   # (6, 4): accelerations -> minimum-norm input
         self._observer = observer or ObserverSettings()
         self._setup_observer()
         self.reset()
@@ -208,12 +239,22 @@ class MpcController:
         self._C = C
         assert self._L.shape == (n, N_X)
 
+    @property
+    def observer_settings(self) -> ObserverSettings:
+        return self._observer
+
+    def observer_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(A_a, B_a, C, L) of the disturbance observer: x_a = [x; d], gain L (linear_law.py)."""
+        return self._Aa, self._Ba, self._C, self._L
+
     def reset(self) -> None:
         """Forget the observer state, the previous input and the solver's warm start."""
         self._xa = None
-        self._known = np.zeros(4)
-        self._leak = np.zeros(4)   # yaw acceleration the last command's pitch torque leaks (euler_input_map)
+        self._known = np.zeros(4)        # eq. 4's f of the last state: acceleration drift
+        self._angle_drift = np.zeros(3)  # and angle drift (kinematics "body", RigidBodyTerms)
         self._released_tilt = None
+        if self._yaw_filter is not None:
+            self._yaw_filter.value = None
         self.u_prev = np.zeros(N_U)
         if self.solver_settings.solver == "gpad":
             self._gpad.reset_duals()
@@ -222,21 +263,33 @@ class MpcController:
     def disturbance(self) -> np.ndarray:
         return np.zeros(4) if self._xa is None else self._xa[N_X:].copy()
 
-    def _observe(self, x: np.ndarray) -> np.ndarray:
-        """The disturbance d the prediction carries: the known coupling of the state (eq. 4's f,
-        when enabled) plus the observer's estimate of the rest."""
-        known_prev = self._known
-        self._known = (coupling_accelerations(x, self._inertia, self._gravity) + self._leak
-                       if self.settings.coupling_feedforward else np.zeros(4))
+    def _observe(self, x: np.ndarray, known: np.ndarray, angle_drift: np.ndarray) -> np.ndarray:
+        """The disturbance d the prediction carries: the known acceleration drift of the state
+        (eq. 4's f) plus the observer's estimate of the rest."""
+        known_prev, drift_prev = self._known, self._angle_drift
+        self._known, self._angle_drift = known, angle_drift
         if not self._observer.enabled:
-            return self._known.copy()
+            return known.copy()
         if self._xa is None:
             self._xa = np.concatenate([x, np.zeros(4)])
         else:
             pred = self._Aa @ self._xa + self._Ba @ self.u_prev
             pred[:N_X] += self.model.E @ known_prev
+            pred[[0, 2, 4]] += self.settings.sample_time_s * drift_prev
             self._xa = pred + self._L @ (x - self._C @ pred)
-        return self._xa[N_X:] + self._known
+        return self._xa[N_X:] + known
+
+    def _feasible_yaw(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
+        """The yaw reference through the rate and acceleration limiter (yaw_reference_limits),
+        started where the vehicle points; the short way round to the given reference."""
+        f = self._yaw_filter
+        if f.value is None:
+            f.reset([x[4], 0.0, 0.0, 0.0])
+        target = f.value[0] + math.remainder(r[4] - f.value[0], 2 * math.pi)
+        value, rate = f.step([target, 0.0, 0.0, 0.0], self.settings.sample_time_s)
+        r = r.copy()
+        r[4], r[5] = value[0], rate[0]
+        return r
 
     def _takeoff_reference(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
         """Landed phase (as the PID's): below takeoff_altitude_m the gear holds the vehicle, so a
@@ -281,13 +334,33 @@ class MpcController:
         x[4] = r[4] + math.remainder(x[4] - r[4], 2 * math.pi)  # yaw error the short way round
         if self.settings.takeoff_altitude_m > 0:
             r = self._takeoff_reference(x, r)
-        d = self._observe(x)
-        c = self.qp.linear_term(x, r, d, self.u_prev)
-        b = self.qp.bounds(x, d, self._known[3])
+        if self._yaw_filter is not None:
+            r = self._feasible_yaw(x, r)
+        tilt_limits = np.full(2, self.settings.max_tilt_rad)
         if self._cos_min is not None:
-            limits = lift_limited_tilt(r[[0, 2]], self.settings.max_tilt_rad, self._cos_min)
+            tilt_limits = lift_limited_tilt(r[[0, 2]], self.settings.max_tilt_rad, self._cos_min, TILT_FLOOR_RAD)
+        if self.settings.feasible_target and np.any(np.abs(r[[0, 2]]) > tilt_limits):
+            # the closest steady state the constraints allow (target calculation): a tilt beyond
+            # the soft limit is held at the limit, not chased with the slack
+            r = r.copy()
+            clipped = np.abs(r[[0, 2]]) > tilt_limits
+            r[[0, 2]] = np.clip(r[[0, 2]], -tilt_limits, tilt_limits)
+            r[[1, 3]] = np.where(clipped, 0.0, r[[1, 3]])
+        known, angle_drift = np.zeros(4), np.zeros(3)
+        if self.settings.kinematics == "body":
+            # body rates as the rate states, the rest of the kinematics as eq. 4's f
+            terms = rigid_body_terms(x, self._inertia, self._gravity)
+            x, known, angle_drift = terms.state, terms.accel_drift, terms.angle_drift
+            r = r.copy()
+            r[[1, 3, 5]] = body_rates(r[0], r[2], r[[1, 3, 5]])
+        d = self._observe(x, known, angle_drift)
+        c = self.qp.linear_term(x, r, d, self.u_prev, angle_drift)
+        b = self.qp.bounds(x, d, known[3], angle_drift)
+        if self.settings.takeoff_climb_accel_mps2 > 0 and x[6] < self.settings.takeoff_altitude_m:
+            b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]
+        if self._cos_min is not None:
             tilt = self.qp.tilt_axis
-            b[tilt >= 0] += limits[tilt[tilt >= 0]] - self.settings.max_tilt_rad
+            b[tilt >= 0] += tilt_limits[tilt[tilt >= 0]] - self.settings.max_tilt_rad
         if self.solver_settings.solver == "gpad":
             w, info = self._gpad.solve(c.astype(self._dtype), b.astype(self._dtype))
             status = {gpad.SOLVED: SOLVER_SOLVED, gpad.MAX_ITERATIONS: SOLVER_MAX_ITERATIONS,
@@ -303,14 +376,6 @@ class MpcController:
             return result
         w = np.asarray(w, dtype=float)
         u = w[:N_U]
-        if self.settings.euler_input_map:
-            # the same planned accelerations, as body torques at this attitude (body_accelerations)
-            planned = self.model.B_accel @ u
-            body = body_accelerations(x, planned[:3])
-            u = u + self._accel_inverse[:, :3] @ (body - planned[:3])
-            # what that body pitch torque does to yaw at this roll: known to the next prediction
-            sp, cp, ct = math.sin(x[0]), math.cos(x[0]), math.cos(x[2])
-            self._leak[2] = (sp * body[1] + cp * body[2]) / ct - planned[2]
         mv_raw = self.model.mv_from_normalised(u)
         mv = np.clip(mv_raw, self.model.mv_min, self.model.mv_max)  # hard limits hold, whatever the solver did
         saturated = bool(np.any(np.abs(mv - mv_raw) > 1e-9 * self.model.mv_half_range))

@@ -78,11 +78,29 @@ class MpcSettings:
     # > 0: hard rows |eq. 3 acceleration of u| <= limit per channel roll, pitch, yaw [rad/s^2],
     # vertical [m/s^2]: what one channel may take of the rotors' range, the rest stays for the others
     acceleration_limits: tuple = (0.0, 0.0, 0.0, 0.0)
+    # > 0: one more hard row h_dd(u) <= cap [m/s^2] on the rotors' own vertical acceleration, tilt or
+    # not: what the rotors keep for yaw and attitude when a tilted climb needs more lift
+    collective_cap_mps2: float = 0.0
     takeoff_altitude_m: float = 0.0   # > 0: below this h, level tilt references and the observer held
     takeoff_tilt_rate_radps: float = 1.0  # after lift-off the tilt references return at this rate [rad/s]
-    coupling_feedforward: bool = False  # eq. 4's f: the Euler-rate coupling and tilt lift loss of the state
-    euler_input_map: bool = False     # command the body torques that give the planned Euler roll/pitch accelerations
+    # > 0: while landed the climb rows allow only this [m/s^2]: the rotors turn the vehicle to its
+    # heading before they lift it (the PID's slow spool-up does the same)
+    takeoff_climb_accel_mps2: float = 0.0
+    # > 0 each: the yaw reference is followed through a rate [rad/s] and acceleration [rad/s^2]
+    # limiter matched to what the rotors' drag torques can do (the shaper's 1 rad/s slew asks more
+    # than a 1.5 rad/s^2 yaw can brake from within a 0.2 s horizon)
+    yaw_reference_limits: tuple = (0.0, 0.0)
+    # "hover": eq. 3's rate states are the Euler rates (exact at hover, the paper); "body": they are
+    # the body rates p, q, r, whose dynamics eq. 3 gives exactly, and the rest of the rigid-body
+    # kinematics at the measured state enters as eq. 4's affine term f (rigid_body_terms)
+    kinematics: str = "hover"
     thrust_margin: float = 0.0        # > 0: tilt limits tightened to keep (1 + margin) x weight of lift
+    # steady-state target calculation: the tilt references are taken within the soft tilt limits
+    # (lift-limited with thrust_margin) before tracking, so that the slack softens transients only
+    feasible_target: bool = False
+    # > 0: a soft row per soft stage h_dot >= -gain (h - min_altitude_m) [1/s]: the sink rate
+    # falls with the height left, so that braking before the ground fits the lift (0: none)
+    descent_rate_gain: float = 0.0
     design_voltage_v: float = 11.9    # the battery voltage that lift is kept at [V] (paper's low)
 
     def validate(self) -> None:
@@ -112,6 +130,14 @@ class MpcSettings:
         need(self.terminal_rows in ("auto", "none", "altitude"), "terminal_rows", "must be auto, none or altitude")
         need(self.terminal_cost in ("none", "lqr"), "terminal_cost", "must be none or lqr")
         need(self.soft_stages in ("first", "spread"), "soft_stages", "must be first or spread")
+        need(self.kinematics in ("hover", "body"), "kinematics", "must be hover or body")
+        need(len(self.yaw_reference_limits) == 2 and all(math.isfinite(v) and v >= 0 for v in self.yaw_reference_limits)
+             and (min(self.yaw_reference_limits) > 0 or max(self.yaw_reference_limits) == 0),
+             "yaw_reference_limits", "must be [rate, acceleration], both > 0, or both 0 (off)")
+        need(math.isfinite(self.descent_rate_gain) and self.descent_rate_gain >= 0, "descent_rate_gain",
+             "must be >= 0 [1/s] (0: no descent rows)")
+        need(math.isfinite(self.collective_cap_mps2) and self.collective_cap_mps2 >= 0, "collective_cap_mps2",
+             "must be >= 0 (0: no row)")
         need(math.isfinite(self.slack_linear_weight) and self.slack_linear_weight >= 0, "slack_linear_weight",
              "must be >= 0")
         need(len(self.acceleration_limits) == 4 and all(math.isfinite(a) and a >= 0 for a in self.acceleration_limits),
@@ -120,6 +146,9 @@ class MpcSettings:
              "must be >= 0 (0: no landed phase)")
         need(math.isfinite(self.takeoff_tilt_rate_radps) and self.takeoff_tilt_rate_radps > 0,
              "takeoff_tilt_rate_radps", "must be > 0")
+        need(math.isfinite(self.takeoff_climb_accel_mps2) and 0 <= self.takeoff_climb_accel_mps2
+             and (self.acceleration_limits[3] == 0 or self.takeoff_climb_accel_mps2 <= self.acceleration_limits[3]),
+             "takeoff_climb_accel_mps2", "must be in [0, acceleration_limits[3]] (0: no take-off limit)")
         need(math.isfinite(self.thrust_margin) and 0 <= self.thrust_margin < 1, "thrust_margin",
              "must be in [0, 1) (0: tilt limits not tightened)")
         need(math.isfinite(self.design_voltage_v) and self.design_voltage_v > 0, "design_voltage_v", "must be > 0 V")
@@ -175,50 +204,48 @@ def prediction_model(vehicle, sample_time_s: float) -> PredictionModel:
                            B_accel=B_n[list(ACCEL_ROWS)].copy())
 
 
-def coupling_accelerations(x: np.ndarray, inertia_kgm2: np.ndarray, gravity_mps2: float) -> np.ndarray:
-    """What eq. 3 leaves out at state x, as the accelerations of d (roll, pitch, yaw [rad/s^2],
-    vertical [m/s^2]) with the rotors at trim: the affine term f of eq. 4, held over the horizon.
+def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:
+    """W(phi, theta) of eta_dot = W w: ZYX Euler rates from body rates w = (p, q, r) [rad/s]."""
+    sp, cp, ct, tt = math.sin(phi), math.cos(phi), math.cos(theta), math.tan(theta)
+    return np.array([[1.0, sp * tt, cp * tt], [0.0, cp, -sp], [0.0, sp / ct, cp / ct]])
 
-    Eq. 3 takes the Euler accelerations for the body ones (exact at hover). Away from it,
-    eta_dd = W(eta) w_dot + W_dot w with w = W^-1 eta_dot (ZYX Euler angles, body rates
-    w [rad/s]) and J w_dot = tau - w x J w: at zero torque the remainder is the drift below. A yaw
-    turn while rolled and pitched drives roll and pitch through it (the eq. 7 step: 20 % roll
-    overshoot without it, measured in scripts/bench_flight.py). Vertically, thrust tilted by
-    (phi, theta) lifts cos(phi) cos(theta) of itself: at trim that is g (cos phi cos theta - 1).
-    """
-    phi, phi_dot, theta, theta_dot, _, psi_dot = x[:6]
+
+def body_rates(phi: float, theta: float, euler_rates: np.ndarray) -> np.ndarray:
+    """w = W^-1 eta_dot [rad/s] (ZYX Euler angles [rad], their rates [rad/s])."""
     sp, cp, st, ct = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
-    tt = st / ct
-    W = np.array([[1.0, sp * tt, cp * tt], [0.0, cp, -sp], [0.0, sp / ct, cp / ct]])
-    eta_dot = np.array([phi_dot, theta_dot, psi_dot])
-    w = np.array([[1.0, 0.0, -st], [0.0, cp, sp * ct], [0.0, -sp, cp * ct]]) @ eta_dot
-    dW_dphi = np.array([[0.0, cp * tt, -sp * tt], [0.0, -sp, -cp], [0.0, cp / ct, -sp / ct]])
-    dW_dtheta = np.array([[0.0, sp / ct**2, cp / ct**2], [0.0, 0.0, 0.0],
-                          [0.0, sp * st / ct**2, cp * st / ct**2]])
+    return np.array([[1.0, 0.0, -st], [0.0, cp, sp * ct], [0.0, -sp, cp * ct]]) @ np.asarray(euler_rates)
+
+
+@dataclass(frozen=True)
+class RigidBodyTerms:
+    """What eq. 3 leaves out at a measured state, for the "body" kinematics (eq. 4's f, held over
+    the horizon): the state with body rates in place of the Euler rates, the Euler rates' excess
+    over the body rates v = eta_dot - w (an angle drift [rad/s]), and the acceleration drift
+    d = [gyroscopic -J^-1 (w x J w) [rad/s^2]; lift lost to tilt g (cos phi cos theta - 1) [m/s^2]]
+    at trim thrust."""
+
+    state: np.ndarray        # (8,) phi, p, theta, q, psi, r, h, h_dot
+    angle_drift: np.ndarray  # (3,) v [rad/s] on phi, theta, psi
+    accel_drift: np.ndarray  # (4,)
+
+
+def rigid_body_terms(x: np.ndarray, inertia_kgm2: np.ndarray, gravity_mps2: float) -> RigidBodyTerms:
+    """RigidBodyTerms of the measured state x = [phi, phi_dot, theta, theta_dot, psi, psi_dot, h, h_dot].
+
+    Why: a yaw turn at 15 degrees of roll and pitch moves the Euler roll and pitch through W(eta)
+    (20 % roll overshoot on the eq. 7 step from hover with the hover kinematics, measured in
+    scripts/bench_flight.py), and pitching at 0.5 rad of roll moves the heading; the body rates
+    obey eq. 3's torques exactly, the Euler angles follow them through W."""
+    phi, theta = float(x[0]), float(x[2])
+    eta_dot = np.array([x[1], x[3], x[5]], dtype=float)
+    w = body_rates(phi, theta, eta_dot)
     J = np.asarray(inertia_kgm2, dtype=float)
-    w_dot = -np.cross(w, J * w) / J
-    out = np.empty(4)
-    out[:3] = W @ w_dot + (dW_dphi * phi_dot + dW_dtheta * theta_dot) @ w
-    out[3] = gravity_mps2 * (cp * ct - 1.0)
-    return out
-
-
-def body_accelerations(x: np.ndarray, euler_accel: np.ndarray) -> np.ndarray:
-    """Body angular accelerations [rad/s^2] that give the planned Euler roll and pitch
-    accelerations exactly at state x, with the planned yaw acceleration as the body's.
-
-    Eq. 3 takes eta_dd for w_dot; in fact eta_dd = W(eta) w_dot + drift (coupling_accelerations
-    has the drift). Solving the roll and pitch rows of W for w_dot_x, w_dot_y keeps a pitch command
-    at 0.5 rad of roll from leaking a quarter of itself into roll. W's yaw row is left alone: it
-    would ask the body yaw torque to cancel what pitching at a roll angle does to the heading, far
-    beyond the rotors' drag torques (~1.5 rad/s^2): tried, the 0.5 rad cases then overshot roll
-    by 79 %. That leak is fed forward to the next prediction instead (MpcController)."""
-    phi, theta = x[0], x[2]
-    sp, cp, tt = math.sin(phi), math.cos(phi), math.tan(theta)
-    a_phi, a_theta, a_psi = euler_accel
-    w_dot_y = (a_theta + sp * a_psi) / cp
-    w_dot_x = a_phi - sp * tt * w_dot_y - cp * tt * a_psi
-    return np.array([w_dot_x, w_dot_y, a_psi])
+    accel = np.empty(4)
+    accel[:3] = -np.cross(w, J * w) / J
+    accel[3] = gravity_mps2 * (math.cos(phi) * math.cos(theta) - 1.0)
+    state = np.asarray(x, dtype=float).copy()
+    state[[1, 3, 5]] = w
+    return RigidBodyTerms(state=state, angle_drift=eta_dot - w, accel_drift=accel)
 
 
 def null_space(B: np.ndarray) -> np.ndarray:
@@ -243,7 +270,10 @@ class CondensedQP:
     n_inputs: int                  # 6 * Nu
     c0: np.ndarray | None = None   # constant part of c (the slacks' linear penalty)
     tilt_axis: np.ndarray | None = None  # per row: 0 a |phi| row, 1 a |theta| row, -1 neither
-    b_lift: np.ndarray | None = None  # (m,) b per m/s^2 of vertical coupling drift (coupling_accelerations[3])
+    b_lift: np.ndarray | None = None  # (m,) b per m/s^2 of the lift drift (RigidBodyTerms.accel_drift[3])
+    climb_rows: np.ndarray | None = None  # indices of the rows h_dd(u) <= limit (acceleration_limits[3])
+    c_v: np.ndarray | None = None    # (n, 3) c per rad/s of angle drift (RigidBodyTerms.angle_drift)
+    b_v: np.ndarray | None = None    # (m, 3) b per rad/s of angle drift
     row_kinds: list = field(default_factory=list)  # "hard", "soft", "terminal", "slack" per row
     # prediction pieces, for tests and for reading the plan
     Phi: np.ndarray | None = None  # (N*8, 8): stacked x(1..N) from x0
@@ -258,14 +288,18 @@ class CondensedQP:
     def n_con(self) -> int:
         return self.G.shape[0]
 
-    def linear_term(self, x0, r, d, u_prev) -> np.ndarray:
+    def linear_term(self, x0, r, d, u_prev, angle_drift=None) -> np.ndarray:
         c = self.c_x @ x0 + self.c_r @ r + self.c_d @ d + self.c_u @ u_prev
+        if angle_drift is not None and self.c_v is not None:
+            c = c + self.c_v @ angle_drift
         return c if self.c0 is None else c + self.c0
 
-    def bounds(self, x0, d, lift_drift: float = 0.0) -> np.ndarray:
-        """b of this step; ``lift_drift`` [m/s^2]: the vertical coupling drift of the state (<= 0),
-        which shifts the vertical acceleration rows so that they bound the net acceleration."""
+    def bounds(self, x0, d, lift_drift: float = 0.0, angle_drift=None) -> np.ndarray:
+        """b of this step; ``lift_drift`` [m/s^2]: the lift a tilt costs (<= 0), which shifts the
+        upward acceleration rows so that they bound the net acceleration; ``angle_drift``: v."""
         b = self.b0 + self.b_x @ x0 + self.b_d @ d
+        if angle_drift is not None and self.b_v is not None:
+            b = b + self.b_v @ angle_drift
         return b if self.b_lift is None else b + self.b_lift * lift_drift
 
 
@@ -302,6 +336,10 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
             block = min(j, Nu - 1)
             Gam[rows, block * N_U:(block + 1) * N_U] += powers[k - 1 - j] @ B
             Psi[rows] += powers[k - 1 - j] @ E
+    # a constant angle drift v adds k Ts v to the angles of stage k (kinematics "body")
+    Psi_v = np.zeros((N * N_X, 3))
+    for k in range(1, N + 1):
+        Psi_v[(k - 1) * N_X + np.array([0, 2, 4]), [0, 1, 2]] = k * settings.sample_time_s
     # cost
     Wx = np.diag(np.tile(np.square(settings.state_weights), N))
     if settings.terminal_cost == "lqr":
@@ -319,15 +357,17 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
     H[nu_tot + 1, nu_tot + 1] += 2 * settings.rho_terminal
     H = (H + H.T) / 2
     c_x = 2 * Gw.T @ Wx @ Phi
+    c_v = 2 * Gw.T @ Wx @ Psi_v
     c_d = 2 * Gw.T @ Wx @ Psi
     c_r = -2 * Gw.T @ Wx @ R_stack
     c_u = np.zeros((nvar, N_U))
     c_u[:N_U] = -2 * settings.input_rate_weight**2 * np.eye(N_U)
 
     # constraints
-    G_rows, b0, bx, bd, kinds = [], [], [], [], []
+    G_rows, b0, bx, bd, kinds, bv = [], [], [], [], [], {}
     axes: dict[int, int] = {}
     lift_rows: dict[int, float] = {}
+    climb: list[int] = []
     u_lo = model.normalised_from_mv(model.mv_min)
     u_hi = model.normalised_from_mv(model.mv_max)
 
@@ -343,17 +383,22 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
                 kinds.append("hard")
 
     # soft state rows: sel @ x(k) <= limit + eps
-    sel = np.zeros((5, N_X))
+    sel = np.zeros((6, N_X))
     sel[0, 0], sel[1, 0], sel[2, 2], sel[3, 2], sel[4, 6] = 1, -1, 1, -1, -1
-    limit = np.array([settings.max_tilt_rad] * 4 + [-settings.min_altitude_m])
+    # the descent envelope: h_dot >= -kappa (h - h_min), a sink rate the vehicle can still brake
+    # from before the ground (h_min) with the lift it has
+    kappa = settings.descent_rate_gain
+    sel[5, 6], sel[5, 7] = -kappa, -1
+    limit = np.array([settings.max_tilt_rad] * 4 + [-settings.min_altitude_m, -kappa * settings.min_altitude_m])
+    stage_rows = range(6) if kappa > 0 else range(5)
 
-    def state_rows(k: int, slack_col: int, kind: str, which=range(5)) -> None:
+    def state_rows(k: int, slack_col: int, kind: str, which=stage_rows) -> None:
         # x(k): k = 0 is the measured state (no dependence on w)
         if k == 0:
-            Sx, Sg, Sd = np.eye(N_X), np.zeros((N_X, nu_tot)), np.zeros((N_X, 4))
+            Sx, Sg, Sd, Sv = np.eye(N_X), np.zeros((N_X, nu_tot)), np.zeros((N_X, 4)), np.zeros((N_X, 3))
         else:
             rows = slice((k - 1) * N_X, k * N_X)
-            Sx, Sg, Sd = Phi[rows], Gam[rows], Psi[rows]
+            Sx, Sg, Sd, Sv = Phi[rows], Gam[rows], Psi[rows], Psi_v[rows]
         for i in which:
             row = np.zeros(nvar)
             row[:nu_tot] = sel[i] @ Sg
@@ -363,6 +408,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
             bx.append(-sel[i] @ Sx)
             bd.append(-sel[i] @ Sd)
             kinds.append(kind)
+            bv[len(G_rows) - 1] = -sel[i] @ Sv
             if i < 4:
                 axes[len(G_rows) - 1] = i // 2
 
@@ -381,8 +427,18 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
                 bx.append(np.zeros(N_X))
                 bd.append(np.zeros(4))
                 kinds.append("hard")
-                if channel == 3 and sign > 0 and settings.coupling_feedforward:
-                    lift_rows[len(G_rows) - 1] = -1.0
+                if channel == 3 and sign > 0:
+                    climb.append(len(G_rows) - 1)
+                    if settings.kinematics == "body":
+                        lift_rows[len(G_rows) - 1] = -1.0
+        if settings.collective_cap_mps2 > 0:
+            row = np.zeros(nvar)
+            row[block * N_U:(block + 1) * N_U] = model.B_accel[3]
+            G_rows.append(row)
+            b0.append(settings.collective_cap_mps2)
+            bx.append(np.zeros(N_X))
+            bd.append(np.zeros(4))
+            kinds.append("hard")
 
     emitted_blocks = set()
     for k in range(Ncy):
@@ -406,6 +462,12 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
         kinds.append("slack")
     tilt_axis = np.full(len(G_rows), -1)
     tilt_axis[list(axes)] = list(axes.values())
+    c_v_out = b_v = None
+    if settings.kinematics == "body":
+        c_v_out = c_v
+        b_v = np.zeros((len(G_rows), 3))
+        for row, value in bv.items():
+            b_v[row] = value
     b_lift = None
     if lift_rows:
         b_lift = np.zeros(len(G_rows))
@@ -415,7 +477,10 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
         c0 = np.zeros(nvar)
         c0[nu_tot:] = settings.slack_linear_weight
     return CondensedQP(H=H, G=np.array(G_rows), c_x=c_x, c_r=c_r, c_d=c_d, c_u=c_u, b0=np.array(b0),
-                       b_x=np.array(bx), b_d=np.array(bd), n_inputs=nu_tot, c0=c0, tilt_axis=tilt_axis, b_lift=b_lift, row_kinds=kinds,
+                       b_x=np.array(bx), b_d=np.array(bd), n_inputs=nu_tot, c0=c0, tilt_axis=tilt_axis,
+                       b_lift=b_lift, c_v=c_v_out, b_v=b_v,
+                       climb_rows=np.array(climb, dtype=int),
+                       row_kinds=kinds,
                        Phi=Phi, Gam=Gam, Psi=Psi)
 
 

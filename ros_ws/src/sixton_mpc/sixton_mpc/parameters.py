@@ -40,16 +40,24 @@ MPC_FIELDS = {
                             (0.0, 1e9), False),
     "acceleration_limits": ("hard rows |eq. 3 acceleration| <= limit: roll, pitch, yaw [rad/s^2], "
                             "vertical [m/s^2]; 0: no row", None, False),
+    "collective_cap_mps2": ("hard row: the rotors' own vertical acceleration <= cap, tilted or not; 0: none "
+                            "[m/s^2]", (0.0, 100.0), False),
     "takeoff_altitude_m": ("below this h: tilt references level, observer held; 0: no landed phase [m]",
                            (0.0, 100.0), False),
     "takeoff_tilt_rate_radps": ("after lift-off the tilt references return at this rate [rad/s]", (1e-3, 100.0),
                                 False),
-    "coupling_feedforward": ("eq. 4's f: Euler-rate coupling and tilt lift loss of the measured state",
-                             None, False),
-    "euler_input_map": ("command the body torques that give the planned Euler roll and pitch accelerations",
-                        None, False),
+    "takeoff_climb_accel_mps2": ("while landed the climb rows allow only this; 0: no take-off limit [m/s^2]",
+                                 (0.0, 100.0), False),
+    "yaw_reference_limits": ("yaw reference followed within [rate [rad/s], acceleration [rad/s^2]]; 0, 0: as "
+                             "given", None, False),
+    "kinematics": ("hover: Euler rates as the rate states (paper) | body: body rates, the rest of the "
+                   "rigid-body kinematics as eq. 4's affine term", None, False),
     "thrust_margin": ("tilt limit tightened so that the rotors still lift (1 + margin) x weight at the "
                       "design voltage; 0: off [-]", (0.0, 1.0), False),
+    "feasible_target": ("steady-state target: tilt references taken within the (lift-limited) soft tilt "
+                        "limits before tracking", None, False),
+    "descent_rate_gain": ("soft rows h_dot >= -gain (h - min_altitude_m): the sink rate the height left allows; "
+                          "0: none [1/s]", (0.0, 100.0), False),
     "design_voltage_v": ("battery voltage the thrust margin is kept at [V]", (1.0, 100.0), False),
 }
 SOLVER_FIELDS = {

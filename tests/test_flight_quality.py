@@ -1,0 +1,77 @@
+"""The MPC's flight profile against the PID on every shipped scenario, flown in process (the
+nodes' own objects, scripts/orchestration/inprocess.py; the DDS runs of tests/test_scenarios.py
+fly the same).
+
+Targets (README "MPC profiles"; scripts/bench_flight.py prints the figures): on every paper
+scenario (nominal, wind, battery and the aggressive variants) the flight profile overshoots at
+most 5 % per channel, settles (2 % band) and integrates its error (IAE) no worse than the PID,
+violates no hard limit and rejects the wind and the battery drop no worse than the paper
+profile. Margins: settling and IAE within 2 % of the PID's (the report's 10 ms grid), the
+disturbance deviation within 2 % (or 1 mm) of the paper profile's.
+
+On the stress scenarios (envelope_*) the MPC never touches the ground after take-off and holds
+|roll|, |pitch| <= pi/4 + 0.02 rad while the set-point asks for more.
+"""
+import math
+import sys
+
+import pytest
+from testenv import REPO
+
+sys.path.insert(0, str(REPO / "scripts"))
+import bench_flight
+from orchestration import scenario as scenarios
+
+STRESS = sorted({n.removesuffix("_mpc") for n in scenarios.available() if n.startswith("envelope_")
+                 and n.endswith("_mpc")})
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    return VehicleParams.from_yaml(default_params_path())
+
+
+@pytest.mark.parametrize("case", bench_flight.PAPER_CASES)
+def test_flight_profile_meets_its_targets_against_the_pid(vehicle, case):
+    flight = bench_flight.fly(case, "mpc", vehicle=vehicle)
+    pid = bench_flight.fly(case, "pid", vehicle=vehicle)
+    paper = bench_flight.fly(case, "mpc", {"profile": "paper"}, vehicle=vehicle)
+    misses = bench_flight.compare(flight, pid, paper)
+    assert not misses, misses
+    assert flight["hard_limit_violation"] == 0
+    assert flight["envelope"]["ground_contacts"] == 0
+
+
+def test_the_paper_profile_still_flies_the_papers_formulation(vehicle):
+    """The paper profile is kept for fidelity: its overshoot is the one the issue measured."""
+    paper = bench_flight.fly("nominal", "mpc", {"profile": "paper"}, vehicle=vehicle)
+    assert paper["channels"]["roll"]["overshoot_pct"] > 50  # 96 % measured: not the flight profile
+    assert paper["iterations_max"] <= 2000
+
+
+@pytest.mark.parametrize("case", STRESS)
+def test_stress_scenarios_keep_the_mpc_off_the_ground_and_within_the_tilt_limit(vehicle, case):
+    flight = bench_flight.fly(case, "mpc", vehicle=vehicle)
+    env = flight["envelope"]
+    assert env["ground_contacts"] == 0, env
+    assert env["lowest_altitude_after_takeoff_m"] > 0.1, env
+    assert env["tilt_beyond_limit_rad"] <= 0.02, env
+    assert flight["hard_limit_violation"] == 0
+    # and it still flies: the altitude set-point is held at the end
+    assert flight["channels"]["altitude"]["steady_state_error"] < 0.05, flight["channels"]["altitude"]
+
+
+def test_a_tilt_set_point_beyond_the_limit_is_held_at_the_limit_not_followed(vehicle):
+    """envelope_tilt asks for 1.0 rad roll and pitch, then 1.2 rad roll: the MPC tilts to its
+    lift-limited share of pi/4, not beyond, and keeps its altitude (the issue: it followed 1.06
+    rad for 9 s and fell)."""
+    import numpy as np
+    from orchestration import inprocess
+
+    data = inprocess.fly(scenarios.load("envelope_tilt_mpc"), vehicle=vehicle)
+    st = data.state
+    asked = st.t >= 10.0
+    assert np.max(np.abs(st["roll"][asked])) <= math.pi / 4 + 0.02
+    assert np.min(st["altitude"][st.t >= 3.0]) > 4.0
