@@ -15,7 +15,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from sixton_baseline.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
+from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
 from sixton_mpc.controller import MpcController, SolverSettings
 from sixton_mpc.formulation import MpcSettings
 from sixton_sim.simulator import SixtonSimulator

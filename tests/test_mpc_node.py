@@ -185,13 +185,22 @@ def test_bad_parameters_exit_with_a_message(ros_domain, param, message):
     assert "Traceback" not in out and message in out, out
 
 
-def test_yaml_defaults_match_the_declared_defaults():
+def test_the_parameter_file_sets_only_what_it_changes():
+    """Every law parameter has one default, in its profile's settings dataclasses
+    (sixton_mpc/parameters.py): the shipped YAML names the profile and the node's own settings,
+    and repeats no law parameter."""
     import yaml
-    from sixton_mpc.mpc_node import ENVELOPE_PARAMETERS, MPC_PARAMETERS
+    from sixton_mpc.parameters import LAW_FIELDS
 
     values = yaml.safe_load(open(MPC_YAML))["sixton_mpc"]["ros__parameters"]
-    for name, (default, *_rest) in {**MPC_PARAMETERS, **ENVELOPE_PARAMETERS}.items():
-        if isinstance(default, list):
-            assert values[name] == pytest.approx(default), name
-            continue
-        assert values[name] == pytest.approx(default) if isinstance(default, float) else values[name] == default
+    assert values["profile"] == "flight"
+    assert not set(values) & set(LAW_FIELDS), set(values) & set(LAW_FIELDS)
+    assert set(values) <= {"profile", "stale_timeout_s", "failsafe_mv_scale", "use_sim_time"}
+
+
+def test_an_unknown_profile_exits_naming_the_choices(ros_domain):
+    result = subprocess.run([MPC, "--ros-args", "--params-file", MPC_YAML, "-p", "autostart:=true",
+                             "-p", "profile:=fancy"], env=child_env(), capture_output=True, text=True, timeout=60)
+    out = result.stderr + result.stdout
+    assert result.returncode == 2, out
+    assert "Traceback" not in out and "'profile' must be one of ['flight', 'paper']" in out, out

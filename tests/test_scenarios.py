@@ -18,7 +18,8 @@ sys.path.insert(0, str(REPO / "scripts"))
 from orchestration import scenario as scenarios
 
 SCENARIOS = scenarios.available()
-PAPER = [s for s in SCENARIOS if not s.startswith("aggressive")]
+PAPER = [s for s in SCENARIOS if not s.startswith(("aggressive", "envelope"))]
+STRESS_MPC = [s for s in SCENARIOS if s.startswith("envelope") and s.endswith("_mpc")]
 RESULTS = REPO / "runs" / "test_scenarios"
 
 
@@ -100,3 +101,23 @@ def test_report_holds_figures_and_metrics(flown):
     assert metrics["channels"]["altitude"]["steady_state_error"] < ALT_TOL
     assert metrics["iteration_bound"] > metrics["iteration_limit"] == 2000 and metrics["certified_steps_pct"] == 100
     assert "2000 / " in (report / "metrics.md").read_text()
+
+
+@pytest.mark.parametrize("name", STRESS_MPC)
+def test_stress_scenarios_through_the_stack_keep_the_mpc_off_the_ground_and_within_the_tilt_limit(flown, name):
+    """The same promise as tests/test_flight_quality.py, through the nodes and DDS (the MPC node
+    gets the battery voltage from VehicleState): every state is recorded, the vehicle never
+    touches the ground after take-off, |roll|, |pitch| <= pi/4 + 0.02 rad, no hard limit crossed."""
+    run_dir = flown(name)
+    msgs = read_topics(run_dir / "bag", {"/sixton/state", "/sixton/motor_command"})
+    states = msgs["/sixton/state"]
+    assert sorted({s.sequence for s in states}) == list(range(3001))
+    h = np.array([s.altitude for s in states])
+    airborne = np.argmax(h > 0.3)
+    assert airborne > 0
+    assert not any(s.on_ground for s in states[airborne:]), "ground contact after take-off"
+    tilt = np.array([max(abs(s.roll), abs(s.pitch)) for s in states])
+    assert tilt.max() <= math.pi / 4 + 0.02, tilt.max()
+    lo, hi = mv_limits()
+    mv = np.array([list(m.mv) for m in msgs["/sixton/motor_command"]])
+    assert np.all(mv >= lo - 1e-9) and np.all(mv <= hi + 1e-9)

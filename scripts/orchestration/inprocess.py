@@ -52,7 +52,7 @@ def build_law(scenario: Scenario, vehicle, overrides: dict | None = None):
 
 
 def build_shaper(scenario: Scenario):
-    from sixton_baseline.reference_shaper import ReferenceShaper, ShaperSettings
+    from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings
 
     params = {**_package_parameters("sixton_baseline", "shaper.yaml", "sixton_reference_shaper"), **scenario.shaper}
     return ReferenceShaper(ShaperSettings(**{k: tuple(v) if isinstance(v, list) else v
@@ -71,7 +71,7 @@ def build_simulator(scenario: Scenario, vehicle):
 
 def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None = None):
     """Fly ``scenario`` in process; returns a sixton_tools.run_data.RunData (bag: None)."""
-    from sixton_baseline.reference_shaper import as_state_reference
+    from sixton_core.reference_shaper import as_state_reference
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
     vehicle = vehicle or VehicleParams.from_yaml(default_params_path())
@@ -91,7 +91,7 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
         target = active[-1] if active else (target if target is not None else shaper.value)
         value, rate = shaper.step(target, sim.period_s)
         reference = as_state_reference(value, rate)
-        result = law.step(m.mpc_state(), reference)
+        result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v)
         rec.add(k, m, reference, target, result)
         if k < steps:
             sim.step(result.mv)

@@ -194,7 +194,9 @@ class CascadedPid:
                              solve_time_s=0.0, cost=0.0, violation=0.0, slack_stage=0.0, slack_terminal=0.0,
                              saturated=False, failsafe_reason=reason)
 
-    def step(self, x, r) -> ControlResult:
+    def step(self, x, r, battery_voltage_v: float | None = None) -> ControlResult:
+        """Motor command for state x and reference r; the battery voltage [V] is not used (the
+        cascade's integrators absorb its drop), taken for the MpcController's signature."""
         x, r = np.asarray(x, dtype=float), np.asarray(r, dtype=float)
         for name, v in (("state", x), ("reference", r)):
             if not np.all(np.isfinite(v)):

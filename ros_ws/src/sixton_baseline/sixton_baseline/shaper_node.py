@@ -14,12 +14,11 @@ import sys
 
 import numpy as np
 from rclpy.node import Node
+from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
 from sixton_mpc.controller_node_base import describe
 from sixton_msgs.msg import FlightReference, VehicleState
 from sixton_sim import topics
 from sixton_sim.node_runner import run_node
-
-from .reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
 
 
 class ShaperNode(Node):

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import solve_discrete_are
+from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings
 
 from . import gpad
 from .certification import OperatingEnvelope, certify_solver
@@ -90,6 +91,9 @@ FLIGHT_SETTINGS = MpcSettings(
     # priorities under saturation: yaw and climb may take only part of the rotors' range, the rest
     # stays for roll and pitch (a climb or a yaw turn with every rotor at a limit cannot tilt)
     acceleration_limits=(0.0, 0.0, 1.75, 3.5),
+    # target calculation: the altitude aimed at is at most 5 m away (a 20 m climb at 0.6 rad of
+    # tilt otherwise held the collective at its limit until the vehicle rolled over)
+    altitude_error_limit_m=5.0,
     # the heading followed within what the drag torques can brake inside the horizon
     yaw_reference_limits=(0.9, 1.5),
     # weights found by scripts/bench_flight.py's targets (the altitude error otherwise dominates
@@ -107,7 +111,10 @@ FLIGHT_SETTINGS = MpcSettings(
     # 650-1350 iterations, with rho = 1e3 and no linear term 50-90 (scripts/bench_flight.py)
     rho_stage=1e3,
     min_altitude_m=0.1,               # the ground, in the altitude sensor's convention
-    thrust_margin=0.1,                # keep tilting within what the rotors can still lift
+    # keep tilting within what the rotors still lift with 15 % to spare on an 11.0 V battery (the
+    # envelope sweep's lowest; at 11.9 V a 0.6 rad tilt on 11 V sank to the ground)
+    thrust_margin=0.15,
+    design_voltage_v=11.0,
     feasible_target=True,             # and aim at that tilt, not beyond it
     descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
 )
@@ -169,11 +176,12 @@ class _OsqpSolver:
 TILT_FLOOR_RAD = 0.1  # a lift-limited tilt axis keeps at least this share of the budget (lift_limited_tilt)
 
 
-def lift_cos_min(vehicle, settings: MpcSettings) -> float:
-    """Smallest cos(phi) cos(theta) at which every rotor at its eq. 1 upper limit, at the design
-    battery voltage, lifts (1 + thrust_margin) x the weight."""
+def lift_cos_min(vehicle, settings: MpcSettings, voltage_v: float | None = None) -> float:
+    """Smallest cos(phi) cos(theta) at which every rotor at its eq. 1 upper limit, at the battery
+    voltage (default: the design voltage), lifts (1 + thrust_margin) x the weight."""
     mv_max = vehicle.mv_limits()[1]
-    speed = np.minimum(np.sqrt(vehicle.battery_gain(settings.design_voltage_v) * mv_max), vehicle.speed_max_rps)
+    voltage = settings.design_voltage_v if voltage_v is None else voltage_v
+    speed = np.minimum(np.sqrt(vehicle.battery_gain(voltage) * mv_max), vehicle.speed_max_rps)
     full_thrust_n = float(vehicle.thrust_coeff @ speed**2)
     return (1 + settings.thrust_margin) * vehicle.mass_kg * vehicle.gravity_mps2 / full_thrust_n
 
@@ -191,11 +199,10 @@ class MpcController:
         self.settings, self.solver_settings = settings, solver
         self.model = prediction_model(vehicle, settings.sample_time_s)
         self.qp = condense(self.model, settings)
+        self._vehicle = vehicle
         self._cos_min = lift_cos_min(vehicle, settings) if settings.thrust_margin > 0 else None
         self._yaw_filter = None
         if max(settings.yaw_reference_limits) > 0:
-            from sixton_baseline.reference_shaper import ReferenceShaper, ShaperSettings
-
             rate, accel = settings.yaw_reference_limits
             self._yaw_filter = ReferenceShaper(ShaperSettings(mode="second_order", rate_limits=(rate, 1, 1, 1),
                                                               acceleration_limits=(accel, 1, 1, 1)))
@@ -323,8 +330,10 @@ class MpcController:
                              solve_time_s=0.0, cost=0.0, violation=0.0, slack_stage=0.0, slack_terminal=0.0,
                              saturated=False, failsafe_reason=reason)
 
-    def step(self, x, r) -> ControlResult:
-        """Motor command for measured state x and reference r (both in STATE_NAMES order)."""
+    def step(self, x, r, battery_voltage_v: float | None = None) -> ControlResult:
+        """Motor command for measured state x and reference r (both in STATE_NAMES order);
+        battery_voltage_v [V]: the measured pack voltage the lift-limited tilt is computed at
+        (None, NaN or <= 0: MpcSettings.design_voltage_v)."""
         x = np.asarray(x, dtype=float)
         r = np.asarray(r, dtype=float)
         bad = [n for n, v in zip(("state", "reference"), (x, r), strict=True) if not np.all(np.isfinite(v))]
@@ -338,7 +347,10 @@ class MpcController:
             r = self._feasible_yaw(x, r)
         tilt_limits = np.full(2, self.settings.max_tilt_rad)
         if self._cos_min is not None:
-            tilt_limits = lift_limited_tilt(r[[0, 2]], self.settings.max_tilt_rad, self._cos_min, TILT_FLOOR_RAD)
+            cos_min = self._cos_min
+            if battery_voltage_v is not None and math.isfinite(battery_voltage_v) and battery_voltage_v > 0:
+                cos_min = lift_cos_min(self._vehicle, self.settings, battery_voltage_v)
+            tilt_limits = lift_limited_tilt(r[[0, 2]], self.settings.max_tilt_rad, cos_min, TILT_FLOOR_RAD)
         if self.settings.feasible_target and np.any(np.abs(r[[0, 2]]) > tilt_limits):
             # the closest steady state the constraints allow (target calculation): a tilt beyond
             # the soft limit is held at the limit, not chased with the slack
@@ -346,6 +358,10 @@ class MpcController:
             clipped = np.abs(r[[0, 2]]) > tilt_limits
             r[[0, 2]] = np.clip(r[[0, 2]], -tilt_limits, tilt_limits)
             r[[1, 3]] = np.where(clipped, 0.0, r[[1, 3]])
+        limit = self.settings.altitude_error_limit_m
+        if limit > 0 and abs(r[6] - x[6]) > limit:
+            r = r.copy()
+            r[6] = x[6] + math.copysign(limit, r[6] - x[6])
         known, angle_drift = np.zeros(4), np.zeros(3)
         if self.settings.kinematics == "body":
             # body rates as the rate states, the rest of the kinematics as eq. 4's f

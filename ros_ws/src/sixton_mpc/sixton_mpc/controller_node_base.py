@@ -193,7 +193,7 @@ class ControllerNodeBase(LifecycleNode):
             result = self.law.failsafe("no reference received yet")
         else:
             ref = self.reference if reference is None else reference
-            result = self.law.step(topics.state_vector(msg), ref)
+            result = self.law.step(topics.state_vector(msg), ref, battery_voltage_v=msg.battery_voltage)
         self.publish(msg, result)
 
     def watchdog(self) -> None:

@@ -78,9 +78,6 @@ class MpcSettings:
     # > 0: hard rows |eq. 3 acceleration of u| <= limit per channel roll, pitch, yaw [rad/s^2],
     # vertical [m/s^2]: what one channel may take of the rotors' range, the rest stays for the others
     acceleration_limits: tuple = (0.0, 0.0, 0.0, 0.0)
-    # > 0: one more hard row h_dd(u) <= cap [m/s^2] on the rotors' own vertical acceleration, tilt or
-    # not: what the rotors keep for yaw and attitude when a tilted climb needs more lift
-    collective_cap_mps2: float = 0.0
     takeoff_altitude_m: float = 0.0   # > 0: below this h, level tilt references and the observer held
     takeoff_tilt_rate_radps: float = 1.0  # after lift-off the tilt references return at this rate [rad/s]
     # > 0: while landed the climb rows allow only this [m/s^2]: the rotors turn the vehicle to its
@@ -101,7 +98,13 @@ class MpcSettings:
     # > 0: a soft row per soft stage h_dot >= -gain (h - min_altitude_m) [1/s]: the sink rate
     # falls with the height left, so that braking before the ground fits the lift (0: none)
     descent_rate_gain: float = 0.0
-    design_voltage_v: float = 11.9    # the battery voltage that lift is kept at [V] (paper's low)
+    # > 0: the altitude target is taken at most this far from the measured altitude [m] (part of
+    # the target calculation): a 20 m climb otherwise outweighs every tilt error and saturates
+    # the collective until the vehicle rolls over
+    altitude_error_limit_m: float = 0.0
+    # the lowest battery voltage the lift-limited tilt is certified for, and the one assumed when
+    # no measured voltage is given [V]; a measured voltage above it loosens the limit
+    design_voltage_v: float = 11.9
 
     def validate(self) -> None:
         def need(cond: bool, name: str, text: str) -> None:
@@ -136,8 +139,8 @@ class MpcSettings:
              "yaw_reference_limits", "must be [rate, acceleration], both > 0, or both 0 (off)")
         need(math.isfinite(self.descent_rate_gain) and self.descent_rate_gain >= 0, "descent_rate_gain",
              "must be >= 0 [1/s] (0: no descent rows)")
-        need(math.isfinite(self.collective_cap_mps2) and self.collective_cap_mps2 >= 0, "collective_cap_mps2",
-             "must be >= 0 (0: no row)")
+        need(math.isfinite(self.altitude_error_limit_m) and self.altitude_error_limit_m >= 0,
+             "altitude_error_limit_m", "must be >= 0 [m] (0: the altitude reference as given)")
         need(math.isfinite(self.slack_linear_weight) and self.slack_linear_weight >= 0, "slack_linear_weight",
              "must be >= 0")
         need(len(self.acceleration_limits) == 4 and all(math.isfinite(a) and a >= 0 for a in self.acceleration_limits),
@@ -431,14 +434,6 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
                     climb.append(len(G_rows) - 1)
                     if settings.kinematics == "body":
                         lift_rows[len(G_rows) - 1] = -1.0
-        if settings.collective_cap_mps2 > 0:
-            row = np.zeros(nvar)
-            row[block * N_U:(block + 1) * N_U] = model.B_accel[3]
-            G_rows.append(row)
-            b0.append(settings.collective_cap_mps2)
-            bx.append(np.zeros(N_X))
-            bd.append(np.zeros(4))
-            kinds.append("hard")
 
     emitted_blocks = set()
     for k in range(Ncy):

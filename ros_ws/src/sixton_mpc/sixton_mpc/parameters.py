@@ -40,8 +40,6 @@ MPC_FIELDS = {
                             (0.0, 1e9), False),
     "acceleration_limits": ("hard rows |eq. 3 acceleration| <= limit: roll, pitch, yaw [rad/s^2], "
                             "vertical [m/s^2]; 0: no row", None, False),
-    "collective_cap_mps2": ("hard row: the rotors' own vertical acceleration <= cap, tilted or not; 0: none "
-                            "[m/s^2]", (0.0, 100.0), False),
     "takeoff_altitude_m": ("below this h: tilt references level, observer held; 0: no landed phase [m]",
                            (0.0, 100.0), False),
     "takeoff_tilt_rate_radps": ("after lift-off the tilt references return at this rate [rad/s]", (1e-3, 100.0),
@@ -58,7 +56,10 @@ MPC_FIELDS = {
                         "limits before tracking", None, False),
     "descent_rate_gain": ("soft rows h_dot >= -gain (h - min_altitude_m): the sink rate the height left allows; "
                           "0: none [1/s]", (0.0, 100.0), False),
-    "design_voltage_v": ("battery voltage the thrust margin is kept at [V]", (1.0, 100.0), False),
+    "altitude_error_limit_m": ("altitude target taken at most this far from the measured altitude; 0: as given [m]",
+                               (0.0, 1000.0), False),
+    "design_voltage_v": ("lowest battery voltage the thrust margin is certified for; assumed when none is "
+                         "measured [V]", (1.0, 100.0), False),
 }
 SOLVER_FIELDS = {
     "solver": ("gpad | osqp", None, False),

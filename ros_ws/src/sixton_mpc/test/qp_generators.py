@@ -39,7 +39,7 @@ def mpc_closed_loop_qps(constraint_horizon: int = 5, seconds: float = 6.0, case:
     (the nodes' own modules, in one process), logged at every ``every``-th step."""
     import math
 
-    from sixton_baseline.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
+    from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
     from sixton_mpc.controller import MpcController, SolverSettings
     from sixton_mpc.formulation import MpcSettings
     from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator

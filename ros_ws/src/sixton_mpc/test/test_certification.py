@@ -76,7 +76,7 @@ def test_controller_reports_the_certified_bound_for_gpad_only():
 
 @pytest.mark.parametrize("case", ["wind", "battery"])
 def test_aggressive_closed_loop_stays_in_the_envelope_and_inside_the_dual_bound(case):
-    from sixton_baseline.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
+    from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
     from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
 
     # the aggressive scenarios' set-points, take-off from the ground, the disturbance after 2 s

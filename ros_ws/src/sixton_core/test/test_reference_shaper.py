@@ -1,7 +1,7 @@
 """Reference shaper: limits never exceeded, the target is reached, pass-through is exact."""
 import numpy as np
 import pytest
-from sixton_baseline.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings, as_state_reference
+from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings, as_state_reference
 
 TARGETS = [np.array([0.26, -0.26, 0.785, 5.0]), np.array([-0.5, 0.3, -2.0, 1.0]), np.array([0.0, 0.0, 0.0, 0.1])]
 

@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>sixton_core</name>
+  <version>0.1.0</version>
+  <description>What every Sixton package shares: reference shaping (used by the shaper node and the MPC).</description>
+  <maintainer email="flightstack@sixton-robotics.org">Sixton flight stack team</maintainer>
+  <license>Apache-2.0</license>
+
+  <exec_depend>python3-numpy</exec_depend>
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,1 @@
+"""What every Sixton package shares (no ROS in the algorithm modules)."""

@@ -1,0 +1,189 @@
+"""What the flight profile adds to the condensed QP, each against an independent computation."""
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import solve_discrete_are
+from sixton_mpc.controller import PROFILES, MpcController, SolverSettings, lift_cos_min
+from sixton_mpc.formulation import (
+    MpcSettings,
+    body_rates,
+    condense,
+    euler_rate_matrix,
+    input_weight_matrix,
+    lift_limited_tilt,
+    prediction_model,
+    rigid_body_terms,
+    terminal_weight,
+)
+from sixton_mpc.linear_law import mpc_linear_law
+from sixton_sim.vehicle import VehicleParams, default_params_path, quat_from_euler, quat_to_rotation
+
+FLIGHT = PROFILES["flight"][0]
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return VehicleParams.from_yaml(default_params_path())
+
+
+@pytest.fixture(scope="module")
+def model(vehicle):
+    return prediction_model(vehicle, 0.01)
+
+
+def test_terminal_weight_is_the_lqr_cost_to_go(model):
+    """P of the DARE: the cost of the LQR from x equals x'Px, summed step by step."""
+    P = terminal_weight(model, FLIGHT)
+    Q = np.diag(np.square(FLIGHT.state_weights))
+    R = input_weight_matrix(model, FLIGHT)
+    assert np.allclose(P, solve_discrete_are(model.A, model.B, Q, R))
+    K = np.linalg.solve(R + model.B.T @ P @ model.B, model.B.T @ P @ model.A)
+    x = np.array([0.1, 0.0, -0.05, 0.2, 0.3, 0.0, -1.0, 0.5])
+    cost, xk = 0.0, x.copy()
+    for _ in range(5000):
+        u = -K @ xk
+        cost += xk @ Q @ xk + u @ R @ u
+        xk = model.A @ xk + model.B @ u
+    assert cost == pytest.approx(x @ P @ x, rel=1e-6)
+
+
+def test_condensed_cost_with_terminal_weight_equals_the_stage_sum(model):
+    s = MpcSettings(terminal_cost="lqr", input_rate_weight=0.0, null_space_weight=0.0, input_weight=1e-3,
+                    reference_extrapolation=False)
+    qp = condense(model, s)
+    P = terminal_weight(model, s)
+    rng = np.random.default_rng(3)
+    x0, r, d = rng.normal(size=8) * 0.1, rng.normal(size=8) * 0.1, np.zeros(4)
+    u = rng.normal(size=6) * 0.1
+    w = np.concatenate([u, [0.0, 0.0]])
+    W2 = np.diag(np.square(s.state_weights))
+    x, total = x0, 0.0
+    for k in range(s.horizon):
+        x = model.A @ x + model.B @ u
+        e = x - r
+        total += e @ W2 @ e
+    total += (x - r) @ P @ (x - r) + s.input_weight**2 * 6 * 0 + s.input_weight**2 * (u @ u)
+    c = qp.linear_term(x0, r, d, np.zeros(6))
+    # 1/2 w'Hw + c'w differs from the cost by terms that do not depend on w
+    def cost(wv):
+        return 0.5 * wv @ qp.H @ wv + c @ wv
+
+    def direct(uv):
+        xv, tot = x0, 0.0
+        for _ in range(s.horizon):
+            xv = model.A @ xv + model.B @ uv
+            tot += (xv - r) @ W2 @ (xv - r)
+        return tot + (xv - r) @ P @ (xv - r) + s.input_weight**2 * (uv @ uv)
+
+    u2 = rng.normal(size=6) * 0.1
+    w2 = np.concatenate([u2, [0.0, 0.0]])
+    assert cost(w) - cost(w2) == pytest.approx(direct(u) - direct(u2), rel=1e-8)
+    assert total == pytest.approx(direct(u), rel=1e-12)
+
+
+def test_rigid_body_terms_against_the_rotation_kinematics():
+    """v = eta_dot - w with w the body rates of the ZYX angles, checked by differentiating the
+    rotation matrix numerically: R_dot = R [w]x."""
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        eta = rng.uniform(-0.7, 0.7, 3)
+        eta_dot = rng.uniform(-1.0, 1.0, 3)
+        h = 1e-6
+        R0 = quat_to_rotation(quat_from_euler(*eta))
+        R1 = quat_to_rotation(quat_from_euler(*(eta + h * eta_dot)))
+        skew = R0.T @ (R1 - R0) / h
+        w = np.array([skew[2, 1], skew[0, 2], skew[1, 0]])
+        assert np.allclose(body_rates(eta[0], eta[1], eta_dot), w, atol=1e-5)
+        assert np.allclose(euler_rate_matrix(eta[0], eta[1]) @ w, eta_dot, atol=1e-5)
+        x = np.array([eta[0], eta_dot[0], eta[1], eta_dot[1], eta[2], eta_dot[2], 5.0, 0.0])
+        terms = rigid_body_terms(x, np.array([0.07, 0.07, 0.12]), 9.80665)
+        assert np.allclose(terms.state[[1, 3, 5]], w, atol=1e-5)
+        assert np.allclose(terms.angle_drift, eta_dot - w, atol=1e-5)
+        assert terms.accel_drift[3] == pytest.approx(9.80665 * (math.cos(eta[0]) * math.cos(eta[1]) - 1))
+    hover = rigid_body_terms(np.zeros(8), np.array([0.07, 0.07, 0.12]), 9.80665)
+    assert np.all(hover.angle_drift == 0) and np.all(hover.accel_drift == 0)
+
+
+def test_angle_drift_enters_the_prediction_as_a_constant_angle_rate(model):
+    s = MpcSettings(kinematics="body", soft_stages="spread")
+    qp = condense(model, s)
+    rng = np.random.default_rng(1)
+    x0, r, v = rng.normal(size=8) * 0.1, np.zeros(8), rng.normal(size=3) * 0.2
+    u = rng.normal(size=6) * 0.1
+    # the soft rows' bounds move as the drifted prediction does: b(v) - b(0) = -sel x_v(k)
+    b_v = qp.bounds(x0, np.zeros(4), 0.0, v) - qp.bounds(x0, np.zeros(4), 0.0, None)
+    stages = s.soft_row_stages()
+    shift = [k * s.sample_time_s * v for k in stages]
+    expected = np.concatenate([[-a[0], a[0], -a[1], a[1], 0.0] for a in shift])
+    assert np.allclose(b_v[np.array(qp.row_kinds) == "soft"], expected)
+    c_v = qp.linear_term(x0, r, np.zeros(4), u, v) - qp.linear_term(x0, r, np.zeros(4), u, None)
+    assert np.allclose(c_v, qp.c_v @ v) and np.any(np.abs(c_v) > 0)
+
+
+def test_acceleration_rows_bound_the_channels_acceleration(model):
+    s = MpcSettings(acceleration_limits=(0.0, 0.0, 1.5, 3.0), kinematics="body")
+    qp = condense(model, s)
+    hard = np.array(qp.row_kinds) == "hard"
+    assert hard.sum() == 5 * (12 + 4)   # Ncy = 5 blocks of 12 rotor rows and +-yaw, +-vertical
+    u = np.linalg.pinv(model.B_accel) @ np.array([0.0, 0.0, 1.6, 0.0])   # yaw 1.6 > 1.5
+    w = np.concatenate([u, [0.0, 0.0]])
+    b = qp.bounds(np.zeros(8), np.zeros(4), 0.0)
+    assert np.max(qp.G[hard] @ w - b[hard]) == pytest.approx(0.1, abs=1e-9)
+    # climbing: a tilt's lift loss (drift -2 m/s^2) is added to what the rotors may give
+    up = np.linalg.pinv(model.B_accel) @ np.array([0.0, 0.0, 0.0, 4.0])
+    w = np.concatenate([up, [0.0, 0.0]])
+    assert np.max(qp.G[hard] @ w - qp.bounds(np.zeros(8), np.zeros(4), 0.0)[hard]) > 0.99
+    assert np.max(qp.G[hard] @ w - qp.bounds(np.zeros(8), np.zeros(4), -2.0)[hard]) < 1e-9
+
+
+def test_lift_limited_tilt_keeps_the_lift_and_the_limit(vehicle):
+    cos_min = lift_cos_min(vehicle, FLIGHT, 14.0)
+    assert cos_min < lift_cos_min(vehicle, FLIGHT, 11.0) < 1   # a lower battery lifts less
+    single_axis = min(math.pi / 4, math.acos(cos_min))
+    # a set-point beyond what lifts: the limits are a liftable pair in the set-point's proportion
+    for ref in ([1.2, -1.2], [1.2, 0.0], [0.785, 0.785], [0.7, -0.5]):
+        lim = lift_limited_tilt(np.array(ref), math.pi / 4, cos_min, 0.1)
+        assert np.all(lim <= single_axis + 1e-12)
+        assert math.cos(lim[0]) * math.cos(lim[1]) == pytest.approx(cos_min, abs=1e-9)
+        want = np.maximum(np.minimum(np.abs(ref), math.pi / 4), 0.1)
+        assert lim[0] / lim[1] == pytest.approx(want[0] / want[1], rel=1e-6)
+    # a set-point the lift allows keeps each axis's full range
+    for ref in ([0.2, -0.2], [0.0, 0.0], [0.5, 0.0]):
+        assert np.allclose(lift_limited_tilt(np.array(ref), math.pi / 4, cos_min, 0.1), single_axis)
+
+
+def test_linear_law_equals_the_controller_near_hover(vehicle):
+    """The unconstrained first move closed through the observer (linear_law.py) against the
+    controller itself on a small excursion where no row is active. The yaw reference limiter
+    shapes the reference, outside the loop from the state to the command: off here."""
+    import dataclasses
+
+    settings, _, observer = PROFILES["flight"]
+    settings = dataclasses.replace(settings, yaw_reference_limits=(0.0, 0.0))
+    ctl = MpcController(vehicle, settings, SolverSettings(eps=1e-9, max_iter=100000), observer)
+    law = mpc_linear_law(ctl)
+    rng = np.random.default_rng(7)
+    r = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])
+    q = None
+    for k in range(40):
+        y = r + rng.normal(size=8) * 1e-5   # small: the kinematics' terms are of second order
+        u_ctl = ctl.model.normalised_from_mv(ctl.step(y, r).mv)
+        if q is None:  # the observer starts at the first state with d = 0, u_prev = 0
+            q = np.concatenate([y, np.zeros(4), np.zeros(6)])
+            xa = q[:12]
+            # first step: the observer is initialised, not updated; u = K_x y + K_d 0 + K_u 0
+            from sixton_mpc.linear_law import first_move_gains
+
+            K_x, _, _ = first_move_gains(ctl)
+            u_lin = K_x @ (y - r)
+            q = np.concatenate([xa, u_lin])
+        else:
+            dev = y - r
+            q_dev = q.copy()
+            q_dev[:8] -= r
+            u_lin = law.C @ q_dev + law.D @ dev
+            q_new = law.A @ q_dev + law.B @ dev
+            q_new[:8] += r
+            q = q_new
+        assert np.allclose(u_ctl, u_lin, rtol=1e-4, atol=1e-9), (k, u_ctl, u_lin)

@@ -1,0 +1,74 @@
+"""The MPC's parameter schema: one default per parameter (the profile's dataclasses), every
+field declared, a wrong name, type or range an MpcConfigError naming it."""
+import dataclasses
+
+import pytest
+from sixton_mpc.controller import PROFILES, ObserverSettings, SolverSettings
+from sixton_mpc.formulation import MpcConfigError, MpcSettings
+from sixton_mpc.parameters import (
+    ENVELOPE_FIELDS,
+    LAW_FIELDS,
+    MPC_FIELDS,
+    OBSERVER_FIELDS,
+    SOLVER_FIELDS,
+    build_controller,
+    defaults,
+    profile_differences,
+    resolve,
+)
+from sixton_sim.vehicle import VehicleParams, default_params_path
+
+
+@pytest.fixture(scope="module")
+def vehicle():
+    return VehicleParams.from_yaml(default_params_path())
+
+
+def test_every_settings_field_is_a_declared_parameter_and_nothing_else():
+    assert set(MPC_FIELDS) == {f.name for f in dataclasses.fields(MpcSettings)}
+    assert set(SOLVER_FIELDS) == {f.name for f in dataclasses.fields(SolverSettings)}
+    assert {n.removeprefix("observer_") for n in OBSERVER_FIELDS} == {f.name for f in dataclasses.fields(ObserverSettings)}
+    assert len(LAW_FIELDS) == len(MPC_FIELDS) + len(SOLVER_FIELDS) + len(OBSERVER_FIELDS) + len(ENVELOPE_FIELDS)
+
+
+@pytest.mark.parametrize("profile", sorted(PROFILES))
+def test_defaults_are_the_profiles_dataclass_values(profile):
+    settings, solver, observer = PROFILES[profile]
+    values = defaults(profile)
+    for name in MPC_FIELDS:
+        expected = getattr(settings, name)
+        assert values[name] == (list(expected) if isinstance(expected, tuple) else expected), name
+    assert values["max_iter"] == solver.max_iter and values["observer_enabled"] == observer.enabled
+
+
+def test_the_paper_profile_is_the_papers_formulation():
+    paper = PROFILES["paper"][0]
+    assert (paper.horizon, paper.control_horizon, paper.constraint_horizon, paper.sample_time_s) == (20, 1, 5, 0.01)
+    assert paper.state_weights == (10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5)
+    assert paper.terminal_cost == "none" and paper.kinematics == "hover" and paper.acceleration_limits == (0, 0, 0, 0)
+    # the flight profile keeps the paper's horizons and limits and changes what it says it changes
+    changed = profile_differences("flight")
+    for kept in ("horizon", "control_horizon", "constraint_horizon", "sample_time_s", "max_tilt_rad"):
+        assert kept not in changed
+
+
+@pytest.mark.parametrize(("params", "message"), [
+    ({"state_wieghts": [1.0] * 8}, r"unknown MPC parameter\(s\) \['state_wieghts'\]; allowed: .*'state_weights'"),
+    ({"horizon": 2.5}, "parameter 'horizon' must be an integer"),
+    ({"horizon": 0}, r"parameter 'horizon' must be in \[1, 200\]"),
+    ({"warm_start": "yes"}, "parameter 'warm_start' must be true or false"),
+    ({"state_weights": [1.0, 2.0]}, "parameter 'state_weights' must be a list of 8 finite numbers"),
+    ({"eps": float("nan")}, "parameter 'eps' must be a finite number"),
+    ({"profile": "race"}, r"parameter 'profile' must be one of \['flight', 'paper'\]"),
+    ({"acceleration_limits": [0.0, 0.0, -1.0, 0.0]}, "acceleration_limits"),
+])
+def test_bad_parameters_name_the_field(vehicle, params, message):
+    with pytest.raises(MpcConfigError, match=message):
+        build_controller(vehicle, params)
+
+
+def test_a_given_value_overrides_the_profile_and_nothing_else():
+    resolved = resolve({"profile": "paper", "horizon": 30})
+    assert resolved["horizon"] == 30
+    assert {k: v for k, v in resolved.items() if k != "horizon"} == {k: v for k, v in defaults("paper").items()
+                                                                       if k != "horizon"}

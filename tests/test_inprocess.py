@@ -1,0 +1,31 @@
+"""The in-process path (scripts/orchestration/inprocess.py) is the DDS path without the
+transport: the same scenario flown both ways records the same states and commands, bit for bit
+(the bag's re-sent states, lockstep's repeats of an unanswered state, counted once)."""
+import sys
+
+import numpy as np
+import pytest
+from bag_check import read_topics
+from testenv import REPO
+
+sys.path.insert(0, str(REPO / "scripts"))
+from orchestration import inprocess
+from orchestration import scenario as scenarios
+
+
+@pytest.mark.parametrize("name", ["nominal_mpc", "wind_pid"])
+def test_in_process_flight_equals_the_recorded_dds_flight(flown, name):
+    data = inprocess.fly(scenarios.load(name))
+    msgs = read_topics(flown(name) / "bag", {"/sixton/state", "/sixton/motor_command"})
+    states, commands = {}, {}
+    for s in msgs["/sixton/state"]:
+        states.setdefault(s.sequence, s)
+    for c in msgs["/sixton/motor_command"]:
+        commands.setdefault(c.state_sequence, np.array(c.mv))
+    assert sorted(states) == list(range(len(data.state.t)))
+    for key in ("roll", "pitch", "yaw", "altitude", "roll_rate", "climb_rate"):
+        recorded = np.array([getattr(states[q], key) for q in sorted(states)])
+        assert np.array_equal(recorded, data.state[key]), key
+    answered = sorted(q for q in commands if q < len(data.state.t))
+    assert len(answered) == len(data.state.t)
+    assert np.array_equal(np.array([commands[q] for q in answered]), data.command["mv"][answered])
