@@ -8,6 +8,7 @@ Also rewrites README's block between <!-- results:flight --> and <!-- /results:f
 paper profile beside the flight profile and the PID, nominal case). A section whose JSON is
 missing says which benchmark writes it.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,14 +31,19 @@ def _num(v, fmt="{:.2f}") -> str:
 
 
 def channel_table(rows: list[tuple[str, dict]]) -> list[str]:
-    out = ["| run | " + " | ".join(f"{c} overshoot [%] / settling [s] / IAE" for c in CHANNELS)
-           + " | iterations p50/p99/max |", "|---|" + "---|" * (len(CHANNELS) + 1)]
+    out = [
+        "| run | "
+        + " | ".join(f"{c} overshoot [%] / settling [s] / IAE" for c in CHANNELS)
+        + " | iterations p50/p99/max |",
+        "|---|" + "---|" * (len(CHANNELS) + 1),
+    ]
     for label, m in rows:
-        cells = [f"{_num(m['channels'][c]['overshoot_pct'], '{:.1f}')} / "
-                 f"{_num(m['channels'][c]['settling_time_s'])} / {_num(m['channels'][c]['iae'], '{:.3f}')}"
-                 for c in CHANNELS]
-        its = f"{m['iterations_p50']:.0f}/{m['iterations_p99']:.0f}/{m['iterations_max']:.0f}" \
-            if m["solver"] else "-"
+        cells = [
+            f"{_num(m['channels'][c]['overshoot_pct'], '{:.1f}')} / "
+            f"{_num(m['channels'][c]['settling_time_s'])} / {_num(m['channels'][c]['iae'], '{:.3f}')}"
+            for c in CHANNELS
+        ]
+        its = f"{m['iterations_p50']:.0f}/{m['iterations_p99']:.0f}/{m['iterations_max']:.0f}" if m["solver"] else "-"
         out.append(f"| {label} | " + " | ".join(cells) + f" | {its} |")
     return out
 
@@ -45,32 +51,49 @@ def channel_table(rows: list[tuple[str, dict]]) -> list[str]:
 def flight_section(flight) -> list[str]:
     if flight is None:
         return ["## Flight quality", "", "(no bench_out/flight.json: run scripts/bench_flight.py --ablation)", ""]
-    lines = ["## Flight quality: MPC profiles against the PID (scripts/bench_flight.py)", "",
-             "In process, the nodes' own objects (scripts/orchestration/inprocess.py); 30 s flights. Overshoot "
-             "and 2 % settling of the first transient, IAE over the run against the set-point.", ""]
+    lines = [
+        "## Flight quality: MPC profiles against the PID (scripts/bench_flight.py)",
+        "",
+        "In process, the nodes' own objects (scripts/orchestration/inprocess.py); 30 s flights. Overshoot "
+        "and 2 % settling of the first transient, IAE over the run against the set-point.",
+        "",
+    ]
     for case, runs in flight["cases"].items():
         lines += [f"### {case}", ""]
-        lines += channel_table([("MPC flight", runs["mpc_flight"]), ("MPC paper", runs["mpc_paper"]),
-                                ("PID", runs["pid"])])
+        lines += channel_table(
+            [("MPC flight", runs["mpc_flight"]), ("MPC paper", runs["mpc_paper"]), ("PID", runs["pid"])]
+        )
         dev = {k: runs[k]["channels"]["altitude"]["disturbance_deviation"] for k in ("mpc_flight", "mpc_paper", "pid")}
         if not math.isnan(dev["pid"]):
-            lines += ["", "Largest altitude deviation while the wind or the battery changes [m]: "
-                      f"MPC flight {dev['mpc_flight']:.4f}, MPC paper {dev['mpc_paper']:.4f}, PID {dev['pid']:.4f}."]
+            lines += [
+                "",
+                "Largest altitude deviation while the wind or the battery changes [m]: "
+                f"MPC flight {dev['mpc_flight']:.4f}, MPC paper {dev['mpc_paper']:.4f}, PID {dev['pid']:.4f}.",
+            ]
         e = {k: runs[k]["envelope"] for k in ("mpc_flight", "mpc_paper", "pid")}
-        lines += ["", "| run | largest tilt beyond pi/4 [rad] | time beyond + 0.02 rad [s] | lowest h after take-off [m] "
-                      "| ground contacts | steps at a hard limit |", "|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "| run | largest tilt beyond pi/4 [rad] | time beyond + 0.02 rad [s] | lowest h after take-off [m] "
+            "| ground contacts | steps at a hard limit |",
+            "|---|---|---|---|---|---|",
+        ]
         for k, label in (("mpc_flight", "MPC flight"), ("mpc_paper", "MPC paper"), ("pid", "PID")):
-            lines.append(f"| {label} | {e[k]['tilt_beyond_limit_rad']:.3f} | {e[k]['time_beyond_limit_tolerance_s']:.2f} | "
-                         f"{_num(e[k]['lowest_altitude_after_takeoff_m'])} | {e[k]['ground_contacts']} | "
-                         f"{e[k]['hard_limit_steps']} |")
+            lines.append(
+                f"| {label} | {e[k]['tilt_beyond_limit_rad']:.3f} | {e[k]['time_beyond_limit_tolerance_s']:.2f} | "
+                f"{_num(e[k]['lowest_altitude_after_takeoff_m'])} | {e[k]['ground_contacts']} | "
+                f"{e[k]['hard_limit_steps']} |"
+            )
         missed = flight["targets_missed"].get(case)
         if missed is not None:
-            lines += ["", "Flight-profile targets: " + ("all met." if not missed else "missed: " + "; ".join(missed) + ".")]
+            lines += [
+                "",
+                "Flight-profile targets: " + ("all met." if not missed else "missed: " + "; ".join(missed) + "."),
+            ]
         lines.append("")
     if flight.get("ablation"):
         lines += ["### Causes: one flight-profile change taken back at a time", ""]
         for case, rows in flight["ablation"].items():
-            lines += [f"{case}:", ""] + channel_table(list(rows.items())) + [""]
+            lines += [f"{case}:", "", *channel_table(list(rows.items())), ""]
     return lines
 
 
@@ -78,38 +101,54 @@ def envelope_section(env) -> list[str]:
     if env is None:
         return ["## Envelope sweep", "", "(no bench_out/envelope.json: run scripts/bench_envelope.py)", ""]
     n = len(env["tilts_rad"]) * len(env["voltages_v"]) * len(env["climbs_m"])
-    lines = ["## Envelope sweep (scripts/bench_envelope.py)", "",
-             f"{len(env['tilts_rad'])} tilt set-points ({env['tilts_rad'][0]}..{env['tilts_rad'][-1]} rad, roll = +tilt, "
-             f"pitch = -tilt) x {len(env['voltages_v'])} battery voltages ({env['voltages_v'][0]}..{env['voltages_v'][-1]} V) "
-             f"x climbs {env['climbs_m']} m = {n} flights per controller, from the ground; success as the script "
-             "defines it (no ground contact after take-off, |roll|, |pitch| <= pi/4 + 0.02 rad, settled in the last 3 s).",
-             "", "| | MPC (flight) | PID |", "|---|---|---|",
-             f"| success | {100 * env['success_rate']['mpc']:.1f} % | {100 * env['success_rate']['pid']:.1f} % |",
-             f"| succeeds where the other does not | {len(env['only_mpc'])} points ({100 * len(env['only_mpc']) / n:.1f} %) "
-             f"| {len(env['only_pid'])} points ({100 * len(env['only_pid']) / n:.1f} %) |", "",
-             "Plots: " + ", ".join(f"`{Path(p).name}`" for p in env["plots"]) + " (bench_out/).", ""]
+    lines = [
+        "## Envelope sweep (scripts/bench_envelope.py)",
+        "",
+        f"{len(env['tilts_rad'])} tilt set-points ({env['tilts_rad'][0]}..{env['tilts_rad'][-1]} rad, "
+        f"roll = +tilt, pitch = -tilt) x {len(env['voltages_v'])} battery voltages "
+        f"({env['voltages_v'][0]}..{env['voltages_v'][-1]} V) "
+        f"x climbs {env['climbs_m']} m = {n} flights per controller, from the ground; success as the script "
+        "defines it (no ground contact after take-off, |roll|, |pitch| <= pi/4 + 0.02 rad, settled in the last 3 s).",
+        "",
+        "| | MPC (flight) | PID |",
+        "|---|---|---|",
+        f"| success | {100 * env['success_rate']['mpc']:.1f} % | {100 * env['success_rate']['pid']:.1f} % |",
+        f"| succeeds where the other does not | {len(env['only_mpc'])} points ({100 * len(env['only_mpc']) / n:.1f} %) "
+        f"| {len(env['only_pid'])} points ({100 * len(env['only_pid']) / n:.1f} %) |",
+        "",
+        "Plots: " + ", ".join(f"`{Path(p).name}`" for p in env["plots"]) + " (bench_out/).",
+        "",
+    ]
     return lines
 
 
 def margins_section(mar) -> list[str]:
     if mar is None:
         return ["## Margins", "", "(no bench_out/margins.json: run scripts/bench_margins.py)", ""]
-    lines = ["## Stability margins of the unconstrained laws (scripts/bench_margins.py)", "",
-             "Linear model of eq. 3, loop broken at the plant input (six rotors), one sample of computation delay; "
-             "python-control disk margins (balanced) for the multivariable loop, loop at a time per rotor beside it.",
-             "", "| law | disk margin | disk gain margin | disk phase margin [deg] | loop-at-a-time GM (min) | "
-                 "loop-at-a-time PM (min) [deg] | extra delay kept stable [periods] |",
-             "|---|---|---|---|---|---|---|"]
+    lines = [
+        "## Stability margins of the unconstrained laws (scripts/bench_margins.py)",
+        "",
+        "Linear model of eq. 3, loop broken at the plant input (six rotors), one sample of computation delay; "
+        "python-control disk margins (balanced) for the multivariable loop, loop at a time per rotor beside it.",
+        "",
+        "| law | disk margin | disk gain margin | disk phase margin [deg] | loop-at-a-time GM (min) | "
+        "loop-at-a-time PM (min) [deg] | extra delay kept stable [periods] |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for name, m in mar["analytic"].items():
         lat = m["loop_at_a_time"]
-        lines.append(f"| {name} | {m['disk_margin']:.3f} | {m['disk_gain_margin']:.2f} | {m['disk_phase_margin_deg']:.1f} | "
-                     f"{min(c['gain_margin'] for c in lat):.2f} | {min(c['phase_margin_deg'] for c in lat):.1f} | "
-                     f"{m['delay_margin_extra_steps']} |")
+        lines.append(
+            f"| {name} | {m['disk_margin']:.3f} | {m['disk_gain_margin']:.2f} | {m['disk_phase_margin_deg']:.1f} | "
+            f"{min(c['gain_margin'] for c in lat):.2f} | {min(c['phase_margin_deg'] for c in lat):.1f} | "
+            f"{m['delay_margin_extra_steps']} |"
+        )
     lines += ["", "Delay check in the nonlinear simulation (nominal scenario, the command acting d periods late):", ""]
     for controller, c in mar["nonlinear_delay_check"].items():
         name = "mpc_flight" if controller == "mpc" else "pid"
-        lines.append(f"- {controller}: first failing delay {c['first_failing_delay_steps']} periods; the linear analysis "
-                     f"is stable up to {1 + mar['analytic'][name]['delay_margin_extra_steps']} periods of delay.")
+        lines.append(
+            f"- {controller}: first failing delay {c['first_failing_delay_steps']} periods; the linear analysis "
+            f"is stable up to {1 + mar['analytic'][name]['delay_margin_extra_steps']} periods of delay."
+        )
     lines += ["", "Plots: `margins_bode.png`, `margins_nyquist.png` (bench_out/).", ""]
     return lines
 
@@ -119,11 +158,17 @@ def readme_block(flight) -> str:
         return "(run scripts/bench_flight.py, then scripts/results.py)"
     runs = flight["cases"]["nominal"]
     rows = ["| nominal, eq. 7 from the ground | " + " | ".join(CHANNELS) + " |", "|---|---|---|---|---|"]
-    for key, label in (("mpc_paper", "MPC `paper` profile"), ("mpc_flight", "MPC `flight` profile (default)"),
-                       ("pid", "cascaded PID")):
+    for key, label in (
+        ("mpc_paper", "MPC `paper` profile"),
+        ("mpc_flight", "MPC `flight` profile (default)"),
+        ("pid", "cascaded PID"),
+    ):
         ch = runs[key]["channels"]
-        rows.append(f"| {label}: overshoot / 2 % settling | " + " | ".join(
-            f"{ch[c]['overshoot_pct']:.1f} % / {_num(ch[c]['settling_time_s'])} s" for c in CHANNELS) + " |")
+        rows.append(
+            f"| {label}: overshoot / 2 % settling | "
+            + " | ".join(f"{ch[c]['overshoot_pct']:.1f} % / {_num(ch[c]['settling_time_s'])} s" for c in CHANNELS)
+            + " |"
+        )
     return "\n".join(rows)
 
 
@@ -134,8 +179,13 @@ def main() -> int:
     args = parser.parse_args()
     bench = Path(args.bench)
     flight, env, mar = (_load(bench, n) for n in ("flight.json", "envelope.json", "margins.json"))
-    lines = ["# Measured results", "", "Generated by `scripts/results.py` from the benchmarks' JSON; do not edit by "
-             "hand. Machine: the project's 2-core VM.", ""]
+    lines = [
+        "# Measured results",
+        "",
+        "Generated by `scripts/results.py` from the benchmarks' JSON; do not edit by "
+        "hand. Machine: the project's 2-core VM.",
+        "",
+    ]
     lines += flight_section(flight) + envelope_section(env) + margins_section(mar)
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)

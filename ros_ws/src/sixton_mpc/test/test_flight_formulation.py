@@ -49,37 +49,30 @@ def test_terminal_weight_is_the_lqr_cost_to_go(model):
 
 
 def test_condensed_cost_with_terminal_weight_equals_the_stage_sum(model):
+    """1/2 w'Hw + c'w differs from the stage-by-stage cost (stages, x(N)'s terminal weight, the
+    input weight) only by terms that do not depend on w: compared as differences of two inputs."""
     s = MpcSettings(terminal_cost="lqr", input_rate_weight=0.0, null_space_weight=0.0, input_weight=1e-3,
                     reference_extrapolation=False)
     qp = condense(model, s)
     P = terminal_weight(model, s)
-    rng = np.random.default_rng(3)
-    x0, r, d = rng.normal(size=8) * 0.1, rng.normal(size=8) * 0.1, np.zeros(4)
-    u = rng.normal(size=6) * 0.1
-    w = np.concatenate([u, [0.0, 0.0]])
     W2 = np.diag(np.square(s.state_weights))
-    x, total = x0, 0.0
-    for k in range(s.horizon):
-        x = model.A @ x + model.B @ u
-        e = x - r
-        total += e @ W2 @ e
-    total += (x - r) @ P @ (x - r) + s.input_weight**2 * 6 * 0 + s.input_weight**2 * (u @ u)
-    c = qp.linear_term(x0, r, d, np.zeros(6))
-    # 1/2 w'Hw + c'w differs from the cost by terms that do not depend on w
-    def cost(wv):
-        return 0.5 * wv @ qp.H @ wv + c @ wv
+    rng = np.random.default_rng(3)
+    x0, r = rng.normal(size=8) * 0.1, rng.normal(size=8) * 0.1
+    c = qp.linear_term(x0, r, np.zeros(4), np.zeros(6))
 
-    def direct(uv):
-        xv, tot = x0, 0.0
+    def condensed(u):
+        w = np.concatenate([u, [0.0, 0.0]])
+        return 0.5 * w @ qp.H @ w + c @ w
+
+    def direct(u):
+        x, total = x0, 0.0
         for _ in range(s.horizon):
-            xv = model.A @ xv + model.B @ uv
-            tot += (xv - r) @ W2 @ (xv - r)
-        return tot + (xv - r) @ P @ (xv - r) + s.input_weight**2 * (uv @ uv)
+            x = model.A @ x + model.B @ u
+            total += (x - r) @ W2 @ (x - r)
+        return total + (x - r) @ P @ (x - r) + s.input_weight**2 * (u @ u)
 
-    u2 = rng.normal(size=6) * 0.1
-    w2 = np.concatenate([u2, [0.0, 0.0]])
-    assert cost(w) - cost(w2) == pytest.approx(direct(u) - direct(u2), rel=1e-8)
-    assert total == pytest.approx(direct(u), rel=1e-12)
+    u1, u2 = rng.normal(size=6) * 0.1, rng.normal(size=6) * 0.1
+    assert condensed(u1) - condensed(u2) == pytest.approx(direct(u1) - direct(u2), rel=1e-8)
 
 
 def test_rigid_body_terms_against_the_rotation_kinematics():
@@ -166,7 +159,7 @@ def test_linear_law_equals_the_controller_near_hover(vehicle):
     rng = np.random.default_rng(7)
     r = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])
     q = None
-    for k in range(40):
+    for _ in range(40):
         y = r + rng.normal(size=8) * 1e-5   # small: the kinematics' terms are of second order
         u_ctl = ctl.model.normalised_from_mv(ctl.step(y, r).mv)
         if q is None:  # the observer starts at the first state with d = 0, u_prev = 0
@@ -186,4 +179,4 @@ def test_linear_law_equals_the_controller_near_hover(vehicle):
             q_new = law.A @ q_dev + law.B @ dev
             q_new[:8] += r
             q = q_new
-        assert np.allclose(u_ctl, u_lin, rtol=1e-4, atol=1e-9), (k, u_ctl, u_lin)
+        assert np.allclose(u_ctl, u_lin, rtol=1e-4, atol=1e-9), (u_ctl, u_lin)

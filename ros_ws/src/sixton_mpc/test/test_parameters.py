@@ -27,7 +27,8 @@ def vehicle():
 def test_every_settings_field_is_a_declared_parameter_and_nothing_else():
     assert set(MPC_FIELDS) == {f.name for f in dataclasses.fields(MpcSettings)}
     assert set(SOLVER_FIELDS) == {f.name for f in dataclasses.fields(SolverSettings)}
-    assert {n.removeprefix("observer_") for n in OBSERVER_FIELDS} == {f.name for f in dataclasses.fields(ObserverSettings)}
+    observer_fields = {f.name for f in dataclasses.fields(ObserverSettings)}
+    assert {n.removeprefix("observer_") for n in OBSERVER_FIELDS} == observer_fields
     assert len(LAW_FIELDS) == len(MPC_FIELDS) + len(SOLVER_FIELDS) + len(OBSERVER_FIELDS) + len(ENVELOPE_FIELDS)
 
 
