@@ -287,12 +287,20 @@ class SimNode(Node):
             self.timing_log.close()
 
 
+FINAL_ACK_TIMEOUT_S = 15.0  # the readers' last chance to catch up at the end of a run [s]
+
+
 def _fly(node: SimNode, loop) -> None:
     loop.spin_until(lambda: node.finished)
     if node.finished:
-        # the last state must reach every reader (the recorder) before the writer goes away
+        # Every state must reach every reader (the recorder) before the writer goes away: what a
+        # reader has not acknowledged when this process exits is lost without a DDS lost-sample
+        # event. A recorder that fell 2000 steps behind needed more than the 2 s this waited
+        # before: tests/test_faults.py then found 17 states missing beyond the ones reported lost.
+        # In a normal run every reader is up to date and this returns at once.
+        deadline = time.monotonic() + FINAL_ACK_TIMEOUT_S
         for pub in (node.state_pub, node.status_pub, node.clock_pub):
-            pub.wait_for_all_acked(Duration(seconds=2.0))
+            pub.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
 
 
 def main(args=None) -> int:
