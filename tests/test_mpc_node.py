@@ -174,7 +174,8 @@ def test_nan_and_stale_states_give_the_failsafe(ros_domain):
 @pytest.mark.parametrize(("param", "message"), [("horizon:=0", "horizon"), ("solver:=cvx", "solver must be"),
                                                 ("state_weights:=[1.0, 2.0]", "state_weights"),
                                                 ("control_horizon:=30", "control_horizon"),
-                                                ("envelope_error_max:=[1.0, 2.0]", "envelope 'error_max'"),
+                                                ("envelope_error_max:=[1.0, 2.0]",
+                                                 "'envelope_error_max' must be a list of 8"),
                                                 ("envelope_state_min:=[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 200.0, 0.0]",
                                                  "envelope 'state_max'")])
 def test_bad_parameters_exit_with_a_message(ros_domain, param, message):

@@ -56,7 +56,9 @@ def check_certified_statuses(run_dir):
     assert len(bounds) == 1 and bounds.pop() > statuses[0].iteration_limit > 0
     assert all(s.within_certified_envelope for s in statuses)
     assert all(s.iterations <= s.iteration_bound for s in statuses)
-    solved = [s for s in statuses if s.solver_status == 1]  # SOLVER_SOLVED
+    from sixton_msgs.msg import ControllerStatus
+
+    solved = [s for s in statuses if s.solver_status == ControllerStatus.SOLVER_SOLVED]
     assert len(solved) >= 0.99 * len(statuses)
     assert all(0 <= s.suboptimality_bound <= 1.01e-3 * max(1.0, abs(s.cost)) for s in solved)
 

@@ -15,11 +15,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from .scenario import CONTROLLER_NODE_KEYS as NODE_KEYS
 from .scenario import Scenario
 
-# parameters of the controller nodes that configure the node, not the control law
-NODE_KEYS = {"vehicle_params_file", "stale_timeout_s", "failsafe_mv_scale", "autostart", "queue_depth",
-             "sync_reference", "use_sim_time"}
 SHAPER_NODE_KEYS = {"sample_time_s", "use_sim_time", "schedule"}
 
 

@@ -34,11 +34,52 @@ TOP_KEYS = {"name", "description", "controller", "mode", "duration_s", "setpoint
 SETPOINT_KEYS = {"time_s", "roll", "pitch", "yaw", "altitude"}
 DISTURBANCE_KEYS = {"wind_up", "battery", "altitude_noise_m", "attitude_noise_rad", "noise_seed",
                     "command_delay_steps"}
-SHAPER_KEYS = {"mode", "rate_limits", "acceleration_limits"}
+def _shaper_keys() -> set[str]:
+    """The shaper block's keys: the fields of its settings dataclass (one schema)."""
+    import dataclasses
+
+    from sixton_core.reference_shaper import ShaperSettings
+
+    return {f.name for f in dataclasses.fields(ShaperSettings)}
 
 
 class ScenarioError(ValueError):
     """A scenario file is unreadable or has a wrong, missing or unknown field."""
+
+
+# parameters of the controller nodes that configure the node, not the control law
+# (sixton_mpc/controller_node_base.py declares them for both controllers)
+CONTROLLER_NODE_KEYS = {"vehicle_params_file", "stale_timeout_s", "failsafe_mv_scale", "autostart", "queue_depth",
+                        "sync_reference", "use_sim_time"}
+
+
+def check_controller_block(controller: str, block: dict, where: str) -> None:
+    """A scenario's ``mpc:`` or ``pid:`` block against the controller's schema (every name, type
+    and range), before any process starts; ScenarioError naming the key."""
+    law = {k: v for k, v in block.items() if k not in CONTROLLER_NODE_KEYS}
+    try:
+        if controller == "mpc":
+            from sixton_mpc.parameters import settings_of
+
+            settings_of(law)
+        else:
+            from sixton_baseline.pid import pid_settings_of
+
+            pid_settings_of(law)
+    except ValueError as exc:
+        raise ScenarioError(f"{where}: {exc}") from None
+    for key in ("stale_timeout_s", "failsafe_mv_scale"):
+        if key in block:
+            _number(block[key], f"{where}.{key}", 0.0)
+
+
+def check_shaper_block(block: dict, where: str = "shaper") -> None:
+    from sixton_core.reference_shaper import ShaperConfigError, ShaperSettings
+
+    try:
+        ShaperSettings(**{k: tuple(v) if isinstance(v, list) else v for k, v in block.items()}).validate()
+    except (ShaperConfigError, TypeError) as exc:
+        raise ScenarioError(f"{where}: {exc}") from None
 
 
 def _number(value, where: str, minimum: float | None = None) -> float:
@@ -100,6 +141,8 @@ class Scenario:
         out = dataclasses.replace(self)
         if controller:
             out.controller = _choice(controller, "controller", ("mpc", "pid"))
+            block = out.mpc if out.controller == "mpc" else out.pid
+            check_controller_block(out.controller, block, out.controller)
         if mode:
             out.mode = _choice(mode, "mode", ("lockstep", "realtime"))
         if duration_s is not None:
@@ -140,10 +183,19 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
     if any(b <= a for a, b in itertools.pairwise(times)):
         raise ScenarioError("setpoints: time_s must increase strictly")
     dist = _mapping(data.get("disturbances"), "disturbances", DISTURBANCE_KEYS)
-    shaper = _mapping(data.get("shaper"), "shaper", SHAPER_KEYS)
+    shaper = _mapping(data.get("shaper"), "shaper", _shaper_keys())
     for key in ("mpc", "pid", "expect"):
         if not isinstance(data.get(key, {}) or {}, dict):
             raise ScenarioError(f"{key}: expected a mapping")
+    controller = _choice(data["controller"], "controller", ("mpc", "pid"))
+    other = "pid" if controller == "mpc" else "mpc"
+    if data.get(other):
+        raise ScenarioError(f"{other}: a block for the {other.upper()}, but the scenario flies the "
+                            f"{controller.upper()} (controller: {controller}); move it to '{controller}:' or drop it")
+    if data.get(controller):
+        check_controller_block(controller, data[controller], controller)
+    if shaper:
+        check_shaper_block(shaper)
     seed = dist.get("noise_seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise ScenarioError(f"disturbances.noise_seed: expected an int >= 0, got {seed!r}")
@@ -155,7 +207,7 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         raise ScenarioError("description: expected a string")
     return Scenario(
         name=str(data.get("name", name)), description=description,
-        controller=_choice(data["controller"], "controller", ("mpc", "pid")),
+        controller=controller,
         mode=_choice(data.get("mode", "lockstep"), "mode", ("lockstep", "realtime")),
         duration_s=_number(data["duration_s"], "duration_s", 0.01), setpoints=parsed_sp,
         wind_up=_profile(dist["wind_up"], "disturbances.wind_up") if "wind_up" in dist else [[0.0, 0.0]],

@@ -226,10 +226,10 @@ class CascadedPid:
                              violation=0.0, slack_stage=0.0, slack_terminal=0.0, saturated=saturated)
 
 
-def build_pid(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> CascadedPid:
-    """A CascadedPid from a flat parameter mapping (the PidGains fields and ``sample_time_s``,
-    each optional: missing ones keep PidGains' defaults); an unknown name or a wrong type is a
-    PidConfigError naming it."""
+def pid_settings_of(params: dict) -> tuple[PidGains, float]:
+    """(gains, sample time [s]) of a flat parameter mapping (the PidGains fields and
+    ``sample_time_s``, each optional: missing ones keep PidGains' defaults), validated; an
+    unknown name or a wrong type is a PidConfigError naming it."""
     import dataclasses
 
     defaults = {f.name: f.default for f in dataclasses.fields(PidGains)}
@@ -251,7 +251,15 @@ def build_pid(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> Cascade
         elif isinstance(value, bool) or not isinstance(value, (int, float)):
             raise PidConfigError(f"parameter '{name}' must be a number, got {value!r}")
         gains[name] = value
-    return CascadedPid(vehicle, PidGains(**gains), sample_time_s=float(dt), failsafe_mv_scale=failsafe_mv_scale)
+    result = PidGains(**gains)
+    result.validate()
+    return result, float(dt)
+
+
+def build_pid(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> CascadedPid:
+    """A CascadedPid from a flat parameter mapping (pid_settings_of)."""
+    gains, dt = pid_settings_of(params)
+    return CascadedPid(vehicle, gains, sample_time_s=dt, failsafe_mv_scale=failsafe_mv_scale)
 
 
 def pid_linear_law(pid: CascadedPid) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

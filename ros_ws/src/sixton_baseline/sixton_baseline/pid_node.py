@@ -6,7 +6,7 @@ import sys
 
 from sixton_mpc.controller_node_base import ControllerNodeBase, describe, run
 
-from .pid import CascadedPid, PidGains
+from .pid import CascadedPid, PidGains, build_pid
 
 _D = PidGains()
 # name: (default, description)
@@ -39,12 +39,8 @@ class PidNode(ControllerNodeBase):
             self.declare_parameter(name, default, describe(text))
 
     def build_law(self, vehicle, failsafe_mv_scale: float) -> CascadedPid:
-        p = {name: self.get_parameter(name).value for name in PID_PARAMETERS}
-        dt = p.pop("sample_time_s")
-        if not 0 < dt <= 1:
-            raise ValueError(f"parameter 'sample_time_s' must be in (0, 1] s, got {dt}")
-        gains = PidGains(**{k: tuple(v) if isinstance(v, list) else v for k, v in p.items()})
-        return CascadedPid(vehicle, gains, sample_time_s=dt, failsafe_mv_scale=failsafe_mv_scale)
+        return build_pid(vehicle, {name: self.get_parameter(name).value for name in PID_PARAMETERS},
+                         failsafe_mv_scale=failsafe_mv_scale)
 
 
 def main(args=None) -> int:

@@ -44,9 +44,10 @@ class OperatingEnvelope:
 
     # |x - r| per state [rad, rad/s, rad, rad/s, rad, rad/s, m, m/s]; yaw error wraps to +-pi
     error_max: tuple = (0.6, 4.0, 0.6, 4.0, math.pi, 4.0, 10.0, 15.0)
-    # reference box per state [same units]: tilt set-points within the soft limits, climb <= 10 m/s
-    reference_min: tuple = (-math.pi / 4, -2.0, -math.pi / 4, -2.0, -math.pi, -2.0, 0.0, -10.0)
-    reference_max: tuple = (math.pi / 4, 2.0, math.pi / 4, 2.0, math.pi, 2.0, 100.0, 10.0)
+    # reference box per state [same units]: tilt set-points within the soft limits, climb <= 10 m/s;
+    # rates up to 4 rad/s: the flight profile returns its tilt references after lift-off at 3 rad/s
+    reference_min: tuple = (-math.pi / 4, -4.0, -math.pi / 4, -4.0, -math.pi, -4.0, 0.0, -10.0)
+    reference_max: tuple = (math.pi / 4, 4.0, math.pi / 4, 4.0, math.pi, 4.0, 100.0, 10.0)
     # |d| of the disturbance estimate [rad/s^2 roll, pitch, yaw; m/s^2 vertical]
     disturbance_max: tuple = (5.0, 5.0, 5.0, 10.0)
     # the measured state itself [same units]: above the ground, tilt and climb within what the

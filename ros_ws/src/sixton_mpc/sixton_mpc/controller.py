@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import solve_discrete_are
 from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings
+from sixton_msgs.msg import ControllerStatus
 
 from . import gpad
 from .certification import OperatingEnvelope, certify_solver
@@ -30,8 +31,12 @@ from .formulation import (
     rigid_body_terms,
 )
 
-# ControllerStatus.solver_status values (sixton_msgs/ControllerStatus)
-SOLVER_NONE, SOLVER_SOLVED, SOLVER_MAX_ITERATIONS, SOLVER_INFEASIBLE, SOLVER_INVALID_INPUT = range(5)
+# ControllerStatus.solver_status values, taken from the message (the contract)
+SOLVER_NONE = ControllerStatus.SOLVER_NONE
+SOLVER_SOLVED = ControllerStatus.SOLVER_SOLVED
+SOLVER_MAX_ITERATIONS = ControllerStatus.SOLVER_MAX_ITERATIONS
+SOLVER_INFEASIBLE = ControllerStatus.SOLVER_INFEASIBLE
+SOLVER_INVALID_INPUT = ControllerStatus.SOLVER_INVALID_INPUT
 
 
 @dataclass(frozen=True)

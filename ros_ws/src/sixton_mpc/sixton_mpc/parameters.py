@@ -149,8 +149,9 @@ def resolve(params: dict) -> dict:
     return base
 
 
-def build_controller(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> MpcController:
-    """An MpcController from a flat parameter mapping (see the module docstring)."""
+def settings_of(params: dict) -> tuple[MpcSettings, SolverSettings, ObserverSettings, OperatingEnvelope]:
+    """The settings dataclasses of a flat parameter mapping, each validated (MpcConfigError
+    naming the field); nothing is condensed or solved."""
     p = resolve(params)
     settings = MpcSettings(**{name: tuple(p[name]) if isinstance(p[name], list) else p[name]
                               for name in MPC_FIELDS})
@@ -158,6 +159,15 @@ def build_controller(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> 
     envelope = OperatingEnvelope(**{name.removeprefix("envelope_"): tuple(p[name]) for name in ENVELOPE_FIELDS})
     observer = ObserverSettings(**{name.removeprefix("observer_"): tuple(p[name]) if isinstance(p[name], list)
                                    else p[name] for name in OBSERVER_FIELDS})
+    settings.validate()
+    solver.validate()
+    envelope.validate()
+    return settings, solver, observer, envelope
+
+
+def build_controller(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> MpcController:
+    """An MpcController from a flat parameter mapping (see the module docstring)."""
+    settings, solver, observer, envelope = settings_of(params)
     return MpcController(vehicle, settings, solver, observer,
                          failsafe_mv_scale=failsafe_mv_scale, envelope=envelope)
 

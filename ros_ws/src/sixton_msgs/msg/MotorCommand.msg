@@ -6,9 +6,10 @@ std_msgs/Header header
 # sequence of the VehicleState this command answers (lockstep pairs state and command on it) [-]
 uint64 state_sequence
 
-# Commanded MV per rotor [(RPS)^2], index i = rotor i+1 in the order of the paper's eq. 3:
-#   rotor 1 (upper) and 2 (lower): arm A, at +l_f forward, -l_s lateral (right);
-#   rotor 3 (upper) and 4 (lower): arm B, at -l_b = -alpha*l_f (rear), on the centre line;
-#   rotor 5 (upper) and 6 (lower): arm C, at +l_f forward, +l_s lateral (left).
+# Commanded MV per rotor [(RPS)^2], index i = rotor i+1 in the order of the paper's eq. 3;
+# positions in body FLU [m] (x forward, y left), as sixton_sim/vehicle.py places them:
+#   rotor 1 (upper) and 2 (lower): arm A, at x = -l_f (rear), y = -l_s (right);
+#   rotor 3 (upper) and 4 (lower): arm B, at x = +l_b = +alpha*l_f (front), y = 0;
+#   rotor 5 (upper) and 6 (lower): arm C, at x = -l_f (rear), y = +l_s (left).
 # Upper rotors 1,3,5 and lower rotors 2,4,6 spin in opposite directions.
 float64[6] mv
