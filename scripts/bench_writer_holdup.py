@@ -43,8 +43,8 @@ def reader() -> None:
 def one_run() -> dict[str, float]:
     """Worst publish() time [s] per phase of one run."""
     import rclpy
+    from sixton_core import topics
     from sixton_msgs.msg import MotorCommand
-    from sixton_sim import topics
 
     rclpy.init()
     node = rclpy.create_node("holdup_writer")

@@ -9,8 +9,8 @@ import time
 import pytest
 import rclpy
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
+from sixton_core import topics
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
-from sixton_sim import topics
 from testenv import child_env
 
 MPC = f"{get_package_prefix('sixton_mpc')}/lib/sixton_mpc/mpc_node"

@@ -18,8 +18,8 @@ sys.path.insert(0, str(REPO / "scripts"))
 
 def test_replayed_states_make_a_fresh_mpc_command_what_was_recorded(flown, ros_domain):
     from ament_index_python.packages import get_package_prefix, get_package_share_directory
+    from sixton_core import topics
     from sixton_msgs.msg import MotorCommand
-    from sixton_sim import topics
     from sixton_tools.replay_node import replay
 
     run = flown("nominal_mpc")

@@ -235,8 +235,8 @@ class Orchestrator:
         group = ProcessGroup(self.run_dir / "logs", env)
         import rclpy
         from rosgraph_msgs.msg import Clock
+        from sixton_core import topics
         from sixton_msgs.msg import SimulatorStatus
-        from sixton_sim import topics
 
         rclpy.init()
         self.node = rclpy.create_node("sixton_orchestrator")

@@ -6,8 +6,8 @@ import sys
 
 import rclpy
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sixton_core.node_runner import run_node
 from sixton_msgs.msg import MotorCommand, VehicleState
-from sixton_sim.node_runner import run_node
 
 
 def make_node():

@@ -2,9 +2,9 @@
 import sys
 
 import rclpy
+from sixton_core import topics
+from sixton_core.node_runner import run_node
 from sixton_msgs.msg import VehicleState
-from sixton_sim import topics
-from sixton_sim.node_runner import run_node
 
 
 def make_node():

@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from sixton_mpc.controller import SOLVER_NONE, ControlResult
+from sixton_core.control_result import SOLVER_NONE, ControlResult
 
 
 class PidConfigError(ValueError):

@@ -1,10 +1,11 @@
 """pid_node: the cascaded-PID baseline as a managed node, with the MPC node's topics, messages,
-status and failsafe (both share sixton_mpc.controller_node_base)."""
+status and failsafe (both share sixton_core.controller_node_base)."""
 from __future__ import annotations
 
 import sys
 
-from sixton_mpc.controller_node_base import ControllerNodeBase, describe, run
+from sixton_core.controller_node_base import ControllerNodeBase, describe, run
+from sixton_sim.vehicle import load_vehicle
 
 from .pid import CascadedPid, PidGains, build_pid
 
@@ -29,6 +30,7 @@ PID_PARAMETERS = {
 
 
 class PidNode(ControllerNodeBase):
+    load_vehicle = staticmethod(load_vehicle)
     controller_name = "pid"
 
     def __init__(self):

@@ -14,11 +14,11 @@ import sys
 
 import numpy as np
 from rclpy.node import Node
+from sixton_core import topics
+from sixton_core.controller_node_base import describe
+from sixton_core.node_runner import run_node
 from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
-from sixton_mpc.controller_node_base import describe
 from sixton_msgs.msg import FlightReference, VehicleState
-from sixton_sim import topics
-from sixton_sim.node_runner import run_node
 
 
 class ShaperNode(Node):

@@ -9,12 +9,19 @@ carries E d, so the MPC settles on the reference instead of an offset.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import solve_discrete_are
+from sixton_core.control_result import (
+    SOLVER_INFEASIBLE,
+    SOLVER_INVALID_INPUT,
+    SOLVER_MAX_ITERATIONS,
+    SOLVER_NONE,
+    SOLVER_SOLVED,
+    ControlResult,
+)
 from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings
-from sixton_msgs.msg import ControllerStatus
 
 from . import gpad
 from .certification import OperatingEnvelope, certify_solver
@@ -30,13 +37,6 @@ from .formulation import (
     prediction_model,
     rigid_body_terms,
 )
-
-# ControllerStatus.solver_status values, taken from the message (the contract)
-SOLVER_NONE = ControllerStatus.SOLVER_NONE
-SOLVER_SOLVED = ControllerStatus.SOLVER_SOLVED
-SOLVER_MAX_ITERATIONS = ControllerStatus.SOLVER_MAX_ITERATIONS
-SOLVER_INFEASIBLE = ControllerStatus.SOLVER_INFEASIBLE
-SOLVER_INVALID_INPUT = ControllerStatus.SOLVER_INVALID_INPUT
 
 
 @dataclass(frozen=True)
@@ -130,25 +130,6 @@ PROFILES = {"paper": (MpcSettings(), SolverSettings(), ObserverSettings()),
             # variable scaling on: with the flight profile's rows it halves GPAD's p99 on the stress
             # scenarios (scripts/bench_flight.py)
             "flight": (FLIGHT_SETTINGS, SolverSettings(scale_variables=True), FLIGHT_OBSERVER)}
-
-
-@dataclass
-class ControlResult:
-    """One control step: the motor command and everything ControllerStatus reports."""
-
-    mv: np.ndarray
-    solver_status: int
-    iterations: int
-    solve_time_s: float
-    cost: float
-    violation: float
-    slack_stage: float
-    slack_terminal: float
-    saturated: bool
-    failsafe_reason: str = ""
-    disturbance: np.ndarray = field(default_factory=lambda: np.zeros(4))
-    within_envelope: bool = False  # the step's QP lies in the envelope the iteration bound covers
-    suboptimality_bound: float = -1.0  # certified V(w) - V* from GPAD's duals; -1: not certified
 
 
 class _OsqpSolver:

@@ -4,13 +4,16 @@ from __future__ import annotations
 
 import sys
 
+from sixton_core.controller_node_base import ControllerNodeBase, describe, run
+from sixton_sim.vehicle import load_vehicle
+
 from .controller import PROFILES, MpcController
-from .controller_node_base import ControllerNodeBase, describe, run
 from .formulation import MpcConfigError
 from .parameters import LAW_FIELDS, build_controller, defaults
 
 
 class MpcNode(ControllerNodeBase):
+    load_vehicle = staticmethod(load_vehicle)
     controller_name = "mpc"
 
     def __init__(self):

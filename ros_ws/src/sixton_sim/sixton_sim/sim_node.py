@@ -20,10 +20,10 @@ from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescri
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
+from sixton_core import topics
+from sixton_core.node_runner import run_node
 from sixton_msgs.msg import MotorCommand, SimulatorStatus, VehicleState
 
-from . import topics
-from .node_runner import run_node
 from .simulator import CommandError, Disturbances, Profile, ProfileError, SixtonSimulator
 from .vehicle import VehicleConfigError, VehicleParams, default_params_path
 

@@ -188,6 +188,11 @@ def default_params_path() -> Path:
     return Path(get_package_share_directory("sixton_sim")) / "config" / "sixton_vehicle.yaml"
 
 
+def load_vehicle(path: str | Path = "") -> VehicleParams:
+    """The vehicle constants of ``path``; "" for the installed config/sixton_vehicle.yaml."""
+    return VehicleParams.from_yaml(path or default_params_path())
+
+
 def quat_to_rotation(q: np.ndarray) -> np.ndarray:
     """Rotation matrix body->world of the unit quaternion q = [w, x, y, z]."""
     w, x, y, z = q

@@ -18,8 +18,8 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
-from sixton_sim import topics
-from sixton_sim.node_runner import run_node
+from sixton_core import topics
+from sixton_core.node_runner import run_node
 
 from .bag import BagError, BagWriter
 from .msgdefs import message_class

@@ -19,7 +19,7 @@ def replay(bag, topics: set[str] | None = None, rate: str = "realtime", recover:
            node=None, start_delay_s: float = 1.0, progress=None, until_s: float | None = None) -> int:
     """Publish the bag's messages (up to ``until_s`` of recorded time); returns how many."""
     import rclpy
-    from sixton_sim import topics as t
+    from sixton_core import topics as t
 
     own = node is None
     if own:

@@ -21,9 +21,9 @@ import rerun as rr
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from sixton_core import topics
+from sixton_core.node_runner import run_node
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
-from sixton_sim import topics
-from sixton_sim.node_runner import run_node
 
 from .rerun_view import blueprint, disable_analytics, pose_columns, scalar_columns, vehicle_geometry
 

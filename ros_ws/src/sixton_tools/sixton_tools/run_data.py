@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from mcap.records import Schema
 from mcap_ros2.decoder import DecoderFactory
-from sixton_sim.topics import stamp_seconds
+from sixton_core.topics import stamp_seconds
 
 from .bag import BagError, read_bag
 

@@ -6,7 +6,7 @@ import pytest
 import rclpy
 from rcl_interfaces.srv import GetParameters
 from rclpy.node import Node
-from sixton_sim.hot_loop import HotLoop
+from sixton_core.hot_loop import HotLoop
 from std_msgs.msg import Int64
 
 

@@ -20,11 +20,9 @@ from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, State, TransitionCallbackReturn
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
-from sixton_sim import topics
-from sixton_sim.node_runner import run_node
-from sixton_sim.vehicle import VehicleConfigError, VehicleParams, default_params_path
 
-from .formulation import MpcConfigError
+from . import topics
+from .node_runner import run_node
 
 
 def describe(text: str, lo: float | None = None, hi: float | None = None, integer: bool = False,
@@ -40,9 +38,11 @@ def describe(text: str, lo: float | None = None, hi: float | None = None, intege
 
 
 class ControllerNodeBase(LifecycleNode):
-    """Subclasses set ``controller_name`` and implement declare_law_parameters() and build_law()."""
+    """Subclasses set ``controller_name`` and ``load_vehicle`` (path, "" for the installed default ->
+    the vehicle constants) and implement declare_law_parameters() and build_law()."""
 
     controller_name = ""
+    load_vehicle = None
 
     def __init__(self, node_name: str):
         super().__init__(node_name)
@@ -78,7 +78,7 @@ class ControllerNodeBase(LifecycleNode):
     def declare_law_parameters(self) -> None:
         raise NotImplementedError
 
-    def build_law(self, vehicle: VehicleParams, failsafe_mv_scale: float):
+    def build_law(self, vehicle, failsafe_mv_scale: float):
         """Return an object with step(x, r) -> ControlResult, failsafe(reason) -> ControlResult,
         and attributes solver_name, iteration_limit, iteration_bound."""
         raise NotImplementedError
@@ -86,10 +86,9 @@ class ControllerNodeBase(LifecycleNode):
     # --- lifecycle --------------------------------------------------------------------------
     def on_configure(self, state: State) -> TransitionCallbackReturn:
         try:
-            path = self.get_parameter("vehicle_params_file").value or str(default_params_path())
-            vehicle = VehicleParams.from_yaml(path)
+            vehicle = type(self).load_vehicle(self.get_parameter("vehicle_params_file").value)
             self.law = self.build_law(vehicle, self.get_parameter("failsafe_mv_scale").value)
-        except (MpcConfigError, VehicleConfigError, ValueError) as exc:
+        except ValueError as exc:   # every configuration error of the laws and the constants is one
             self.get_logger().error(f"configure failed: {exc}")
             return TransitionCallbackReturn.FAILURE
         self.stale_timeout_s = self.get_parameter("stale_timeout_s").value
