@@ -23,6 +23,7 @@ from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, Veh
 
 from . import topics
 from .node_runner import run_node
+from .pairing import StateReferencePairing
 
 
 def describe(text: str, lo: float | None = None, hi: float | None = None, integer: bool = False,
@@ -62,14 +63,11 @@ class ControllerNodeBase(LifecycleNode):
         self.declare_law_parameters()
         self.law = None
         self.active = False
-        self.reference = None
-        self._references = {}
-        self._pending = []
+        self.pairing = StateReferencePairing(sync=False)
         self.last_state = None
         self.last_state_wall = None
         self._pubs, self._subs, self._timer = [], [], None
         self._command = MotorCommand()
-        self._answered = None
         self._arrival_wall = time.perf_counter()
         self._status = ControllerStatus()
         self._status.controller = self.controller_name
@@ -93,6 +91,7 @@ class ControllerNodeBase(LifecycleNode):
             return TransitionCallbackReturn.FAILURE
         self.stale_timeout_s = self.get_parameter("stale_timeout_s").value
         self.sync_reference = self.get_parameter("sync_reference").value
+        self.pairing = StateReferencePairing(self.sync_reference)
         # The recorder needs these writers' deep history to catch up after a stall. A stopped
         # simulator (a reliable reader that no longer acknowledges) can hold such a writer up:
         # measured, with Fast DDS's heartbeat at 10 ms the failsafe came late in 1 of 3 runs of
@@ -147,21 +146,8 @@ class ControllerNodeBase(LifecycleNode):
 
     # --- data -------------------------------------------------------------------------------
     def on_reference(self, msg: FlightReference) -> None:
-        self.reference = topics.reference_vector(msg)
-        # references by stamp: the two topics may be delivered in either order
-        self._references[(msg.header.stamp.sec, msg.header.stamp.nanosec)] = self.reference
-        while len(self._references) > 64:
-            self._references.pop(next(iter(self._references)))
-        self._drain()
-
-    def _drain(self) -> None:
-        """Answer waiting states in order, as long as each one's reference is here."""
-        while self._pending:
-            state = self._pending[0]
-            ref = self._references.get((state.header.stamp.sec, state.header.stamp.nanosec))
-            if ref is None:
-                return
-            self._pending.pop(0)
+        reference = topics.reference_vector(msg)
+        for state, ref in self.pairing.add_reference(topics.stamp_nanoseconds(msg.header.stamp), reference):
             self.answer(state, ref)
 
     def on_state(self, msg: VehicleState) -> None:
@@ -170,17 +156,11 @@ class ControllerNodeBase(LifecycleNode):
         self.last_state = msg
         self.last_state_wall = time.monotonic()
         self._arrival_wall = time.perf_counter()
-        if self.sync_reference:
-            # each state is answered with its own reference, in order; the two topics may arrive
-            # in either order, so states wait (a few) for theirs
-            self._pending.append(msg)
-            del self._pending[:-16]
-            self._drain()
-            return
-        self.answer(msg)
+        for state, ref in self.pairing.add_state(topics.stamp_nanoseconds(msg.header.stamp), msg):
+            self.answer(state, ref)
 
-    def answer(self, msg: VehicleState, reference=None) -> None:
-        if self._answered is not None and msg.sequence == self._answered and not self._status.failsafe_active:
+    def answer(self, msg: VehicleState, reference) -> None:
+        if self.pairing.is_resend(msg.sequence) and not self._status.failsafe_active:
             # a re-sent state (lockstep): the same answer again, the law does not step twice
             self._cmd_pub.publish(self._command)
             self._status_pub.publish(self._status)
@@ -188,24 +168,22 @@ class ControllerNodeBase(LifecycleNode):
         age = self.get_clock().now().nanoseconds * 1e-9 - topics.stamp_seconds(msg.header.stamp)
         if self.stale_timeout_s > 0 and age > self.stale_timeout_s:
             result = self.law.failsafe(f"state stale: {age:.3f} s old")
-        elif self.reference is None:
+        elif reference is None:
             result = self.law.failsafe("no reference received yet")
         else:
-            ref = self.reference if reference is None else reference
-            result = self.law.step(topics.state_vector(msg), ref, battery_voltage_v=msg.battery_voltage)
+            result = self.law.step(topics.state_vector(msg), reference, battery_voltage_v=msg.battery_voltage)
         self.publish(msg, result)
 
     def watchdog(self) -> None:
         if not self.active or self.last_state_wall is None:
             return
         gap = time.monotonic() - self.last_state_wall
-        if self._pending and gap > self.stale_timeout_s / 2:
+        if self.pairing.waiting and gap > self.stale_timeout_s / 2:
             # the references for these states did not come: answer them with the latest one
             self.get_logger().warning("reference for the state did not arrive: using the latest",
                                       throttle_duration_sec=1.0)
-            waiting, self._pending = self._pending, []
-            for state in waiting:
-                self.answer(state)
+            for state, ref in self.pairing.take_waiting():
+                self.answer(state, ref)
             return
         if gap > self.stale_timeout_s:
             result = self.law.failsafe(f"no state for {gap:.3f} s")
@@ -241,7 +219,7 @@ class ControllerNodeBase(LifecycleNode):
                                       "cover this step (envelope_* parameters)", throttle_duration_sec=1.0)
         self._cmd_pub.publish(cmd)
         self._status_pub.publish(st)
-        self._answered = state.sequence
+        self.pairing.mark_answered(state.sequence)
 
 
 def _autostart_then_spin(node: ControllerNodeBase, loop) -> int:
