@@ -12,14 +12,8 @@ from sixton_mpc.controller import (
 )
 from sixton_mpc.formulation import MpcSettings
 from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
-from sixton_sim.vehicle import VehicleParams, default_params_path
 
 EQ7 = np.array([math.pi / 12, 0, -math.pi / 12, 0, math.pi / 4, 0, 5.0, 0])
-
-
-@pytest.fixture(scope="module")
-def vehicle():
-    return VehicleParams.from_yaml(default_params_path())
 
 
 def fly_nonlinear(vehicle, controller, disturbances, seconds, reference=EQ7):

@@ -12,24 +12,13 @@ from sixton_mpc.formulation import (
     euler_rate_matrix,
     input_weight_matrix,
     lift_limited_tilt,
-    prediction_model,
     rigid_body_terms,
     terminal_weight,
 )
 from sixton_mpc.linear_law import mpc_linear_law
-from sixton_sim.vehicle import VehicleParams, default_params_path, quat_from_euler, quat_to_rotation
+from sixton_sim.vehicle import quat_from_euler, quat_to_rotation
 
 FLIGHT = PROFILES["flight"][0]
-
-
-@pytest.fixture(scope="module")
-def vehicle():
-    return VehicleParams.from_yaml(default_params_path())
-
-
-@pytest.fixture(scope="module")
-def model(vehicle):
-    return prediction_model(vehicle, 0.01)
 
 
 def test_terminal_weight_is_the_lqr_cost_to_go(model):

@@ -4,18 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from sixton_mpc.formulation import MpcConfigError, MpcSettings, condense, null_space, prediction_model
-from sixton_sim.vehicle import VehicleParams, default_params_path, linear_model
-
-
-@pytest.fixture(scope="module")
-def vehicle():
-    return VehicleParams.from_yaml(default_params_path())
-
-
-@pytest.fixture(scope="module")
-def model(vehicle):
-    return prediction_model(vehicle, 0.01)
+from sixton_mpc.formulation import MpcConfigError, MpcSettings, condense, null_space
+from sixton_sim.vehicle import linear_model
 
 
 @pytest.mark.parametrize(("ncy", "rows"), [(5, 87), (20, 343)])

@@ -72,7 +72,9 @@ def test_allocation_counter_catches_an_allocation(tmp_path):
     core = src / "src" / "gpad.c"
     text = core.read_text().replace("#include <string.h>", "#include <string.h>\n#include <stdlib.h>", 1)
     leak = "    { void *volatile scratch = malloc(16); free(scratch); }\n"
-    text = text.replace("    eps_g = s->settings.eps_g;", leak + "    eps_g = s->settings.eps_g;", 1)
+    anchor = "    eps_v = solve_aim_inside(s, s->settings.eps_g, s->settings.eps_v);"
+    assert anchor in text, "the planted allocation needs a line of gpad_solve to stand before"
+    text = text.replace(anchor, leak + anchor, 1)
     core.write_text(text)
     out = tmp_path / "out"
     subprocess.run(["make", "-C", str(src), f"BUILD={out}", f"{out}/gpad_test_double"], check=True,

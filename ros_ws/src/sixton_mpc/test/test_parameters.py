@@ -16,12 +16,6 @@ from sixton_mpc.parameters import (
     profile_differences,
     resolve,
 )
-from sixton_sim.vehicle import VehicleParams, default_params_path
-
-
-@pytest.fixture(scope="module")
-def vehicle():
-    return VehicleParams.from_yaml(default_params_path())
 
 
 def test_every_settings_field_is_a_declared_parameter_and_nothing_else():

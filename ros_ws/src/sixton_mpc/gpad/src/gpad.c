@@ -308,18 +308,14 @@ static void merge_rows(gpad_solver *s, const gpad_real *G) {
     }
 }
 
-int gpad_setup(gpad_solver **out, void *workspace, size_t bytes, gpad_int n, gpad_int m,
-               const gpad_real *H, const gpad_real *G, const gpad_settings *settings) {
-    gpad_solver *s;
-    carver cv;
-    gpad_real *l, *k, hmax = 0;
-    gpad_int i, j, r;
-    uintptr_t addr;
-    int err;
+/* --- setup, phase by phase ------------------------------------------------------------ */
 
-    if (!out) return GPAD_ERR_NULL_ARGUMENT;
-    *out = NULL;
-    if (!workspace || !H || (m > 0 && !G) || !settings) return GPAD_ERR_NULL_ARGUMENT;
+/* Phase 1: the arguments (sizes, workspace, settings, finite and symmetric H). */
+static int setup_check_inputs(size_t bytes, gpad_int n, gpad_int m, const gpad_real *H, const gpad_real *G,
+                              const gpad_settings *settings) {
+    gpad_real hmax = 0;
+    gpad_int i, j;
+    int err;
     if (n < 1 || m < 0) return GPAD_ERR_BAD_SIZE;
     if (bytes < layout_bytes(n, m)) return GPAD_ERR_WORKSPACE_SMALL;
     if ((err = gpad_validate_settings(settings, NULL)) != GPAD_OK) return err;
@@ -330,30 +326,41 @@ int gpad_setup(gpad_solver **out, void *workspace, size_t bytes, gpad_int n, gpa
         for (j = 0; j < i; ++j)
             if (GPAD_FABS(H[(size_t)i * n + j] - H[(size_t)j * n + i]) > 100 * GPAD_EPS_MACHINE * hmax)
                 return GPAD_ERR_NOT_POSITIVE_DEFINITE;
+    return GPAD_OK;
+}
 
-    addr = (uintptr_t)workspace;
+/* Phase 2: the solver and its arrays carved from the caller's workspace, plus the setup scratch
+ * (the Cholesky factor l and the n x n eigenproblem k). NULL if the workspace is too small. */
+static gpad_solver *setup_carve(void *workspace, size_t bytes, gpad_int n, gpad_int m, const gpad_settings *settings,
+                                gpad_real **l, gpad_real **k) {
+    carver cv;
+    gpad_solver *s;
+    uintptr_t addr = (uintptr_t)workspace;
     cv.next = (unsigned char *)workspace + (align_up(addr) - addr);
     cv.left = bytes - (align_up(addr) - addr);
     s = (gpad_solver *)carve(&cv, sizeof *s);
+    if (!s) return NULL;
     memset(s, 0, sizeof *s);
     s->n = n;
     s->m = m;
     s->settings = *settings;
-    if (!carve_all(s, &cv)) return GPAD_ERR_WORKSPACE_SMALL;
-    /* setup scratch: the Cholesky factor of H~ and the n x n eigenproblem */
-    l = (gpad_real *)carve(&cv, (size_t)n * n * sizeof(gpad_real));
-    k = (gpad_real *)carve(&cv, (size_t)n * n * sizeof(gpad_real));
-    if (!l || !k) return GPAD_ERR_WORKSPACE_SMALL;
+    if (!carve_all(s, &cv)) return NULL;
+    *l = (gpad_real *)carve(&cv, (size_t)n * n * sizeof(gpad_real));
+    *k = (gpad_real *)carve(&cv, (size_t)n * n * sizeof(gpad_real));
+    return *l && *k ? s : NULL;
+}
 
-    /* variable scaling and H~ */
+/* Phase 3: variable scaling D, H~ = D H D (symmetrised), its Cholesky factor l and H~^-1. */
+static int setup_hessian(gpad_solver *s, const gpad_real *H, gpad_real *l) {
+    gpad_int n = s->n, i, j;
     for (i = 0; i < n; ++i) {
         gpad_real hii = H[(size_t)i * n + i];
         if (!(hii > 0)) return GPAD_ERR_NOT_POSITIVE_DEFINITE;
-        s->d[i] = settings->scale_variables ? 1 / GPAD_SQRT(hii) : 1;
+        s->d[i] = s->settings.scale_variables ? 1 / GPAD_SQRT(hii) : 1;
     }
     for (i = 0; i < n; ++i)
         for (j = 0; j < n; ++j) {
-            /* symmetrise: the test above allowed rounding-level asymmetry */
+            /* symmetrise: phase 1 allowed rounding-level asymmetry */
             gpad_real hij = 0.5f * (H[(size_t)i * n + j] + H[(size_t)j * n + i]);
             s->h_scaled[(size_t)i * n + j] = s->d[i] * hij * s->d[j];
         }
@@ -366,21 +373,25 @@ int gpad_setup(gpad_solver **out, void *workspace, size_t bytes, gpad_int n, gpa
         forward(l, col, n);
         backward(l, col, n);
     }
+    return GPAD_OK;
+}
 
+/* Phase 4: merged rows scaled, G~_r = s_r u_r D (unit 2-norm in w~ with scale_rows), and the dual
+ * directions P' rows -H~^-1 G~_r' (Jacobi scaling makes M_rr = -G~_r . P_r equal to 1). */
+static void setup_rows(gpad_solver *s, const gpad_real *G) {
+    gpad_int n = s->n, i, j, r;
     merge_rows(s, G);
-    /* scaled rows G~_r = s_r u_r D, unit 2-norm in w~ if scale_rows */
     for (r = 0; r < s->mr; ++r) {
         gpad_real *g = s->g_red + (size_t)r * n, norm;
         for (j = 0; j < n; ++j) g[j] *= s->d[j];
         norm = row_norm(g, n);
-        if (settings->scale_rows) s->row_scale[r] = 1 / norm;
+        if (s->settings.scale_rows) s->row_scale[r] = 1 / norm;
         for (j = 0; j < n; ++j) g[j] *= s->row_scale[r];
     }
-    /* P' rows: -H~^-1 G~_r'; Jacobi scaling makes M_rr = -G~_r . P_r equal to 1 */
     for (r = 0; r < s->mr; ++r) {
         gpad_real *g = s->g_red + (size_t)r * n, *p = s->p_t + (size_t)r * n;
         for (i = 0; i < n; ++i) p[i] = -dot(s->h_inv + (size_t)i * n, g, n);
-        if (settings->jacobi) {
+        if (s->settings.jacobi) {
             gpad_real f = 1 / GPAD_SQRT(-dot(g, p, n));
             for (j = 0; j < n; ++j) {
                 g[j] *= f;
@@ -389,47 +400,70 @@ int gpad_setup(gpad_solver **out, void *workspace, size_t bytes, gpad_int n, gpa
             s->row_scale[r] *= f;
         }
     }
-    /* L = ||G~ H~^-1 G~'||_2 = lambda_max(L^-1 G~'G~ L^-T), an n x n eigenproblem */
+}
+
+/* Phase 5: L = ||G~ H~^-1 G~'||_2 = lambda_max(L^-1 G~'G~ L^-T), an n x n eigenproblem, taken a
+ * little larger so that 1/L stays a safe step against rounding in the eigenvalue. */
+static void setup_lipschitz(gpad_solver *s, const gpad_real *l, gpad_real *k) {
+    gpad_int n = s->n, i, j, r;
+    gpad_real *tmp = s->w_z; /* n scratch */
     memset(k, 0, (size_t)n * n * sizeof(gpad_real));
     for (r = 0; r < s->mr; ++r) {
         const gpad_real *g = s->g_red + (size_t)r * n;
         for (i = 0; i < n; ++i)
             for (j = 0; j < n; ++j) k[(size_t)i * n + j] += g[i] * g[j];
     }
-    {
-        gpad_real *tmp = s->w_z; /* n scratch */
-        for (j = 0; j < n; ++j) {
-            for (i = 0; i < n; ++i) tmp[i] = k[(size_t)i * n + j];
-            forward(l, tmp, n);
-            for (i = 0; i < n; ++i) k[(size_t)i * n + j] = tmp[i];
-        }
-        for (i = 0; i < n; ++i) { /* rows: k <- k L^-T, i.e. each row times L^-T */
-            for (j = 0; j < n; ++j) tmp[j] = k[(size_t)i * n + j];
-            forward(l, tmp, n);
-            for (j = 0; j < n; ++j) k[(size_t)i * n + j] = tmp[j];
-        }
-        for (i = 0; i < n; ++i)
-            for (j = 0; j < i; ++j) {
-                gpad_real v = 0.5f * (k[(size_t)i * n + j] + k[(size_t)j * n + i]);
-                k[(size_t)i * n + j] = k[(size_t)j * n + i] = v;
-            }
+    for (j = 0; j < n; ++j) {
+        for (i = 0; i < n; ++i) tmp[i] = k[(size_t)i * n + j];
+        forward(l, tmp, n);
+        for (i = 0; i < n; ++i) k[(size_t)i * n + j] = tmp[i];
     }
+    for (i = 0; i < n; ++i) { /* rows: k <- k L^-T, i.e. each row times L^-T */
+        for (j = 0; j < n; ++j) tmp[j] = k[(size_t)i * n + j];
+        forward(l, tmp, n);
+        for (j = 0; j < n; ++j) k[(size_t)i * n + j] = tmp[j];
+    }
+    for (i = 0; i < n; ++i)
+        for (j = 0; j < i; ++j) {
+            gpad_real v = 0.5f * (k[(size_t)i * n + j] + k[(size_t)j * n + i]);
+            k[(size_t)i * n + j] = k[(size_t)j * n + i] = v;
+        }
     s->lipschitz = s->mr > 0 ? max_eigenvalue(k, n) : 0;
-    /* a slightly larger L keeps 1/L a safe step against rounding in the eigenvalue */
     s->lipschitz *= 1 + 16 * n * GPAD_EPS_MACHINE;
     s->inv_lipschitz = s->lipschitz > 0 ? 1 / s->lipschitz : 0;
+}
 
+/* Phase 6: the scales the termination and infeasibility tests measure against. */
+static void setup_tolerances(gpad_solver *s) {
+    gpad_int n = s->n, i, j, r;
     s->g_norm = 0;
     for (r = 0; r < s->mr; ++r)
         for (j = 0; j < n; ++j)
             if (GPAD_FABS(s->g_red[(size_t)r * n + j]) > s->g_norm) s->g_norm = GPAD_FABS(s->g_red[(size_t)r * n + j]);
     s->tol_row_floor = 0;
-    for (i = 0; i < m; ++i) {
+    for (i = 0; i < s->m; ++i) {
         gpad_real f;
         if ((r = s->row_group[i]) < 0) continue;
         f = s->row_scale[r] / s->row_alpha[i];
         if (s->tol_row_floor == 0 || f < s->tol_row_floor) s->tol_row_floor = f;
     }
+}
+
+int gpad_setup(gpad_solver **out, void *workspace, size_t bytes, gpad_int n, gpad_int m,
+               const gpad_real *H, const gpad_real *G, const gpad_settings *settings) {
+    gpad_solver *s;
+    gpad_real *l, *k;
+    int err;
+
+    if (!out) return GPAD_ERR_NULL_ARGUMENT;
+    *out = NULL; /* one exit for every failure: no half-built solver is handed out */
+    if (!workspace || !H || (m > 0 && !G) || !settings) return GPAD_ERR_NULL_ARGUMENT;
+    if ((err = setup_check_inputs(bytes, n, m, H, G, settings)) != GPAD_OK) return err;
+    if (!(s = setup_carve(workspace, bytes, n, m, settings, &l, &k))) return GPAD_ERR_WORKSPACE_SMALL;
+    if ((err = setup_hessian(s, H, l)) != GPAD_OK) return err;
+    setup_rows(s, G);
+    setup_lipschitz(s, l, k);
+    setup_tolerances(s);
     s->magic = GPAD_MAGIC;
     gpad_update_settings(s, settings); /* computes the iteration bound */
     gpad_reset_duals(s);
@@ -524,24 +558,12 @@ static gpad_real finish(const gpad_solver *s, const gpad_real *w_scaled, const g
     return worst;
 }
 
-int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real *w, gpad_info *info) {
-    gpad_int n, mr, i, r, it, j;
-    gpad_real theta = 1, theta_prev = 1, eps_g, eps_v;
-    const gpad_real *best = NULL, *best_res = NULL;
-    gpad_info local;
-    if (!info) info = &local;
-    memset(info, 0, sizeof *info);
-    info->status = GPAD_INVALID_INPUT;
-    info->gap = -1;
-    if (!s || !c || (!b && s->m > 0) || !w) return GPAD_ERR_NULL_ARGUMENT;
-    if (s->magic != GPAD_MAGIC) return GPAD_ERR_NOT_SETUP;
-    n = s->n;
-    mr = s->mr;
-    if (!all_finite(c, (size_t)n) || !all_finite(b, (size_t)s->m)) return GPAD_ERR_NOT_FINITE;
-    eps_g = s->settings.eps_g;
-    eps_v = s->settings.eps_v;
+/* --- solve, phase by phase ------------------------------------------------------------ */
 
-    /* per-solve data: c~, w0 = -H~^-1 c~, merged bounds and row tolerances */
+/* Phase 1: per-solve data: c~, w0 = -H~^-1 c~, merged bounds and row tolerances (scaled). Returns
+ * 0, or 1 when a row without variables is already violated (then the QP is infeasible). */
+static int solve_prepare(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real eps_g) {
+    gpad_int n = s->n, mr = s->mr, i, r;
     for (i = 0; i < n; ++i) s->c_scaled[i] = s->d[i] * c[i];
     for (i = 0; i < n; ++i) s->w0[i] = -dot(s->h_inv + (size_t)i * n, s->c_scaled, n);
     for (r = 0; r < mr; ++r) s->b_red[r] = s->tol_red[r] = -1;
@@ -550,10 +572,7 @@ int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real
         gpad_real mag = GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1;
         r = s->row_group[i];
         if (r < 0) { /* 0 <= b_i: nothing to iterate on, but it may be violated */
-            if (b[i] < -eps_g * mag) {
-                info->status = GPAD_PRIMAL_INFEASIBLE;
-                return GPAD_OK;
-            }
+            if (b[i] < -eps_g * mag) return 1;
             continue;
         }
         bound = b[i] / alpha;
@@ -568,122 +587,162 @@ int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real
         s->b_red[r] *= s->row_scale[r];
         s->tol_red[r] *= eps_g * s->row_scale[r];
     }
-    /* The tests run in gpad_real on scaled data: aim a little inside both tolerances, by the size
-     * of their rounding, so the returned point meets them in exact arithmetic too (float at 1e-3:
-     * 0.4 % inside; without it float solves stopped at violations up to 1.0002e-3; double: 1e-10). */
-    {
-        gpad_real inside_g = 1 - 8 * n * GPAD_EPS_MACHINE / eps_g, inside_v = 1 - 8 * n * GPAD_EPS_MACHINE / eps_v;
-        inside_g = inside_g > 0.5f ? inside_g : 0.5f;
-        eps_v *= inside_v > 0.5f ? inside_v : 0.5f;
-        for (r = 0; r < mr; ++r) s->tol_red[r] *= inside_g;
-    }
+    return 0;
+}
+
+/* Phase 2: the tests run in gpad_real on scaled data: aim a little inside both tolerances, by the
+ * size of their rounding, so the returned point meets them in exact arithmetic too (float at
+ * 1e-3: 0.4 % inside; without it float solves stopped at violations up to 1.0002e-3; double:
+ * 1e-10). Returns the eps_v aimed at. */
+static gpad_real solve_aim_inside(gpad_solver *s, gpad_real eps_g, gpad_real eps_v) {
+    gpad_int r;
+    gpad_real inside_g = 1 - 8 * s->n * GPAD_EPS_MACHINE / eps_g, inside_v = 1 - 8 * s->n * GPAD_EPS_MACHINE / eps_v;
+    inside_g = inside_g > 0.5f ? inside_g : 0.5f;
+    for (r = 0; r < s->mr; ++r) s->tol_red[r] *= inside_g;
+    return eps_v * (inside_v > 0.5f ? inside_v : 0.5f);
+}
+
+/* Phase 3: the starting duals: zero, or the last solve's, projected into ||y|| <= B (where every
+ * optimal y lies, so the certified bound still holds); the averages reset. */
+static void solve_start_duals(gpad_solver *s) {
+    gpad_int mr = s->mr, r;
     if (!s->settings.warm_start || !s->has_duals) memset(s->lam, 0, (size_t)mr * sizeof(gpad_real));
-    else if (s->settings.dual_bound > 0) { /* into ||y|| <= B, where every y* lies: the bound holds */
+    else if (s->settings.dual_bound > 0) {
         gpad_real norm = GPAD_SQRT(dot(s->lam, s->lam, mr));
         if (norm > s->settings.dual_bound)
             for (r = 0; r < mr; ++r) s->lam[r] *= s->settings.dual_bound / norm;
     }
     memcpy(s->lam_prev, s->lam, (size_t)mr * sizeof(gpad_real));
     memcpy(s->lam_check, s->lam, (size_t)mr * sizeof(gpad_real));
-    memset(s->w_bar, 0, (size_t)n * sizeof(gpad_real));
+    memset(s->w_bar, 0, (size_t)s->n * sizeof(gpad_real));
     memset(s->res_bar, 0, (size_t)mr * sizeof(gpad_real));
+}
 
-    for (it = 0; it < s->settings.max_iter; ++it) {
-        gpad_real beta = theta * (1 / theta_prev - 1), v_hat, gap_hat, restart_test = 0;
-        for (r = 0; r < mr; ++r) s->y[r] = s->lam[r] + beta * (s->lam[r] - s->lam_prev[r]);
-        primal_from_duals(s, s->y, s->w_hat, s->res_hat);
-        for (j = 0; j < n; ++j) s->w_bar[j] = (1 - theta) * s->w_bar[j] + theta * s->w_hat[j];
-        for (r = 0; r < mr; ++r) s->res_bar[r] = (1 - theta) * s->res_bar[r] + theta * s->res_hat[r];
-        for (r = 0; r < mr; ++r) {
-            gpad_real next = s->y[r] + s->inv_lipschitz * s->res_hat[r];
-            s->lam_next[r] = next > 0 ? next : 0;
+/* Phase 4 (each iteration): the accelerated dual step from lam and lam_prev to lam_next, with the
+ * primal points w^ (of the extrapolated duals) and their running average w_bar. */
+static void solve_dual_step(gpad_solver *s, gpad_real theta, gpad_real theta_prev) {
+    gpad_int n = s->n, mr = s->mr, j, r;
+    gpad_real beta = theta * (1 / theta_prev - 1);
+    for (r = 0; r < mr; ++r) s->y[r] = s->lam[r] + beta * (s->lam[r] - s->lam_prev[r]);
+    primal_from_duals(s, s->y, s->w_hat, s->res_hat);
+    for (j = 0; j < n; ++j) s->w_bar[j] = (1 - theta) * s->w_bar[j] + theta * s->w_hat[j];
+    for (r = 0; r < mr; ++r) s->res_bar[r] = (1 - theta) * s->res_bar[r] + theta * s->res_hat[r];
+    for (r = 0; r < mr; ++r) {
+        gpad_real next = s->y[r] + s->inv_lipschitz * s->res_hat[r];
+        s->lam_next[r] = next > 0 ? next : 0;
+    }
+}
+
+/* Phase 5 (each iteration): termination. A cheap trigger on (w^, y); then a pass certified with
+ * the projected duals lam+, whose d(lam+) = V(z) + lam+' g(z) is a true lower bound on V* since
+ * lam+ >= 0. The best of z, w^ and w_bar that meets both tolerances is returned (1) into w. */
+static int solve_certify(gpad_solver *s, gpad_real eps_v, const gpad_real *b, gpad_real *w, gpad_info *info) {
+    gpad_int n = s->n, mr = s->mr;
+    gpad_real v_hat = objective(s->h_scaled, s->c_scaled, s->w_hat, n), gap_hat = -dot(s->y, s->res_hat, mr);
+    const gpad_real *cand[3], *cres[3], *best = NULL, *best_res = NULL;
+    gpad_real cv[3], v_z, lower, best_v = 0;
+    int q;
+    if (!((excess_violation(s, s->res_hat) <= 0 || excess_violation(s, s->res_bar) <= 0) &&
+          gap_hat <= gap_tolerance(eps_v, v_hat - gap_hat, v_hat)))
+        return 0;
+    primal_from_duals(s, s->lam_next, s->w_z, s->res_z);
+    v_z = objective(s->h_scaled, s->c_scaled, s->w_z, n);
+    lower = v_z + dot(s->lam_next, s->res_z, mr);
+    cand[0] = s->w_z, cand[1] = s->w_hat, cand[2] = s->w_bar;
+    cres[0] = s->res_z, cres[1] = s->res_hat, cres[2] = s->res_bar;
+    cv[0] = v_z, cv[1] = v_hat, cv[2] = objective(s->h_scaled, s->c_scaled, s->w_bar, n);
+    for (q = 0; q < 3; ++q)
+        if (excess_violation(s, cres[q]) <= 0 && cv[q] - lower <= gap_tolerance(eps_v, lower, cv[q]) &&
+            (!best || cv[q] < best_v)) {
+            best = cand[q];
+            best_res = cres[q];
+            best_v = cv[q];
         }
-        info->iterations = it + 1;
+    if (!best) return 0;
+    memcpy(s->lam, s->lam_next, (size_t)mr * sizeof(gpad_real));
+    s->has_duals = 1;
+    info->status = GPAD_SOLVED;
+    info->objective = best_v;
+    info->gap = best_v - lower;
+    info->max_violation = finish(s, best, best_res, b, w);
+    info->dual_norm = GPAD_SQRT(dot(s->lam, s->lam, mr));
+    return 1;
+}
 
-        /* cheap trigger on (w^, y); a pass is then certified with the projected duals */
-        v_hat = objective(s->h_scaled, s->c_scaled, s->w_hat, n);
-        gap_hat = -dot(s->y, s->res_hat, mr);
-        if ((excess_violation(s, s->res_hat) <= 0 || excess_violation(s, s->res_bar) <= 0) &&
-            gap_hat <= gap_tolerance(eps_v, v_hat - gap_hat, v_hat)) {
-            /* d(lam+) = V(z) + lam+' g(z) is a true lower bound on V* since lam+ >= 0 */
-            gpad_real v_z, lower, v_bar, best_v = 0;
-            primal_from_duals(s, s->lam_next, s->w_z, s->res_z);
-            v_z = objective(s->h_scaled, s->c_scaled, s->w_z, n);
-            lower = v_z + dot(s->lam_next, s->res_z, mr);
-            v_bar = objective(s->h_scaled, s->c_scaled, s->w_bar, n);
-            {
-                const gpad_real *cand[3] = {s->w_z, s->w_hat, s->w_bar};
-                const gpad_real *cres[3] = {s->res_z, s->res_hat, s->res_bar};
-                gpad_real cv[3];
-                int q;
-                cv[0] = v_z;
-                cv[1] = v_hat;
-                cv[2] = v_bar;
-                for (q = 0; q < 3; ++q)
-                    if (excess_violation(s, cres[q]) <= 0 &&
-                        cv[q] - lower <= gap_tolerance(eps_v, lower, cv[q]) &&
-                        (!best || cv[q] < best_v)) {
-                        best = cand[q];
-                        best_res = cres[q];
-                        best_v = cv[q];
-                    }
-                if (best) {
-                    memcpy(s->lam, s->lam_next, (size_t)mr * sizeof(gpad_real));
-                    s->has_duals = 1;
-                    info->status = GPAD_SOLVED;
-                    info->objective = best_v;
-                    info->gap = best_v - lower;
-                    info->max_violation = finish(s, best, best_res, b, w);
-                    info->dual_norm = GPAD_SQRT(dot(s->lam, s->lam, mr));
-                    return GPAD_OK;
-                }
-            }
-        }
-
-        /* gradient-based restart: the step undid part of the momentum */
-        if (s->settings.adaptive_restart)
-            for (r = 0; r < mr; ++r) restart_test += (s->y[r] - s->lam_next[r]) * (s->lam_next[r] - s->lam[r]);
+/* Phase 6 (each iteration): accept lam_next; the momentum sequence theta, restarted (with the
+ * primal average) when the step undid part of the momentum and adaptive_restart is on. */
+static void solve_advance(gpad_solver *s, gpad_real *theta, gpad_real *theta_prev, gpad_info *info) {
+    gpad_int mr = s->mr, r;
+    gpad_real restart_test = 0;
+    if (s->settings.adaptive_restart)
+        for (r = 0; r < mr; ++r) restart_test += (s->y[r] - s->lam_next[r]) * (s->lam_next[r] - s->lam[r]);
+    memcpy(s->lam_prev, s->lam, (size_t)mr * sizeof(gpad_real));
+    memcpy(s->lam, s->lam_next, (size_t)mr * sizeof(gpad_real));
+    if (restart_test > 0) {
+        *theta = *theta_prev = 1;
         memcpy(s->lam_prev, s->lam, (size_t)mr * sizeof(gpad_real));
-        memcpy(s->lam, s->lam_next, (size_t)mr * sizeof(gpad_real));
-        if (restart_test > 0) {
-            theta = theta_prev = 1; /* also restarts the primal average */
-            memcpy(s->lam_prev, s->lam, (size_t)mr * sizeof(gpad_real));
-            ++info->restarts;
-        } else {
-            gpad_real t2 = theta * theta;
-            theta_prev = theta;
-            theta = (GPAD_SQRT(t2 * t2 + 4 * t2) - t2) / 2;
-        }
+        ++info->restarts;
+    } else {
+        gpad_real t2 = *theta * *theta;
+        *theta_prev = *theta;
+        *theta = (GPAD_SQRT(t2 * t2 + 4 * t2) - t2) / 2;
+    }
+}
 
-        /* infeasibility: duals growing along d >= 0 with G~'d ~ 0 and b~'d < 0 (Farkas) */
-        if ((it + 1) % s->settings.infeasibility_check_every == 0 && mr > 0) {
-            gpad_real dmax = 0, bd = 0, gd_max = 0;
-            gpad_real *gd = s->w_z; /* n scratch */
-            memset(gd, 0, (size_t)n * sizeof(gpad_real));
-            for (r = 0; r < mr; ++r) {
-                gpad_real dr = s->lam[r] - s->lam_check[r];
-                if (dr <= 0) continue;
-                if (dr > dmax) dmax = dr;
-                bd += s->b_red[r] * dr;
-                for (j = 0; j < n; ++j) gd[j] += s->g_red[(size_t)r * n + j] * dr;
-            }
-            for (j = 0; j < n; ++j)
-                if (GPAD_FABS(gd[j]) > gd_max) gd_max = GPAD_FABS(gd[j]);
-            memcpy(s->lam_check, s->lam, (size_t)mr * sizeof(gpad_real));
-            if (dmax > 0 && gd_max <= s->settings.eps_infeasible * dmax * s->g_norm &&
-                bd < -s->settings.eps_infeasible * dmax) {
-                info->status = GPAD_PRIMAL_INFEASIBLE;
-                s->has_duals = 0; /* diverging duals are no warm start */
-                return GPAD_OK;
-            }
+/* Phase 7 (every infeasibility_check_every iterations): duals growing along d >= 0 with G~'d ~ 0
+ * and b~'d < 0 prove the QP infeasible (Farkas). Returns 1 then. */
+static int solve_infeasible(gpad_solver *s) {
+    gpad_int n = s->n, mr = s->mr, j, r;
+    gpad_real dmax = 0, bd = 0, gd_max = 0;
+    gpad_real *gd = s->w_z; /* n scratch */
+    memset(gd, 0, (size_t)n * sizeof(gpad_real));
+    for (r = 0; r < mr; ++r) {
+        gpad_real dr = s->lam[r] - s->lam_check[r];
+        if (dr <= 0) continue;
+        if (dr > dmax) dmax = dr;
+        bd += s->b_red[r] * dr;
+        for (j = 0; j < n; ++j) gd[j] += s->g_red[(size_t)r * n + j] * dr;
+    }
+    for (j = 0; j < n; ++j)
+        if (GPAD_FABS(gd[j]) > gd_max) gd_max = GPAD_FABS(gd[j]);
+    memcpy(s->lam_check, s->lam, (size_t)mr * sizeof(gpad_real));
+    return dmax > 0 && gd_max <= s->settings.eps_infeasible * dmax * s->g_norm && bd < -s->settings.eps_infeasible * dmax;
+}
+
+int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real *w, gpad_info *info) {
+    gpad_int it;
+    gpad_real theta = 1, theta_prev = 1, eps_v;
+    gpad_info local;
+    if (!info) info = &local;
+    memset(info, 0, sizeof *info);
+    info->status = GPAD_INVALID_INPUT;
+    info->gap = -1;
+    if (!s || !c || (!b && s->m > 0) || !w) return GPAD_ERR_NULL_ARGUMENT;
+    if (s->magic != GPAD_MAGIC) return GPAD_ERR_NOT_SETUP;
+    if (!all_finite(c, (size_t)s->n) || !all_finite(b, (size_t)s->m)) return GPAD_ERR_NOT_FINITE;
+    if (solve_prepare(s, c, b, s->settings.eps_g)) {
+        info->status = GPAD_PRIMAL_INFEASIBLE;
+        return GPAD_OK;
+    }
+    eps_v = solve_aim_inside(s, s->settings.eps_g, s->settings.eps_v);
+    solve_start_duals(s);
+    for (it = 0; it < s->settings.max_iter; ++it) {
+        solve_dual_step(s, theta, theta_prev);
+        info->iterations = it + 1;
+        if (solve_certify(s, eps_v, b, w, info)) return GPAD_OK;
+        solve_advance(s, &theta, &theta_prev, info);
+        if ((it + 1) % s->settings.infeasibility_check_every == 0 && s->mr > 0 && solve_infeasible(s)) {
+            info->status = GPAD_PRIMAL_INFEASIBLE;
+            s->has_duals = 0; /* diverging duals are no warm start */
+            return GPAD_OK;
         }
     }
     /* cap reached: the averaged primal point, with its violation */
     s->has_duals = 1;
     info->status = GPAD_MAX_ITERATIONS;
-    info->objective = objective(s->h_scaled, s->c_scaled, s->w_bar, n);
+    info->objective = objective(s->h_scaled, s->c_scaled, s->w_bar, s->n);
     info->max_violation = finish(s, s->w_bar, s->res_bar, b, w);
-    info->dual_norm = GPAD_SQRT(dot(s->lam, s->lam, mr));
+    info->dual_norm = GPAD_SQRT(dot(s->lam, s->lam, s->mr));
     return GPAD_OK;
 }
 
