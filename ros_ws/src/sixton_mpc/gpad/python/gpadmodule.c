@@ -27,19 +27,24 @@
 static PyObject *InvalidInputError; /* subclass of ValueError */
 static PyTypeObject InfoType;
 
-static PyStructSequence_Field info_fields[] = {
-    {"status", "gpad status code (SOLVED, MAX_ITERATIONS, PRIMAL_INFEASIBLE)"},
-    {"status_text", "the status in words"},
-    {"iterations", "iterations taken"},
-    {"restarts", "momentum restarts taken"},
-    {"objective", "1/2 w'Hw + c'w at the returned w"},
-    {"max_violation", "max_i (G w - b)_i >= 0, original units"},
-    {"gap", "certified V(w) - V* upper bound, -1 if not certified"},
-    {"solve_time", "wall time of the C solve call [s]"},
-    {"dual_norm", "||y||_2 of the kept duals, scaled and merged (what dual_bound bounds)"},
-    {NULL, NULL}};
+/* SolveInfo's fields, by name: the index of each is its enum entry (one table, one order) */
+enum info_field {
+    INFO_STATUS, INFO_STATUS_TEXT, INFO_ITERATIONS, INFO_RESTARTS, INFO_OBJECTIVE, INFO_MAX_VIOLATION, INFO_GAP,
+    INFO_SOLVE_TIME, INFO_DUAL_NORM, INFO_FIELD_COUNT
+};
+static PyStructSequence_Field info_fields[INFO_FIELD_COUNT + 1] = {
+    [INFO_STATUS] = {"status", "gpad status code (SOLVED, MAX_ITERATIONS, PRIMAL_INFEASIBLE)"},
+    [INFO_STATUS_TEXT] = {"status_text", "the status in words"},
+    [INFO_ITERATIONS] = {"iterations", "iterations taken"},
+    [INFO_RESTARTS] = {"restarts", "momentum restarts taken"},
+    [INFO_OBJECTIVE] = {"objective", "1/2 w'Hw + c'w at the returned w"},
+    [INFO_MAX_VIOLATION] = {"max_violation", "max_i (G w - b)_i >= 0, original units"},
+    [INFO_GAP] = {"gap", "certified V(w) - V* upper bound, -1 if not certified"},
+    [INFO_SOLVE_TIME] = {"solve_time", "wall time of the C solve call [s]"},
+    [INFO_DUAL_NORM] = {"dual_norm", "||y||_2 of the kept duals, scaled and merged (what dual_bound bounds)"},
+    [INFO_FIELD_COUNT] = {NULL, NULL}};
 static PyStructSequence_Desc info_desc = {"sixton_mpc.gpad.SolveInfo", "Outcome of one GPAD solve.",
-                                          info_fields, 9};
+                                          info_fields, INFO_FIELD_COUNT};
 
 typedef struct {
     PyObject_HEAD
@@ -285,16 +290,16 @@ static PyObject *Solver_solve(SolverObject *self, PyObject *args) {
         Py_DECREF(w_obj);
         return NULL;
     }
-    PyStructSequence_SET_ITEM(info_obj, 0, PyLong_FromLong(info.status));
-    PyStructSequence_SET_ITEM(info_obj, 1, PyUnicode_FromString(gpad_status_message(info.status)));
-    PyStructSequence_SET_ITEM(info_obj, 2, PyLong_FromLong(info.iterations));
-    PyStructSequence_SET_ITEM(info_obj, 3, PyLong_FromLong(info.restarts));
-    PyStructSequence_SET_ITEM(info_obj, 4, PyFloat_FromDouble(info.objective));
-    PyStructSequence_SET_ITEM(info_obj, 5, PyFloat_FromDouble(info.max_violation));
-    PyStructSequence_SET_ITEM(info_obj, 6, PyFloat_FromDouble(info.gap));
-    PyStructSequence_SET_ITEM(info_obj, 7, PyFloat_FromDouble((double)(t1.tv_sec - t0.tv_sec) +
+    PyStructSequence_SET_ITEM(info_obj, INFO_STATUS, PyLong_FromLong(info.status));
+    PyStructSequence_SET_ITEM(info_obj, INFO_STATUS_TEXT, PyUnicode_FromString(gpad_status_message(info.status)));
+    PyStructSequence_SET_ITEM(info_obj, INFO_ITERATIONS, PyLong_FromLong(info.iterations));
+    PyStructSequence_SET_ITEM(info_obj, INFO_RESTARTS, PyLong_FromLong(info.restarts));
+    PyStructSequence_SET_ITEM(info_obj, INFO_OBJECTIVE, PyFloat_FromDouble(info.objective));
+    PyStructSequence_SET_ITEM(info_obj, INFO_MAX_VIOLATION, PyFloat_FromDouble(info.max_violation));
+    PyStructSequence_SET_ITEM(info_obj, INFO_GAP, PyFloat_FromDouble(info.gap));
+    PyStructSequence_SET_ITEM(info_obj, INFO_SOLVE_TIME, PyFloat_FromDouble((double)(t1.tv_sec - t0.tv_sec) +
                                                               1e-9 * (double)(t1.tv_nsec - t0.tv_nsec)));
-    PyStructSequence_SET_ITEM(info_obj, 8, PyFloat_FromDouble(info.dual_norm));
+    PyStructSequence_SET_ITEM(info_obj, INFO_DUAL_NORM, PyFloat_FromDouble(info.dual_norm));
     if (PyErr_Occurred()) {
         Py_DECREF(w_obj);
         Py_DECREF(info_obj);
