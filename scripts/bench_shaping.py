@@ -11,17 +11,17 @@ and writes bench_out/shaping_iterations.png.
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
 import numpy as np
+from sixton_core.paper import EQ7_SETPOINT
 from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
 from sixton_mpc.controller import MpcController, SolverSettings
 from sixton_mpc.formulation import MpcSettings
 from sixton_sim.simulator import SixtonSimulator
 from sixton_sim.vehicle import VehicleParams, default_params_path
 
-EQ7 = np.array([math.pi / 12, -math.pi / 12, math.pi / 4, 5.0])  # roll, pitch, yaw, altitude
+EQ7 = np.array(EQ7_SETPOINT)  # roll, pitch, yaw, altitude
 
 
 def fly(vehicle, shaping: str, input_rate_weight: float, duration_s: float, cold: bool):

@@ -26,7 +26,6 @@ from __future__ import annotations
 import argparse
 import json
 import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -35,10 +34,9 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_mpc" / "gpad"
-sys.path.insert(0, str(REPO / "ros_ws" / "src" / "sixton_mpc" / "test"))
-from qp_generators import mpc_closed_loop_qps, paper_random_qp  # noqa: E402
 from sixton_mpc.controller import MpcController, SolverSettings  # noqa: E402
 from sixton_mpc.formulation import MpcSettings  # noqa: E402
+from sixton_mpc.qp_data import mpc_closed_loop_qps, paper_random_qp  # noqa: E402
 
 EPS = 1e-3
 # replays of each closed-loop sequence in the C loop: a step's fastest replay is its cost without
@@ -251,9 +249,10 @@ def certified_bound(ncy: int, measured_max_iterations: int) -> dict:
     row = {}
     for warm in (True, False):
         ctl = MpcController(vehicle, MpcSettings(constraint_horizon=ncy), SolverSettings(warm_start=warm))
+        cert = ctl.certificate
         row["warm" if warm else "cold"] = {"iteration_bound": ctl.iteration_bound, "dual_bound": ctl.dual_bound,
-                                           "lipschitz": ctl._gpad.lipschitz, "gap_bound": ctl.certificate.gap_bound,
-                                           "slater_slack": ctl.certificate.slack}
+                                           "lipschitz": ctl.gpad_solver.lipschitz, "gap_bound": cert.gap_bound,
+                                           "slater_slack": cert.slack}
     print(f"certified iteration bound over the operating envelope: warm {row['warm']['iteration_bound']}, "
           f"cold {row['cold']['iteration_bound']} (dual bound {row['warm']['dual_bound']:.4g}, L "
           f"{row['warm']['lipschitz']:.4g}); measured max {measured_max_iterations}")

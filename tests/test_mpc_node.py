@@ -1,6 +1,5 @@
 """mpc_node as a real process: commands every state, failsafe on stale/NaN/missing state, bad
 parameters rejected with a message."""
-import math
 import re
 import signal
 import subprocess
@@ -10,12 +9,13 @@ import pytest
 import rclpy
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from sixton_core import topics
+from sixton_core.paper import EQ7_REFERENCE
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
 from testenv import child_env
 
 MPC = f"{get_package_prefix('sixton_mpc')}/lib/sixton_mpc/mpc_node"
 MPC_YAML = f"{get_package_share_directory('sixton_mpc')}/config/mpc.yaml"
-EQ7 = [math.pi / 12, 0, -math.pi / 12, 0, math.pi / 4, 0, 5.0, 0]
+EQ7 = list(EQ7_REFERENCE)
 
 
 class Harness:

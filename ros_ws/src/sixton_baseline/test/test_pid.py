@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 from sixton_baseline.pid import CascadedPid, Mixer, Pid, PidConfigError, PidGains
+from sixton_core.paper import EQ7_REFERENCE
 from sixton_sim.simulator import SixtonSimulator
 from sixton_sim.vehicle import VehicleParams, default_params_path
 
@@ -88,7 +89,7 @@ def test_saturation_keeps_attitude_and_gives_up_collective_first(vehicle):
 def test_cascade_tracks_eq_7_on_the_nonlinear_simulator(vehicle):
     ctl = CascadedPid(vehicle, PidGains())
     sim = SixtonSimulator(vehicle)
-    r = np.array([math.pi / 12, 0, -math.pi / 12, 0, math.pi / 4, 0, 5.0, 0])
+    r = np.array(EQ7_REFERENCE)
     for _ in range(2500):
         result = ctl.step(sim.measurement().mpc_state(), r)
         assert np.all(result.mv >= ctl.mixer.mv_min - 1e-9) and np.all(result.mv <= ctl.mixer.mv_max + 1e-9)

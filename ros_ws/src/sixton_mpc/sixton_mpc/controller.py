@@ -213,6 +213,9 @@ class MpcController:
             self._osqp = _OsqpSolver(self.qp, solver)
             self.certificate, self.dual_bound, self.iteration_bound = None, 0.0, 0
         self.iteration_limit = solver.max_iter
+        # called after every QP solve as on_solve(c, b, w, info) (info: GPAD's SolveInfo, None for
+        # OSQP): how tests and benchmarks see the QPs of a closed loop
+        self.on_solve = None
         self._inertia, self._gravity = np.asarray(vehicle.inertia_kgm2, dtype=float), vehicle.gravity_mps2
         self._observer = observer or ObserverSettings()
         self._setup_observer()
@@ -231,6 +234,11 @@ class MpcController:
         self._L = P @ C.T @ np.linalg.inv(C @ P @ C.T + R)
         self._C = C
         assert self._L.shape == (n, N_X)
+
+    @property
+    def gpad_solver(self):
+        """The gpad.Solver of this controller (None with OSQP)."""
+        return self._gpad if self.solver_settings.solver == "gpad" else None
 
     @property
     def observer_settings(self) -> ObserverSettings:
@@ -363,14 +371,18 @@ class MpcController:
         if self._cos_min is not None:
             tilt = self.qp.tilt_axis
             b[tilt >= 0] += tilt_limits[tilt[tilt >= 0]] - self.settings.max_tilt_rad
+        info = None
         if self.solver_settings.solver == "gpad":
-            w, info = self._gpad.solve(c.astype(self._dtype), b.astype(self._dtype))
+            c, b = c.astype(self._dtype), b.astype(self._dtype)
+            w, info = self._gpad.solve(c, b)
             status = {gpad.SOLVED: SOLVER_SOLVED, gpad.MAX_ITERATIONS: SOLVER_MAX_ITERATIONS,
                       gpad.PRIMAL_INFEASIBLE: SOLVER_INFEASIBLE}.get(info.status, SOLVER_INVALID_INPUT)
             iterations, elapsed, gap = info.iterations, info.solve_time, float(info.gap)
         else:
             w, status, iterations, elapsed = self._osqp.solve(c, b)
             gap = -1.0
+        if self.on_solve is not None:
+            self.on_solve(c, b, w, info)
         if status in (SOLVER_INFEASIBLE, SOLVER_INVALID_INPUT) or w is None or not np.all(np.isfinite(w)):
             result = self.failsafe("QP infeasible" if status == SOLVER_INFEASIBLE else "solver failed")
             result.solver_status = status if status != SOLVER_SOLVED else SOLVER_INVALID_INPUT

@@ -63,7 +63,7 @@ def test_a_smaller_slack_is_refused_when_it_is_not_strictly_feasible():
 def test_controller_reports_the_certified_bound_for_gpad_only():
     gpad_ctl = MpcController(VEHICLE, MpcSettings(), SolverSettings())
     assert gpad_ctl.iteration_bound > gpad_ctl.iteration_limit  # the theory's worst case is far above the cap
-    assert gpad_ctl.dual_bound > 0 and gpad_ctl._gpad.settings["dual_bound"] == pytest.approx(gpad_ctl.dual_bound)
+    assert gpad_ctl.dual_bound > 0 and gpad_ctl.gpad_solver.settings["dual_bound"] == pytest.approx(gpad_ctl.dual_bound)
     float_ctl = MpcController(VEHICLE, MpcSettings(), SolverSettings(precision="float"))
     assert float_ctl.iteration_bound > 0
     osqp_ctl = MpcController(VEHICLE, MpcSettings(), SolverSettings(solver="osqp"))
@@ -84,14 +84,7 @@ def test_aggressive_closed_loop_stays_in_the_envelope_and_inside_the_dual_bound(
                     "battery": Disturbances(battery_voltage_v=Profile.from_points([0, 14, 2, 14, 4, 11.9], "b"))}
     ctl = MpcController(VEHICLE, MpcSettings(), SolverSettings())
     infos = []
-    solve = ctl._gpad.solve
-
-    def recording_solve(c, b):
-        w, info = solve(c, b)
-        infos.append(info)
-        return w, info
-
-    ctl._gpad.solve = recording_solve
+    ctl.on_solve = lambda c, b, w, info: infos.append(info)
     sim = SixtonSimulator(VEHICLE, disturbances[case])
     shaper = ReferenceShaper(ShaperSettings(mode="slew"))
     shaper.reset([0.0, 0.0, 0.0, 0.1])

@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+from sixton_core.paper import EQ7_REFERENCE
 from sixton_mpc.controller import (
     SOLVER_MAX_ITERATIONS,
     SOLVER_NONE,
@@ -13,7 +14,7 @@ from sixton_mpc.controller import (
 from sixton_mpc.formulation import MpcSettings
 from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
 
-EQ7 = np.array([math.pi / 12, 0, -math.pi / 12, 0, math.pi / 4, 0, 5.0, 0])
+EQ7 = np.array(EQ7_REFERENCE)
 
 
 def fly_nonlinear(vehicle, controller, disturbances, seconds, reference=EQ7):
