@@ -81,13 +81,17 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     lockstep = scenario.mode == "lockstep"
     flat = [v for point in scenario.wind_up for v in point]
     battery = [v for point in scenario.battery for v in point]
-    sim = _params_file(params / "sim.yaml", "sixton_sim", {
+    from sixton_core.schema import check
+    from sixton_sim.settings import SIM_PARAMETERS
+
+    sim_values = check({
         "mode": scenario.mode, "duration_s": scenario.duration_s, "wind_up_profile": flat,
         "battery_profile": battery, "altitude_noise_m": scenario.altitude_noise_m,
         "attitude_noise_rad": scenario.attitude_noise_rad, "noise_seed": scenario.noise_seed,
         "command_delay_steps": scenario.command_delay_steps,
         "wait_for_subscribers": 3,  # recorder, shaper, controller: nobody misses the start
-        **(sim_params or {})})
+        **(sim_params or {})}, SIM_PARAMETERS, "simulator")
+    sim = _params_file(params / "sim.yaml", "sixton_sim", sim_values)
     shaper = _params_file(params / "shaper.yaml", "sixton_reference_shaper",
                           {**{k: v for k, v in scenario.shaper.items()}, "schedule": scenario.schedule_parameter()})
     package, exe, node_name, yaml_name = CONTROLLER_NODES[scenario.controller]

@@ -34,6 +34,14 @@ TOP_KEYS = {"name", "description", "controller", "mode", "duration_s", "setpoint
 SETPOINT_KEYS = {"time_s", "roll", "pitch", "yaw", "altitude"}
 DISTURBANCE_KEYS = {"wind_up", "battery", "altitude_noise_m", "attitude_noise_rad", "noise_seed",
                     "command_delay_steps"}
+def _sim_default_points(name: str) -> list[list[float]]:
+    """A simulator profile parameter's default (flat [t0, v0, t1, v1, ...]) as [time_s, value] points."""
+    from sixton_sim.settings import SIM_PARAMETERS
+
+    flat = next(p.default for p in SIM_PARAMETERS if p.name == name)
+    return [list(flat[i:i + 2]) for i in range(0, len(flat), 2)]
+
+
 def _shaper_keys() -> set[str]:
     """The shaper block's keys: the fields of its settings dataclass (one schema)."""
     import dataclasses
@@ -122,8 +130,9 @@ class Scenario:
     mode: str
     duration_s: float
     setpoints: list[dict]
-    wind_up: list[list[float]] = field(default_factory=lambda: [[0.0, 0.0]])
-    battery: list[list[float]] = field(default_factory=lambda: [[0.0, 14.0]])
+    # the simulator's own defaults (sixton_sim/settings.py), as [time_s, value] points
+    wind_up: list[list[float]] = field(default_factory=lambda: _sim_default_points("wind_up_profile"))
+    battery: list[list[float]] = field(default_factory=lambda: _sim_default_points("battery_profile"))
     altitude_noise_m: float = 0.0
     attitude_noise_rad: float = 0.0
     noise_seed: int = 0
@@ -210,8 +219,10 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         controller=controller,
         mode=_choice(data.get("mode", "lockstep"), "mode", ("lockstep", "realtime")),
         duration_s=_number(data["duration_s"], "duration_s", 0.01), setpoints=parsed_sp,
-        wind_up=_profile(dist["wind_up"], "disturbances.wind_up") if "wind_up" in dist else [[0.0, 0.0]],
-        battery=_profile(dist["battery"], "disturbances.battery") if "battery" in dist else [[0.0, 14.0]],
+        wind_up=_profile(dist["wind_up"], "disturbances.wind_up") if "wind_up" in dist else
+        _sim_default_points("wind_up_profile"),
+        battery=_profile(dist["battery"], "disturbances.battery") if "battery" in dist else
+        _sim_default_points("battery_profile"),
         altitude_noise_m=_number(dist.get("altitude_noise_m", 0.0), "disturbances.altitude_noise_m", 0.0),
         attitude_noise_rad=_number(dist.get("attitude_noise_rad", 0.0), "disturbances.attitude_noise_rad", 0.0),
         noise_seed=seed, command_delay_steps=delay, shaper=shaper, mpc=dict(data.get("mpc") or {}),

@@ -16,14 +16,15 @@ import sys
 import time
 
 import numpy as np
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sixton_core import topics
 from sixton_core.node_runner import run_node
+from sixton_core.schema import declare
 from sixton_msgs.msg import MotorCommand, SimulatorStatus, VehicleState
 
+from .settings import SIM_PARAMETERS
 from .simulator import CommandError, Disturbances, Profile, ProfileError, SixtonSimulator
 from .vehicle import VehicleConfigError, VehicleParams, default_params_path
 
@@ -32,53 +33,10 @@ class SimParameterError(ValueError):
     """A sim_node parameter is out of range or inconsistent."""
 
 
-def _range(lo: float, hi: float) -> list[FloatingPointRange]:
-    return [FloatingPointRange(from_value=lo, to_value=hi, step=0.0)]
-
-
 class SimNode(Node):
     def __init__(self):
         super().__init__("sixton_sim")
-        d = self.declare_parameter
-        d("vehicle_params_file", "", ParameterDescriptor(
-            description="YAML of physical constants; empty: the installed config/sixton_vehicle.yaml",
-            read_only=True))
-        d("mode", "realtime", ParameterDescriptor(description="realtime | lockstep", read_only=True))
-        d("period_s", 0.01, ParameterDescriptor(description="control/state period [s]", read_only=True,
-                                                floating_point_range=_range(1e-4, 1.0)))
-        d("substep_s", 0.001, ParameterDescriptor(description="RK4 substep [s]", read_only=True,
-                                                  floating_point_range=_range(1e-5, 1.0)))
-        d("wind_up_profile", [0.0, 0.0], ParameterDescriptor(
-            description="vertical wind, flat [t0 [s], v0 [m/s, up], t1, v1, ...]", read_only=True))
-        d("battery_profile", [0.0, 14.0], ParameterDescriptor(
-            description="battery voltage, flat [t0 [s], V0 [V], t1, V1, ...]", read_only=True))
-        d("altitude_noise_m", 0.0, ParameterDescriptor(description="std of h noise [m]", read_only=True,
-                                                       floating_point_range=_range(0.0, 10.0)))
-        d("attitude_noise_rad", 0.0, ParameterDescriptor(description="std of angle noise [rad]", read_only=True,
-                                                         floating_point_range=_range(0.0, 1.0)))
-        d("noise_seed", 0, ParameterDescriptor(description="seed of the sensor noise", read_only=True))
-        d("command_delay_steps", 0, ParameterDescriptor(
-            description="transport delay: a motor command acts this many periods after its state [steps]",
-            read_only=True, integer_range=[IntegerRange(from_value=0, to_value=1000, step=1)]))
-        d("command_timeout_s", 0.05, ParameterDescriptor(
-            description="sim time without a valid command before the ESC fallback [s]",
-            floating_point_range=_range(0.0, 10.0)))
-        d("timeout_mv_scale", 0.97, ParameterDescriptor(
-            description="ESC fallback command as a fraction of the 14 V hover trim [-]",
-            floating_point_range=_range(0.0, 1.5)))
-        d("lockstep_resend_s", 0.2, ParameterDescriptor(
-            description="wall time after which lockstep re-sends an unanswered state [s]",
-            floating_point_range=_range(0.001, 60.0)))
-        d("wait_for_subscribers", 0, ParameterDescriptor(
-            description="do not start flying until this many readers matched the state publisher "
-                        "(the orchestrator sets it so that no recorder or controller misses the start)",
-            read_only=True))
-        d("timing_log_file", "", ParameterDescriptor(
-            description="CSV of per-step wall timings, written as the run goes (benchmarks); empty: none",
-            read_only=True))
-        d("duration_s", 0.0, ParameterDescriptor(
-            description="stop (exit 0) after this much sim time; 0: run until shut down [s]",
-            floating_point_range=_range(0.0, 1e6)))
+        declare(self, SIM_PARAMETERS)
 
         gp = self.get_parameter
         self.mode = gp("mode").value

@@ -1,0 +1,28 @@
+"""The simulator node's parameters: the one schema (sixton_core.schema), declared by sim_node and
+checked by the orchestrator before it starts the node."""
+from sixton_core.schema import Param
+
+SIM_PARAMETERS = (
+    Param("vehicle_params_file", "", "YAML of physical constants; empty: the installed config/sixton_vehicle.yaml"),
+    Param("mode", "realtime", "realtime | lockstep"),
+    Param("period_s", 0.01, "control/state period [s]", (1e-4, 1.0)),
+    Param("substep_s", 0.001, "RK4 substep [s]", (1e-5, 1.0)),
+    Param("wind_up_profile", [0.0, 0.0], "vertical wind, flat [t0 [s], v0 [m/s, up], t1, v1, ...]"),
+    Param("battery_profile", [0.0, 14.0], "battery voltage, flat [t0 [s], V0 [V], t1, V1, ...]"),
+    Param("altitude_noise_m", 0.0, "std of h noise [m]", (0.0, 10.0)),
+    Param("attitude_noise_rad", 0.0, "std of angle noise [rad]", (0.0, 1.0)),
+    Param("noise_seed", 0, "seed of the sensor noise [-]", (0, 2**31 - 1)),
+    Param("command_delay_steps", 0, "transport delay: a motor command acts this many periods after its state "
+          "[steps]", (0, 1000)),
+    Param("command_timeout_s", 0.05, "sim time without a valid command before the ESC fallback [s]", (0.0, 10.0),
+          read_only=False),
+    Param("timeout_mv_scale", 0.97, "ESC fallback command as a fraction of the 14 V hover trim [-]", (0.0, 1.5),
+          read_only=False),
+    Param("lockstep_resend_s", 0.2, "wall time after which lockstep re-sends an unanswered state [s]",
+          (0.001, 60.0), read_only=False),
+    Param("wait_for_subscribers", 0, "do not start flying until this many readers matched the state publisher "
+          "(the orchestrator sets it so that no recorder or controller misses the start) [-]", (0, 1000)),
+    Param("timing_log_file", "", "CSV of per-step wall timings, written as the run goes (benchmarks); empty: none"),
+    Param("duration_s", 0.0, "stop (exit 0) after this much sim time; 0: run until shut down [s]", (0.0, 1e6),
+          read_only=False),
+)
