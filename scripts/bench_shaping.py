@@ -11,22 +11,23 @@ and writes bench_out/shaping_iterations.png.
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 import numpy as np
 from sixton_core.paper import EQ7_SETPOINT
 from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
-from sixton_mpc.controller import MpcController, SolverSettings
-from sixton_mpc.formulation import MpcSettings
 from sixton_sim.simulator import SixtonSimulator
 from sixton_sim.vehicle import VehicleParams, default_params_path
 
 EQ7 = np.array(EQ7_SETPOINT)  # roll, pitch, yaw, altitude
 
 
-def fly(vehicle, shaping: str, input_rate_weight: float, duration_s: float, cold: bool):
-    ctl = MpcController(vehicle, MpcSettings(input_rate_weight=input_rate_weight),
-                        SolverSettings(warm_start=not cold, max_iter=20000))
+def fly(vehicle, shaping: str, input_rate_weight: float, duration_s: float, cold: bool, profile: str = "paper"):
+    from sixton_mpc.parameters import build_controller
+
+    ctl = build_controller(vehicle, {"profile": profile, "input_rate_weight": input_rate_weight,
+                                     "warm_start": not cold, "max_iter": 20000})
     sim = SixtonSimulator(vehicle)
     shaper = ReferenceShaper(ShaperSettings(mode=shaping))
     shaper.reset([0.0, 0.0, 0.0, 0.1])
@@ -44,6 +45,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--duration", type=float, default=15.0, help="seconds of flight per case")
     parser.add_argument("--input-rate-weights", type=float, nargs="*", default=[0.0, 1.0, 2.0])
+    parser.add_argument("--profile", default="paper", choices=("paper", "flight"),
+                        help="the MPC profile flown (the paper's claim is about its own formulation)")
     parser.add_argument("--out", default="bench_out")
     args = parser.parse_args()
     vehicle = VehicleParams.from_yaml(default_params_path())
@@ -52,7 +55,7 @@ def main() -> int:
     for w_du in args.input_rate_weights:
         for shaping in ("off", "slew", "second_order"):
             for cold in (True, False):
-                its, st = fly(vehicle, shaping, w_du, args.duration, cold)
+                its, st = fly(vehicle, shaping, w_du, args.duration, cold, args.profile)
                 start = "cold" if cold else "warm"
                 rows.append((shaping, w_du, start, np.median(its), np.percentile(its, 99), its.max(),
                              int(np.sum(st != 1))))
@@ -79,7 +82,12 @@ def main() -> int:
     ax.set_title("GPAD iterations, nominal scenario, N = 20, Ncy = 5 (paper: 340 without shaping, 42 with)")
     fig.tight_layout()
     fig.savefig(out / "shaping_iterations.png", dpi=90)
-    print(f"plot: {out / 'shaping_iterations.png'}")
+    keys = ("shaping", "input_rate_weight", "start", "median", "p99", "max", "not_solved")
+    payload = {"profile": args.profile, "duration_s": args.duration,
+               "rows": [dict(zip(keys, (r[0], r[1], r[2], float(r[3]), float(r[4]), int(r[5]), r[6]), strict=True))
+                        for r in rows]}
+    (out / "shaping.json").write_text(json.dumps(payload, indent=1))
+    print(f"plot: {out / 'shaping_iterations.png'}; table: {out / 'shaping.json'}")
     return 0
 
 

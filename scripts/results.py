@@ -153,6 +153,47 @@ def margins_section(mar) -> list[str]:
     return lines
 
 
+def solver_section(sol) -> list[str]:
+    if sol is None:
+        return ["## Solver", "", "(no bench_out/solvers.json: run scripts/bench_solvers.py)", ""]
+    lines = ["## Solver on the MPC's QPs (scripts/bench_solvers.py)", "",
+             "3000 closed-loop QPs of the paper profile (nominal, wind, battery), eps 1e-3. GPAD in its C "
+             "timing loop; the peers through their Python bindings (call overhead included: not the same level, "
+             "the fair C-level comparison is issue #18's). Best of 5 replays removes the host's interruptions.", "",
+             "| size | solver | median [us] | p99 [us] | max [us] | best-of-5 median / max [us] | iterations "
+             "median / p99 / max |", "|---|---|---|---|---|---|---|"]
+    for size, rows in sol["mpc"].items():
+        for name, r in rows.items():
+            best = r.get("best_of_passes")
+            best_txt = f"{best['median_us']:.2f} / {best['max_us']:.1f}" if best else "-"
+            lines.append(f"| {size} | {name} | {r['median_us']:.2f} | {r['p99_us']:.1f} | {r['max_us']:.1f} | "
+                         f"{best_txt} | {r['median_it']:.0f} / {r['p99_it']:.0f} / {r['max_it']:.0f} |")
+    cert = sol.get("mpc_certified", {})
+    for size, c in cert.items():
+        lines.append("")
+        lines.append(f"Certified iteration bound ({size}, paper profile): warm {c['warm']['iteration_bound']}, "
+                     f"cold {c['cold']['iteration_bound']}; measured max {c['measured_max_iterations']}.")
+    fig2 = sol["fig2"]
+    lines += ["", "The paper's fig. 2 (cold random QPs, mean solve time [us]):", "",
+              "| n | " + " | ".join(fig2["seconds"]) + " |", "|---|" + "---|" * len(fig2["seconds"])]
+    for i, n in enumerate(fig2["sizes"]):
+        lines.append(f"| {n} | " + " | ".join(f"{1e6 * v[i]:.1f}" for v in fig2["seconds"].values()) + " |")
+    return [*lines, ""]
+
+
+def shaping_section(sh) -> list[str]:
+    if sh is None:
+        return ["## Reference shaping", "", "(no bench_out/shaping.json: run scripts/bench_shaping.py)", ""]
+    lines = [f"## GPAD iterations with and without reference shaping (scripts/bench_shaping.py, {sh['profile']} "
+             f"profile, nominal, {sh['duration_s']:.0f} s)", "",
+             "The paper: 340 iterations in the worst case without shaping, 42 with.", "",
+             "| shaping | w_du | start | median | p99 | max | not solved |", "|---|---|---|---|---|---|---|"]
+    for r in sh["rows"]:
+        lines.append(f"| {r['shaping']} | {r['input_rate_weight']:.1f} | {r['start']} | {r['median']:.0f} | "
+                     f"{r['p99']:.0f} | {r['max']} | {r['not_solved']} |")
+    return [*lines, ""]
+
+
 def readme_block(flight) -> str:
     if flight is None:
         return "(run scripts/bench_flight.py, then scripts/results.py)"
@@ -178,7 +219,8 @@ def main() -> int:
     parser.add_argument("--out", default=str(REPO / "docs" / "results.md"))
     args = parser.parse_args()
     bench = Path(args.bench)
-    flight, env, mar = (_load(bench, n) for n in ("flight.json", "envelope.json", "margins.json"))
+    flight, env, mar, sol, sh = (_load(bench, n) for n in ("flight.json", "envelope.json", "margins.json",
+                                                           "solvers.json", "shaping.json"))
     lines = [
         "# Measured results",
         "",
@@ -186,7 +228,8 @@ def main() -> int:
         "hand. Machine: the project's 2-core VM.",
         "",
     ]
-    lines += flight_section(flight) + envelope_section(env) + margins_section(mar)
+    lines += (flight_section(flight) + envelope_section(env) + margins_section(mar) + solver_section(sol)
+              + shaping_section(sh))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")
