@@ -8,6 +8,8 @@ MCAP (rosbag2 layout), visualise it in Rerun and write a report.
   sixton_orchestrator.py convert RUN_OR_BAG              MCAP -> .rrd (Rerun)
   sixton_orchestrator.py report RUN_DIR [RUN_DIR ...]    figures and metrics (MPC beside PID)
   sixton_orchestrator.py replay BAG [--topics ...]       publish a recorded run back
+  sixton_orchestrator.py campaign robustness [--count N] [--workers 2] [--resume]
+                                                         many flights in process: Parquet table, summary, plots
 
 Run in the environment of scripts/env.sh (scripts/run.sh does that for you).
 """
@@ -106,6 +108,35 @@ def cmd_report(args) -> int:
     return 0
 
 
+def cmd_campaign(args) -> int:
+    import json
+
+    from orchestration import campaign as campaigns
+
+    try:
+        camp = campaigns.load(args.campaign)
+        out = Path(args.out) if args.out else REPO / "runs" / f"campaign_{camp.name}"
+        results = campaigns.run_campaign(args.campaign, out, workers=args.workers, resume=args.resume,
+                                         count=args.count)
+    except campaigns.CampaignError as exc:
+        print(f"[campaign] error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("[campaign] interrupted: every finished run is kept; --resume continues", file=sys.stderr)
+        return 130
+    summary = campaigns.summarise(results)
+    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    plots = campaigns.plot_summary(results, out)
+    print(f"[campaign] {results}")
+    print(f"{'controller':>10} | {'runs':>5} {'success':>8} {'rate':>7} {'95 % Wilson':>16} | crashed")
+    for controller, s in summary.items():
+        lo, hi = s["wilson95"]
+        print(f"{controller:>10} | {s['runs']:5d} {s['successes']:8d} {100 * s['success_rate']:6.1f}% "
+              f"[{100 * lo:5.1f}, {100 * hi:5.1f}] % | {s['crashed_runs']}")
+    print(f"[campaign] summary: {out / 'summary.json'}" + "".join(f"; plot: {p}" for p in plots))
+    return 0
+
+
 def cmd_replay(args) -> int:
     from sixton_tools import replay_node
 
@@ -145,6 +176,13 @@ def main(argv=None) -> int:
     rep.add_argument("runs", nargs="+")
     rep.add_argument("--out")
     rep.set_defaults(func=cmd_report)
+    camp = sub.add_parser("campaign", help="many flights in process over sampled vehicles and environments")
+    camp.add_argument("campaign", help="a shipped campaign (scripts/campaigns/) or a YAML path")
+    camp.add_argument("--count", type=int, help="runs per controller (default: the campaign's count)")
+    camp.add_argument("--workers", type=int, default=2, help="processes flying in parallel")
+    camp.add_argument("--resume", action="store_true", help="continue the runs already in --out")
+    camp.add_argument("--out", help="results directory (default: runs/campaign_<name>)")
+    camp.set_defaults(func=cmd_campaign)
     rp = sub.add_parser("replay", help="publish a recorded run back onto its topics")
     rp.add_argument("bag")
     rp.add_argument("--rate", choices=["realtime", "max"], default="realtime")

@@ -1,0 +1,397 @@
+"""Robustness campaigns: many flights over sampled vehicles, environments, sensors and loops.
+
+A campaign file (YAML, validated: a wrong key or distribution is an error naming it):
+
+    name: robustness
+    description: ...
+    scenarios: [nominal_mpc]          # base scenarios (their set-points and disturbances)
+    controllers: [mpc, pid]           # each run index is flown by every controller
+    count: 1000                       # runs per controller
+    seed: 1
+    duration_s: 20.0                  # optional: overrides the scenarios' durations
+    parameters:                       # what each run samples; every key below is optional
+      vehicle.mass_scale:           {uniform: [0.8, 1.2]}
+      vehicle.inertia_scale:        {uniform: [0.7, 1.3]}
+      vehicle.thrust_scale:         {uniform: [0.9, 1.1]}
+      vehicle.torque_scale:         {uniform: [0.9, 1.1]}
+      vehicle.motor_lag_scale:      {uniform: [0.5, 2.0]}
+      environment.wind_up_mps:      {uniform: [0.0, 5.0]}       # gust from 10 s to 20 s
+      environment.battery_v:        {uniform: [11.0, 14.0]}     # from the start
+      sensors.attitude_noise_rad:   {normal: {mean: 0.0, std: 0.002, min: 0.0, max: 0.01}}
+      sensors.altitude_noise_m:     {choice: [0.0, 0.01]}
+      loop.command_delay_steps:     {grid: [0, 1, 2, 3]}
+      setpoint.tilt_rad:            {uniform: [0.1, 1.0]}       # roll = +tilt, pitch = -tilt
+
+Distributions: uniform [lo, hi]; normal {mean, std, min, max} (truncated by rejection); choice
+[...]; grid [...] (run index modulo the grid, so a sweep is exact). Run k's parameters come from
+(seed, k) alone (numpy's SeedSequence), whatever else runs. The vehicle is perturbed in the
+simulator only: the controllers keep the nominal model, as a controller on a real vehicle does.
+
+Mode ``inprocess`` (the nodes' objects in one process: scripts/orchestration/inprocess.py) on a
+local process pool (engine ``local``). Not built yet: mode ``dds`` and engine ``ray`` (issue 15).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from . import scenario as scenarios
+
+CAMPAIGN_DIR = Path(__file__).resolve().parents[1] / "campaigns"
+TOP_KEYS = {"name", "description", "scenarios", "controllers", "count", "seed", "duration_s", "parameters"}
+PARAMETERS = {
+    "vehicle.mass_scale": "mass times this [-]",
+    "vehicle.inertia_scale": "every inertia times this [-]",
+    "vehicle.thrust_scale": "every rotor's thrust coefficient times this [-]",
+    "vehicle.torque_scale": "every rotor's drag-torque coefficient times this [-]",
+    "vehicle.motor_lag_scale": "the motors' time constant times this [-]",
+    "environment.wind_up_mps": "upward gust reaching this between 10 s and 20 s [m/s]",
+    "environment.battery_v": "battery voltage from the start [V]",
+    "sensors.attitude_noise_rad": "std of the attitude noise [rad]",
+    "sensors.altitude_noise_m": "std of the altitude noise [m]",
+    "loop.command_delay_steps": "command delay [periods]",
+    "setpoint.tilt_rad": "roll set-point +tilt, pitch -tilt [rad]",
+}
+INTEGER_PARAMETERS = {"loop.command_delay_steps"}
+
+
+class CampaignError(ValueError):
+    """A campaign file is unreadable or has a wrong, missing or unknown field."""
+
+
+@dataclass(frozen=True)
+class Distribution:
+    kind: str
+    args: tuple
+
+    def sample(self, rng: np.random.Generator, index: int):
+        if self.kind == "uniform":
+            return float(rng.uniform(*self.args))
+        if self.kind == "normal":
+            mean, std, lo, hi = self.args
+            for _ in range(10000):
+                v = float(rng.normal(mean, std))
+                if lo <= v <= hi:
+                    return v
+            raise CampaignError(f"normal({mean}, {std}) truncated to [{lo}, {hi}]: no sample in 10000 draws")
+        if self.kind == "choice":
+            return self.args[int(rng.integers(len(self.args)))]
+        return self.args[index % len(self.args)]   # grid
+
+
+def _distribution(value, where: str) -> Distribution:
+    if not isinstance(value, dict) or len(value) != 1:
+        raise CampaignError(f"{where}: expected one of {{uniform: [lo, hi]}}, {{normal: {{mean, std, min, max}}}}, "
+                            f"{{choice: [...]}}, {{grid: [...]}}; got {value!r}")
+    (kind, args), = value.items()
+    def number(v, w):
+        return scenarios._number(v, w)
+
+    if kind == "uniform":
+        if not (isinstance(args, list) and len(args) == 2):
+            raise CampaignError(f"{where}.uniform: expected [lo, hi], got {args!r}")
+        lo, hi = number(args[0], f"{where}.uniform[0]"), number(args[1], f"{where}.uniform[1]")
+        if not lo <= hi:
+            raise CampaignError(f"{where}.uniform: need lo <= hi, got {args!r}")
+        return Distribution("uniform", (lo, hi))
+    if kind == "normal":
+        if not isinstance(args, dict) or set(args) - {"mean", "std", "min", "max"} or not {"mean", "std"} <= set(args):
+            raise CampaignError(f"{where}.normal: expected {{mean, std, min, max}} (min, max optional), got {args!r}")
+        mean, std = number(args["mean"], f"{where}.normal.mean"), number(args["std"], f"{where}.normal.std")
+        lo = number(args.get("min", mean - 10 * std), f"{where}.normal.min")
+        hi = number(args.get("max", mean + 10 * std), f"{where}.normal.max")
+        if std < 0 or not lo <= mean <= hi:
+            raise CampaignError(f"{where}.normal: need std >= 0 and min <= mean <= max, got {args!r}")
+        return Distribution("normal", (mean, std, lo, hi))
+    if kind in ("choice", "grid"):
+        if not isinstance(args, list) or not args:
+            raise CampaignError(f"{where}.{kind}: expected a non-empty list, got {args!r}")
+        return Distribution(kind, tuple(number(v, f"{where}.{kind}[{i}]") for i, v in enumerate(args)))
+    raise CampaignError(f"{where}: unknown distribution {kind!r}; allowed: uniform, normal, choice, grid")
+
+
+@dataclass
+class Campaign:
+    name: str
+    description: str
+    scenarios: list[scenarios.Scenario]
+    controllers: list[str]
+    count: int
+    seed: int
+    parameters: dict[str, Distribution]
+    duration_s: float | None = None
+
+    def sample(self, index: int) -> dict:
+        """Run ``index``'s parameters, from (seed, index) alone."""
+        rng = np.random.default_rng(np.random.SeedSequence([self.seed, index]))
+        out = {}
+        for name in sorted(self.parameters):            # a fixed order: the same draws every time
+            value = self.parameters[name].sample(rng, index)
+            out[name] = round(value) if name in INTEGER_PARAMETERS else value
+        out["scenario"] = self.scenarios[index % len(self.scenarios)].name
+        return out
+
+
+def parse(data, name: str) -> Campaign:
+    data = scenarios._mapping(data, "campaign", TOP_KEYS)
+    for key in ("scenarios", "controllers", "count", "seed"):
+        if key not in data:
+            raise CampaignError(f"campaign: missing required key '{key}'")
+    if not isinstance(data["scenarios"], list) or not data["scenarios"]:
+        raise CampaignError("scenarios: expected a non-empty list of scenario names")
+    try:
+        bases = [scenarios.load(s) for s in data["scenarios"]]
+    except scenarios.ScenarioError as exc:
+        raise CampaignError(f"scenarios: {exc}") from None
+    controllers = data["controllers"]
+    if not isinstance(controllers, list) or not controllers or any(c not in ("mpc", "pid") for c in controllers):
+        raise CampaignError(f"controllers: expected a list of mpc and/or pid, got {controllers!r}")
+    count, seed = data["count"], data["seed"]
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise CampaignError(f"count: expected an int >= 1, got {count!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise CampaignError(f"seed: expected an int >= 0, got {seed!r}")
+    params = scenarios._mapping(data.get("parameters"), "parameters", set(PARAMETERS))
+    duration = data.get("duration_s")
+    return Campaign(name=str(data.get("name", name)), description=str(data.get("description", "")), scenarios=bases,
+                    controllers=controllers, count=count, seed=seed,
+                    parameters={k: _distribution(v, f"parameters.{k}") for k, v in params.items()},
+                    duration_s=None if duration is None else scenarios._number(duration, "duration_s", 0.01))
+
+
+def load(name_or_path: str | Path) -> Campaign:
+    path = Path(name_or_path)
+    if not path.suffix:
+        path = CAMPAIGN_DIR / f"{name_or_path}.yaml"
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        shipped = ", ".join(sorted(p.stem for p in CAMPAIGN_DIR.glob("*.yaml")))
+        raise CampaignError(f"cannot read campaign {path}: {exc.strerror} (shipped: {shipped})") from None
+    except yaml.YAMLError as exc:
+        raise CampaignError(f"campaign {path} is not valid YAML: {exc}") from None
+    try:
+        return parse(data, path.stem)
+    except scenarios.ScenarioError as exc:
+        raise CampaignError(str(exc)) from None
+
+
+def perturbed_vehicle(vehicle, params: dict):
+    """The simulator's vehicle for one run (the controllers keep the nominal one)."""
+    def scale(name):
+        return float(params.get(name, 1.0))
+
+    return dataclasses.replace(
+        vehicle, mass_kg=vehicle.mass_kg * scale("vehicle.mass_scale"),
+        inertia_kgm2=vehicle.inertia_kgm2 * scale("vehicle.inertia_scale"),
+        thrust_coeff=vehicle.thrust_coeff * scale("vehicle.thrust_scale"),
+        torque_coeff=vehicle.torque_coeff * scale("vehicle.torque_scale"),
+        motor_time_constant_s=vehicle.motor_time_constant_s * scale("vehicle.motor_lag_scale"))
+
+
+def run_scenario(campaign: Campaign, params: dict, controller: str, index: int) -> scenarios.Scenario:
+    """The base scenario with the run's environment, sensors, loop and set-point applied."""
+    base = next(s for s in campaign.scenarios if s.name == params["scenario"])
+    sc = dataclasses.replace(base.with_overrides(controller=controller))
+    if campaign.duration_s is not None:
+        sc.duration_s = campaign.duration_s
+    if "environment.wind_up_mps" in params:
+        sc.wind_up = [[0.0, 0.0], [10.0, 0.0], [20.0, float(params["environment.wind_up_mps"])]]
+    if "environment.battery_v" in params:
+        sc.battery = [[0.0, float(params["environment.battery_v"])]]
+    sc.attitude_noise_rad = float(params.get("sensors.attitude_noise_rad", sc.attitude_noise_rad))
+    sc.altitude_noise_m = float(params.get("sensors.altitude_noise_m", sc.altitude_noise_m))
+    sc.command_delay_steps = int(params.get("loop.command_delay_steps", sc.command_delay_steps))
+    sc.noise_seed = int(np.random.SeedSequence([campaign.seed, index, 1]).generate_state(1)[0])
+    if "setpoint.tilt_rad" in params:
+        tilt = float(params["setpoint.tilt_rad"])
+        sc.setpoints = [{**sp, "roll": tilt, "pitch": -tilt} for sp in sc.setpoints]
+    return sc
+
+
+# --- one run, and the campaign on a local process pool --------------------------------------
+def verdict(data) -> dict:
+    """The flight's success and the figures it rests on: no ground contact after take-off, the
+    soft tilt limit held within 0.02 rad, settled in the last 3 s (altitude within max(5 %,
+    0.2 m) of its final set-point, yaw within 0.05 rad, roll and pitch rates below 0.05 rad/s).
+    The same criteria as scripts/bench_envelope.py."""
+    from sixton_tools.report import envelope_metrics, setpoint_at
+
+    st = data.state
+    env = envelope_metrics(data)
+    tail = st.t >= st.t[-1] - 3.0
+    h_sp, yaw_sp = setpoint_at(data, "altitude")[-1], setpoint_at(data, "yaw")[-1]
+    yaw_error = np.abs(np.remainder(st["yaw"][tail] - yaw_sp + math.pi, 2 * math.pi) - math.pi)
+    settled = bool(np.all(np.abs(st["altitude"][tail] - h_sp) <= max(0.05 * abs(h_sp), 0.2))
+                   and np.all(yaw_error <= 0.05) and np.all(np.abs(st["roll_rate"][tail]) < 0.05)
+                   and np.all(np.abs(st["pitch_rate"][tail]) < 0.05))
+    no_ground = env["ground_contacts"] == 0 and not math.isnan(env["lowest_altitude_after_takeoff_m"])
+    tilt_held = env["tilt_beyond_limit_rad"] <= 0.02
+    return {"success": bool(no_ground and tilt_held and settled), "no_ground_contact": bool(no_ground),
+            "tilt_limit_held": bool(tilt_held), "settled": settled, **env}
+
+
+def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None) -> dict:
+    """One run as a table row: every sampled parameter, the verdict and the metrics; a run that
+    raises is a row with its reason, never a lost run."""
+    from dataclasses import asdict
+
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_tools.report import run_metrics
+
+    from . import inprocess
+
+    params = campaign.sample(index)
+    row = {"run_index": index, "controller": controller, **params}
+    started = time.perf_counter()
+    try:
+        nominal = vehicle or VehicleParams.from_yaml(default_params_path())
+        sc = run_scenario(campaign, params, controller, index)
+        law = inprocess.build_law(sc, nominal)
+        data = inprocess.fly(sc, vehicle=perturbed_vehicle(nominal, params), law=law)
+        m = asdict(run_metrics(data, f"{campaign.name}_{index}_{controller}"))
+        row.update(verdict(data))
+        for ch, c in m["channels"].items():
+            for key in ("overshoot_pct", "settling_time_s", "iae"):
+                row[f"{ch}_{key}"] = float(c[key])
+        for key in ("iterations_p50", "iterations_p99", "iterations_max", "solve_time_p99_us", "failsafe_steps"):
+            row[key] = float(m[key])
+        row["error"] = ""
+    except Exception as exc:   # recorded with its reason; the campaign goes on
+        row.update({"success": False, "error": f"{type(exc).__name__}: {exc}"})
+    row["wall_time_s"] = time.perf_counter() - started
+    return row
+
+
+def _fly_task(task):
+    path, index, controller = task
+    return fly_run(load(path), index, controller)
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """95 % Wilson score interval of a success rate."""
+    if n == 0:
+        return (math.nan, math.nan)
+    p = successes / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool = False, count: int | None = None,
+                 progress=print) -> Path:
+    """Fly every (run index, controller) of the campaign not yet in ``out``'s table; rows are
+    written as they come (a part file every 50 rows), so Ctrl-C keeps every finished run and
+    ``resume`` skips them. Returns the Parquet table's path."""
+    import multiprocessing
+
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    campaign = load(source)
+    path = Path(source) if Path(source).suffix else CAMPAIGN_DIR / f"{source}.yaml"
+    out.mkdir(parents=True, exist_ok=True)
+    parts = out / "parts"
+    if parts.exists() and not resume and any(parts.iterdir()):
+        raise CampaignError(f"{out} already holds results: --resume to continue them, or another --out")
+    parts.mkdir(exist_ok=True)
+    done = set()
+    for part in sorted(parts.glob("*.parquet")):
+        t = pq.read_table(part, columns=["run_index", "controller"]).to_pydict()
+        done |= set(zip(t["run_index"], t["controller"], strict=True))
+    n_runs = count or campaign.count
+    tasks = [(str(path), k, c) for k in range(n_runs) for c in campaign.controllers if (k, c) not in done]
+    progress(f"[campaign] {campaign.name}: {n_runs} runs x {len(campaign.controllers)} controllers, "
+             f"{len(done)} done, {len(tasks)} to fly on {workers} workers")
+    buffer, written, started = [], len(list(parts.glob("*.parquet"))), time.monotonic()
+
+    def flush():
+        nonlocal buffer, written
+        if buffer:
+            pq.write_table(pa.Table.from_pylist(buffer), parts / f"part-{written:05d}.parquet")
+            written += 1
+            buffer = []
+
+    ctx = multiprocessing.get_context("fork")
+    with ctx.Pool(workers) as pool:
+        try:
+            for i, row in enumerate(pool.imap_unordered(_fly_task, tasks), 1):
+                buffer.append(row)
+                if len(buffer) >= 50:
+                    flush()
+                elapsed = time.monotonic() - started
+                eta = elapsed / i * (len(tasks) - i)
+                if i == len(tasks) or i % max(1, len(tasks) // 100) == 0:
+                    progress(f"[campaign] {i}/{len(tasks)} flights, {elapsed:.0f} s, ETA {eta:.0f} s")
+        finally:
+            flush()
+    table = pq.ParquetDataset(parts).read()
+    result = out / "results.parquet"
+    pq.write_table(table, result)
+    return result
+
+
+def summarise(results: Path) -> dict:
+    """Per controller: runs, successes, the rate with its 95 % Wilson interval, failed runs."""
+    import pyarrow.parquet as pq
+
+    t = pq.read_table(results).to_pydict()
+    out = {}
+    for controller in sorted(set(t["controller"])):
+        rows = [i for i, c in enumerate(t["controller"]) if c == controller]
+        ok = sum(bool(t["success"][i]) for i in rows)
+        lo, hi = wilson_interval(ok, len(rows))
+        errors = sum(1 for i in rows if t["error"][i])
+        out[controller] = {"runs": len(rows), "successes": ok, "success_rate": ok / len(rows),
+                           "wilson95": [lo, hi], "crashed_runs": errors}
+    return out
+
+
+def plot_summary(results: Path, out: Path) -> list[Path]:
+    """Success rate against each sampled parameter (binned), one curve per controller."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import pyarrow.parquet as pq
+
+    t = pq.read_table(results).to_pydict()
+    names = [k for k in PARAMETERS if k in t]
+    if not names:
+        return []
+    cols = min(3, len(names))
+    rows = math.ceil(len(names) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 3.6 * rows), squeeze=False)
+    for ax, name in zip(axes.ravel(), names, strict=False):
+        values = np.array(t[name], dtype=float)
+        edges = np.unique(np.quantile(values, np.linspace(0, 1, 9)))
+        for controller in sorted(set(t["controller"])):
+            sel = np.array([c == controller for c in t["controller"]])
+            ok = np.array(t["success"], dtype=bool)[sel]
+            v = values[sel]
+            if len(edges) < 3:   # a few distinct values: one point each
+                xs = np.unique(v)
+                rate = [ok[v == x].mean() for x in xs]
+            else:
+                idx = np.clip(np.digitize(v, edges[1:-1]), 0, len(edges) - 2)
+                xs = (edges[:-1] + edges[1:]) / 2
+                rate = [ok[idx == b].mean() if np.any(idx == b) else np.nan for b in range(len(xs))]
+            ax.plot(xs, rate, "o-", label=controller)
+        ax.set_xlabel(f"{name} ({PARAMETERS[name]})", fontsize=7)
+        ax.set_ylabel("success rate")
+        ax.set_ylim(-0.05, 1.05)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    for ax in axes.ravel()[len(names):]:
+        ax.axis("off")
+    fig.tight_layout()
+    path = out / "success_by_parameter.png"
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return [path]
