@@ -375,7 +375,7 @@ def plot_summary(results: Path, out: Path) -> list[Path]:
             sel = np.array([c == controller for c in t["controller"]])
             ok = np.array(t["success"], dtype=bool)[sel]
             v = values[sel]
-            if len(edges) < 3:   # a few distinct values: one point each
+            if len(np.unique(values)) <= 10:   # a few distinct values (choice, grid): one point each
                 xs = np.unique(v)
                 rate = [ok[v == x].mean() for x in xs]
             else:
