@@ -39,7 +39,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from . import scenario as scenarios
 
@@ -166,16 +165,8 @@ def parse(data, name: str) -> Campaign:
 
 
 def load(name_or_path: str | Path) -> Campaign:
-    path = Path(name_or_path)
-    if not path.suffix:
-        path = CAMPAIGN_DIR / f"{name_or_path}.yaml"
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        shipped = ", ".join(sorted(p.stem for p in CAMPAIGN_DIR.glob("*.yaml")))
-        raise CampaignError(f"cannot read campaign {path}: {exc.strerror} (shipped: {shipped})") from None
-    except yaml.YAMLError as exc:
-        raise CampaignError(f"campaign {path} is not valid YAML: {exc}") from None
+    """A campaign by file path or by name (a file in scripts/campaigns/)."""
+    path, data = scenarios.read_yaml(name_or_path, CAMPAIGN_DIR, "campaign", CampaignError)
     try:
         return parse(data, path.stem)
     except scenarios.ScenarioError as exc:

@@ -230,18 +230,24 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         expect=dict(data.get("expect") or {}), source=source)
 
 
-def load(name_or_path: str | Path) -> Scenario:
-    """A scenario by file path or by name (a file in scripts/scenarios/)."""
+def read_yaml(name_or_path: str | Path, folder: Path, what: str, error: type[ValueError]) -> tuple[Path, object]:
+    """(path, data) of a YAML file given by path or by name (a file in ``folder``); an unreadable
+    or invalid file is ``error`` naming it (and the shipped names)."""
     path = Path(name_or_path)
     if not path.suffix:
-        path = SCENARIO_DIR / f"{name_or_path}.yaml"
+        path = folder / f"{name_or_path}.yaml"
     try:
-        data = yaml.safe_load(path.read_text())
+        return path, yaml.safe_load(path.read_text())
     except OSError as exc:
-        known = ", ".join(available())
-        raise ScenarioError(f"cannot read scenario {path}: {exc.strerror} (shipped: {known})") from None
+        shipped = ", ".join(sorted(p.stem for p in folder.glob("*.yaml")))
+        raise error(f"cannot read {what} {path}: {exc.strerror} (shipped: {shipped})") from None
     except yaml.YAMLError as exc:
-        raise ScenarioError(f"scenario {path} is not valid YAML: {exc}") from None
+        raise error(f"{what} {path} is not valid YAML: {exc}") from None
+
+
+def load(name_or_path: str | Path) -> Scenario:
+    """A scenario by file path or by name (a file in scripts/scenarios/)."""
+    path, data = read_yaml(name_or_path, SCENARIO_DIR, "scenario", ScenarioError)
     return parse(data, path.stem, path)
 
 
