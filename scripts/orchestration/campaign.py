@@ -309,7 +309,9 @@ def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool =
             written += 1
             buffer = []
 
-    ctx = multiprocessing.get_context("fork")
+    # spawn, not fork: a process that has DDS threads (rclpy) forks children that can deadlock
+    # (seen: a test suite's campaign hung after an rclpy test in the same process)
+    ctx = multiprocessing.get_context("spawn")
     with ctx.Pool(workers) as pool:
         try:
             for i, row in enumerate(pool.imap_unordered(_fly_task, tasks), 1):
