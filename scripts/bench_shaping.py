@@ -16,8 +16,6 @@ from pathlib import Path
 
 import numpy as np
 from sixton_core.paper import EQ7_SETPOINT
-from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
-from sixton_sim.simulator import SixtonSimulator
 from sixton_sim.vehicle import VehicleParams, default_params_path
 
 EQ7 = np.array(EQ7_SETPOINT)  # roll, pitch, yaw, altitude
@@ -25,20 +23,12 @@ EQ7 = np.array(EQ7_SETPOINT)  # roll, pitch, yaw, altitude
 
 def fly(vehicle, shaping: str, input_rate_weight: float, duration_s: float, cold: bool, profile: str = "paper"):
     from sixton_mpc.parameters import build_controller
+    from sixton_mpc.qp_data import closed_loop
 
     ctl = build_controller(vehicle, {"profile": profile, "input_rate_weight": input_rate_weight,
                                      "warm_start": not cold, "max_iter": 20000})
-    sim = SixtonSimulator(vehicle)
-    shaper = ReferenceShaper(ShaperSettings(mode=shaping))
-    shaper.reset([0.0, 0.0, 0.0, 0.1])
-    its, statuses = [], []
-    for _ in range(round(duration_s / 0.01)):
-        value, rate = shaper.step(EQ7, 0.01)
-        result = ctl.step(sim.measurement().mpc_state(), as_state_reference(value, rate))
-        its.append(result.iterations)
-        statuses.append(result.solver_status)
-        sim.step(result.mv)
-    return np.array(its), np.array(statuses)
+    _, results = closed_loop(ctl, vehicle, duration_s, EQ7, shaping=shaping)
+    return np.array([r.iterations for r in results]), np.array([r.solver_status for r in results])
 
 
 def main() -> int:

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from sixton_core.control_result import SOLVER_NONE, ControlResult
 
+SAMPLE_TIME_S = 0.01  # the control period the cascade is discretised at [s] (the paper's Ts)
+
 
 class PidConfigError(ValueError):
     """A gain or limit is out of range."""
@@ -170,7 +172,7 @@ class CascadedPid:
     iteration_limit = 0
     iteration_bound = 0
 
-    def __init__(self, vehicle, gains: PidGains, sample_time_s: float = 0.01, failsafe_mv_scale: float = 0.97):
+    def __init__(self, vehicle, gains: PidGains, sample_time_s: float = SAMPLE_TIME_S, failsafe_mv_scale: float = 0.97):
         gains.validate()
         self.gains, self.dt = gains, sample_time_s
         self.gravity = vehicle.gravity_mps2
@@ -234,7 +236,7 @@ def pid_settings_of(params: dict) -> tuple[PidGains, float]:
 
     defaults = {f.name: f.default for f in dataclasses.fields(PidGains)}
     params = dict(params)
-    dt = params.pop("sample_time_s", 0.01)
+    dt = params.pop("sample_time_s", SAMPLE_TIME_S)
     unknown = sorted(set(params) - set(defaults))
     if unknown:
         raise PidConfigError(f"unknown PID parameter(s) {unknown}; allowed: {sorted([*defaults, 'sample_time_s'])}")

@@ -7,7 +7,7 @@ import sys
 from sixton_core.controller_node_base import ControllerNodeBase, describe, run
 from sixton_sim.vehicle import load_vehicle
 
-from .pid import CascadedPid, PidGains, build_pid
+from .pid import SAMPLE_TIME_S, CascadedPid, PidGains, build_pid
 
 _D = PidGains()
 # name: (default, description)
@@ -25,7 +25,7 @@ PID_PARAMETERS = {
     "vertical_acceleration_limit": (_D.vertical_acceleration_limit, "vertical acceleration limit [m/s^2]"),
     "derivative_filter_s": (_D.derivative_filter_s, "derivative filter time constant [s]"),
     "takeoff_altitude_m": (_D.takeoff_altitude_m, "below this altitude: level set-points, integrators held [m]"),
-    "sample_time_s": (0.01, "control period [s]"),
+    "sample_time_s": (SAMPLE_TIME_S, "control period [s]"),
 }
 
 

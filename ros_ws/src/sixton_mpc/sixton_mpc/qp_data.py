@@ -19,30 +19,53 @@ def paper_random_qp(n: int, rng: np.random.Generator):
     return H, c, G, b
 
 
-def mpc_closed_loop_qps(constraint_horizon: int = 5, seconds: float = 6.0, case: str = "nominal",
-                        shaping: str = "slew", every: int = 1):
-    """(H, G, [(c, b), ...]) of the MPC QPs met in a closed loop on the nonlinear simulator
-    (the nodes' own modules, in one process), logged at every ``every``-th step."""
+def closed_loop(controller, vehicle, seconds: float, target=None, disturbances=None, shaping: str = "slew"):
+    """The controller flying the nonlinear simulator from the ground for ``seconds``, towards
+    ``target`` = (roll, pitch, yaw, altitude) [rad, m] (default: eq. 7) through the reference
+    shaper (``shaping``: its mode; "off" passes the target through); every period as the ROS
+    graph orders it (state, reference, command). Returns (states (n, 8), [ControlResult, ...])."""
     from sixton_core.paper import EQ7_SETPOINT
     from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
-    from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
+    from sixton_sim.simulator import SixtonSimulator
+
+    sim = SixtonSimulator(vehicle, disturbances)
+    shaper = ReferenceShaper(ShaperSettings(mode=shaping))
+    first = sim.measurement()
+    shaper.reset([first.roll, first.pitch, first.yaw, first.altitude])
+    goal = np.array(EQ7_SETPOINT if target is None else target, dtype=float)
+    states, results = [], []
+    for _ in range(round(seconds / sim.period_s)):
+        m = sim.measurement()
+        value, rate = shaper.step(goal, sim.period_s)
+        result = controller.step(m.mpc_state(), as_state_reference(value, rate), battery_voltage_v=m.battery_voltage_v)
+        states.append(m.mpc_state())
+        results.append(result)
+        sim.step(result.mv)
+    return np.array(states), results
+
+
+def paper_disturbances(case: str):
+    """The paper's disturbances, compressed for short loops: a 5 m/s gust or the 14 -> 11.9 V drop
+    between 2 s and 4 s ("nominal": none)."""
+    from sixton_sim.simulator import Disturbances, Profile
+
+    return {"nominal": Disturbances(),
+            "wind": Disturbances(wind_up_mps=Profile.from_points([0, 0, 2, 0, 4, 5], "wind")),
+            "battery": Disturbances(battery_voltage_v=Profile.from_points([0, 14, 2, 14, 4, 11.9], "b"))}[case]
+
+
+def mpc_closed_loop_qps(constraint_horizon: int = 5, seconds: float = 6.0, case: str = "nominal",
+                        shaping: str = "slew", every: int = 1):
+    """(H, G, [(c, b), ...]) of the paper profile's QPs met in a closed loop (``closed_loop``),
+    logged at every ``every``-th step."""
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
     from sixton_mpc.controller import MpcController, SolverSettings
     from sixton_mpc.formulation import MpcSettings
 
     vehicle = VehicleParams.from_yaml(default_params_path())
-    disturbances = {"nominal": Disturbances(),
-                    "wind": Disturbances(wind_up_mps=Profile.from_points([0, 0, 2, 0, 4, 5], "wind")),
-                    "battery": Disturbances(battery_voltage_v=Profile.from_points([0, 14, 2, 14, 4, 11.9], "b"))}[case]
     ctl = MpcController(vehicle, MpcSettings(constraint_horizon=constraint_horizon), SolverSettings())
     logged = []
     ctl.on_solve = lambda c, b, w, info: logged.append((c.copy(), b.copy()))
-    sim = SixtonSimulator(vehicle, disturbances)
-    shaper = ReferenceShaper(ShaperSettings(mode=shaping))
-    shaper.reset([0.0, 0.0, 0.0, 0.1])
-    target = np.array(EQ7_SETPOINT)
-    for _ in range(round(seconds / 0.01)):
-        value, rate = shaper.step(target, 0.01)
-        sim.step(ctl.step(sim.measurement().mpc_state(), as_state_reference(value, rate)).mv)
+    closed_loop(ctl, vehicle, seconds, disturbances=paper_disturbances(case), shaping=shaping)
     return ctl.qp.H, ctl.qp.G, logged[::every]

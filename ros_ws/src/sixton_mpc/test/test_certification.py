@@ -76,27 +76,18 @@ def test_controller_reports_the_certified_bound_for_gpad_only():
 
 @pytest.mark.parametrize("case", ["wind", "battery"])
 def test_aggressive_closed_loop_stays_in_the_envelope_and_inside_the_dual_bound(case):
-    from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings, as_state_reference
-    from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
+    from sixton_mpc.qp_data import closed_loop, paper_disturbances
 
     # the aggressive scenarios' set-points, take-off from the ground, the disturbance after 2 s
-    disturbances = {"wind": Disturbances(wind_up_mps=Profile.from_points([0, 0, 2, 0, 4, 5], "wind")),
-                    "battery": Disturbances(battery_voltage_v=Profile.from_points([0, 14, 2, 14, 4, 11.9], "b"))}
     ctl = MpcController(VEHICLE, MpcSettings(), SolverSettings())
     infos = []
     ctl.on_solve = lambda c, b, w, info: infos.append(info)
-    sim = SixtonSimulator(VEHICLE, disturbances[case])
-    shaper = ReferenceShaper(ShaperSettings(mode="slew"))
-    shaper.reset([0.0, 0.0, 0.0, 0.1])
-    inside = []
-    for _ in range(600):
-        value, rate = shaper.step(np.array([0.5, -0.5, math.pi / 4, 5.0]), 0.01)
-        result = ctl.step(sim.measurement().mpc_state(), as_state_reference(value, rate))
-        inside.append(result.within_envelope)
+    _, results = closed_loop(ctl, VEHICLE, 6.0, (0.5, -0.5, math.pi / 4, 5.0), paper_disturbances(case))
+    inside = [r.within_envelope for r in results]
+    for result in results:
         # every solved step carries its a-posteriori certificate: cost - optimum <= eps_v max(1, |cost|)
         assert result.solver_status == SOLVER_SOLVED
         assert 0 <= result.suboptimality_bound <= 1.01e-3 * max(1.0, abs(result.cost))
-        sim.step(result.mv)
     assert all(inside)
     assert all(info.iterations <= ctl.iteration_bound for info in infos)
     norms = [info.dual_norm for info in infos]

@@ -12,21 +12,17 @@ from sixton_mpc.controller import (
     SolverSettings,
 )
 from sixton_mpc.formulation import MpcSettings
-from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
+from sixton_mpc.qp_data import closed_loop
+from sixton_sim.simulator import Disturbances, Profile
 
 EQ7 = np.array(EQ7_REFERENCE)
 
 
 def fly_nonlinear(vehicle, controller, disturbances, seconds, reference=EQ7):
-    sim = SixtonSimulator(vehicle, disturbances)
-    states, commands = [], []
-    for _ in range(round(seconds / 0.01)):
-        x = sim.measurement().mpc_state()
-        result = controller.step(x, reference)
-        sim.step(result.mv)
-        states.append(x)
-        commands.append(result.mv)
-    return np.array(states), np.array(commands)
+    """The closed loop with the reference held (the shaper off): states and commands."""
+    target = np.asarray(reference)[[0, 2, 4, 6]]
+    states, results = closed_loop(controller, vehicle, seconds, target, disturbances, shaping="off")
+    return states, np.array([r.mv for r in results])
 
 
 def test_linear_closed_loop_reaches_eq_7(vehicle):
