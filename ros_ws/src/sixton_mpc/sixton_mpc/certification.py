@@ -144,7 +144,7 @@ def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: Operatin
     return c_box, b_box, u_lo, u_hi
 
 
-def _lowest_bounds(qp: CondensedQP, b_box, envelope: OperatingEnvelope, lowest_tilt_rad: float | None) -> np.ndarray:
+def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None) -> np.ndarray:
     """The smallest b_i over the envelope; ``lowest_tilt_rad``: the tightest tilt limit the
     controller may put in the tilt rows' place (MpcSettings.thrust_margin), None if it keeps them."""
     centre, radius, gain = b_box
@@ -152,12 +152,10 @@ def _lowest_bounds(qp: CondensedQP, b_box, envelope: OperatingEnvelope, lowest_t
     if lowest_tilt_rad is not None:
         tilt = qp.tilt_axis >= 0
         low[tilt] -= qp.b0[tilt] - lowest_tilt_rad     # those rows' b0 is the soft tilt limit
-    if qp.b_lift is not None:
-        # the lift drift g (cos phi cos theta - 1) of a state in the envelope lies in [drift_min, 0]
-        x_lo, x_hi = envelope.state_box()
-        tilt = np.minimum(np.maximum(np.abs(x_lo[[0, 2]]), np.abs(x_hi[[0, 2]])), math.pi / 2)
-        drift_min = 9.80665 * (math.cos(tilt[0]) * math.cos(tilt[1]) - 1.0)
-        low = low + np.minimum(qp.b_lift * drift_min, 0.0)
+    # The lift drift g (cos phi cos theta - 1) <= 0 enters the climb rows as b_lift * drift with
+    # b_lift <= 0 (formulation.py): it only ever raises those bounds, so their lowest value over
+    # the envelope is the one without it.
+    assert qp.b_lift is None or np.all(qp.b_lift <= 0)
     return low
 
 
@@ -170,7 +168,7 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
     nu = qp.n_inputs
     blocks = nu // N_U
     w_hat = np.concatenate([np.tile((u_lo + u_hi) / 2, blocks), [slack, slack]])
-    b_low = _lowest_bounds(qp, b_box, envelope, lowest_tilt_rad)
+    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad)
     row_margin = b_low - qp.G @ w_hat
     if not np.all(row_margin > 0):
         return None
@@ -198,7 +196,7 @@ def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: Op
     gives the smallest iteration bound; returns (certificate, dual_bound). The solver keeps it."""
     envelope.validate()
     _, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope)
-    b_low = _lowest_bounds(qp, b_box, envelope, lowest_tilt_rad)
+    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad)
     # the slack must cover the worst soft-row excess of the mid-range input over the envelope
     u_mid = np.tile((u_lo + u_hi) / 2, qp.n_inputs // N_U)
     soft = np.array([kind in ("soft", "terminal") for kind in qp.row_kinds])
