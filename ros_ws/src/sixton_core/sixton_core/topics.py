@@ -21,8 +21,12 @@ STREAM_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 # machine) still gets every sample re-sent: 1000 samples = 10 s of flight, about 2 s of wall time
 # in lockstep (README.md, "Topics": what was measured with a depth of 100).
 PUBLISH_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
-# The recorder's readers: room for 10 s of backlog per topic; nothing recorded is dropped.
-RECORD_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+# The recorder's readers: ten times the writers' history. A reader's own keep-last queue that
+# overflows while it catches up overwrites samples without a lost-sample event: with a depth of
+# 1000 (the writers' own) a recorder stalled for 2000 steps lacked 5-27 states more than it
+# reported lost (tests/test_faults.py, 2 of 6 full runs). Deeper than anything a writer retains,
+# every loss is the writers' and is reported.
+RECORD_QOS = QoSProfile(depth=10000, reliability=ReliabilityPolicy.RELIABLE)
 # Latched: a node that starts late still gets the current value.
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
