@@ -8,7 +8,7 @@ yaw pi/4, altitude = the climb, on a battery held at the given voltage from the 
 Success (stated here, used for every point and both controllers):
   - no ground contact after take-off (the gear touching again once h passed 0.3 m);
   - the soft tilt limit held: max(|roll|, |pitch|) <= pi/4 + 0.02 rad for the whole flight;
-  - settled by the end: over the last SETTLE_WINDOW_S, altitude within max(5 % of the climb,
+  - settled by the end: over the last 3 s, altitude within max(5 % of the climb,
     0.2 m) of its set-point, yaw within 0.05 rad, roll and pitch rates below 0.05 rad/s.
 A controller may hold less tilt than asked where the asked tilt is beyond the soft limit or beyond
 what the rotors can lift: that is the constraint handling under test, not a failure.
@@ -31,15 +31,13 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import inprocess
+from orchestration import campaign, inprocess
 from orchestration import scenario as scenarios
 
 TILTS_RAD = tuple(round(float(v), 2) for v in np.linspace(0.1, 1.2, 12))
 VOLTAGES_V = (11.0, 12.0, 13.0, 14.0)
 CLIMBS_M = (2.0, 10.0, 20.0)
 DURATION_S = 20.0
-SETTLE_WINDOW_S = 3.0
-TILT_TOLERANCE_RAD = 0.02
 
 
 def scenario_for(controller: str, tilt: float, voltage: float, climb: float) -> scenarios.Scenario:
@@ -50,21 +48,10 @@ def scenario_for(controller: str, tilt: float, voltage: float, climb: float) -> 
         "disturbances": {"battery": [[0.0, voltage]]}}, f"sweep_{controller}")
 
 
-def success(data, climb: float) -> dict:
-    """The three criteria of the module docstring for one flight."""
-    from sixton_tools.report import envelope_metrics
-
-    st = data.state
-    env = envelope_metrics(data)
-    tail = st.t >= st.t[-1] - SETTLE_WINDOW_S
-    yaw_error = np.abs(np.remainder(st["yaw"][tail] - math.pi / 4 + math.pi, 2 * math.pi) - math.pi)
-    settled = bool(np.all(np.abs(st["altitude"][tail] - climb) <= max(0.05 * climb, 0.2))
-                   and np.all(yaw_error <= 0.05)
-                   and np.all(np.abs(st["roll_rate"][tail]) < 0.05) and np.all(np.abs(st["pitch_rate"][tail]) < 0.05))
-    no_ground = env["ground_contacts"] == 0
-    tilt_held = env["tilt_beyond_limit_rad"] <= TILT_TOLERANCE_RAD
-    return {"success": bool(no_ground and tilt_held and settled), "no_ground_contact": no_ground,
-            "tilt_limit_held": tilt_held, "settled": settled, **env}
+def success(data) -> dict:
+    """The criteria of the module docstring for one flight: the campaigns' verdict
+    (scripts/orchestration/campaign.py), against the flight's own final set-point."""
+    return campaign.verdict(data)
 
 
 def fly_point(point) -> dict:
@@ -72,7 +59,7 @@ def fly_point(point) -> dict:
     try:
         data = inprocess.fly(scenario_for(controller, tilt, voltage, climb))
         return {"controller": controller, "tilt_rad": tilt, "voltage_v": voltage, "climb_m": climb,
-                **success(data, climb)}
+                **success(data)}
     except Exception as exc:  # a crashing flight is a failed point, with its reason
         return {"controller": controller, "tilt_rad": tilt, "voltage_v": voltage, "climb_m": climb,
                 "success": False, "error": f"{type(exc).__name__}: {exc}"}

@@ -126,7 +126,7 @@ def delay_check(max_delay: int) -> dict:
             sc = scenarios.parse({"controller": controller, "duration_s": 20.0, "setpoints": base.setpoints,
                                   "disturbances": {"command_delay_steps": delay}}, f"delay_{delay}")
             try:
-                verdict = success(inprocess.fly(sc), 5.0)
+                verdict = success(inprocess.fly(sc))
                 ok, why = verdict["success"], {k: verdict[k] for k in ("no_ground_contact", "tilt_limit_held",
                                                                         "settled")}
             except Exception as exc:
