@@ -22,6 +22,7 @@ import shutil
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from bag_check import final_errors, read_topics, tracks
 from testenv import REPO, child_env
@@ -122,10 +123,15 @@ def fly_apart(link: Link, out_dir, percent: int) -> dict:
     after = link.rx_bytes()
     errors, st, _ = final_errors(out_dir, "nominal_mpc")
     msgs = read_topics(out_dir / "bag", {"/sixton/controller_status", "/sixton/sim_status"})
-    failsafe_steps = sum(m.failsafe_active for m in msgs["/sixton/controller_status"])
+    # failsafe answers to states of the flight (the watchdog's before the first and after the
+    # last state are stamped 0 and 30 s: waiting, not flying)
+    failsafe_steps = sum(m.failsafe_active for m in msgs["/sixton/controller_status"]
+                         if 0.0 < m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec < st["t"][-1])
     misses = max((m.deadline_misses for m in msgs["/sixton/sim_status"]), default=0)
     return {"loss_percent": percent, "loss_made_by": how, "errors": errors, "tracks": tracks(errors),
             "deadline_misses": int(misses), "failsafe_steps": int(failsafe_steps), "steps": len(st["t"]),
+            "last_state_s": float(st["t"][-1]), "lowest_altitude_after_5s_m": float(np.min(
+                st["altitude"][st["t"] > 5.0])),
             "link_rx_bytes": {k: after[k] - before[k] for k in after}}
 
 

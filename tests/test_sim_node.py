@@ -24,13 +24,19 @@ STATE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
 STATUS_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
-def observe_sim(sim_params: list[str], commander_args: list[str] | None, on_state, on_status=None) -> str:
-    """Run sim_node (to its duration_s) with an optional commander, feeding every state and status
-    it publishes to the callbacks; returns the simulator's output and asserts it exited 0."""
+def observe_sim(sim_params: list[str], commander_args: list[str] | None, on_state, on_status=None,
+                commander_after_s: float = 0.0, on_commander_start=None) -> str:
+    """Run sim_node (to its duration_s) with an optional commander (started commander_after_s
+    after the simulator; on_commander_start() is called then), feeding every state and status it
+    publishes to the callbacks; returns the simulator's output and asserts it exited 0."""
     commander = None
-    if commander_args is not None:
-        commander = subprocess.Popen(helper_command("hover_commander.py", *commander_args), env=child_env(),
-                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+    def start_commander():
+        return subprocess.Popen(helper_command("hover_commander.py", *commander_args), env=child_env(),
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+    if commander_args is not None and not commander_after_s:
+        commander = start_commander()
     rclpy.init()
     try:
         node = rclpy.create_node("observer")
@@ -40,9 +46,13 @@ def observe_sim(sim_params: list[str], commander_args: list[str] | None, on_stat
         ros_args = [a for p in sim_params for a in ("-p", p)]
         sim = subprocess.Popen([SIM, "--ros-args", *ros_args], env=child_env(), stdout=subprocess.PIPE,
                                stderr=subprocess.STDOUT, text=True)
-        deadline = time.monotonic() + 90
+        started = time.monotonic()
+        deadline = started + 90
         while sim.poll() is None and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.05)
+            if commander_args is not None and commander is None and time.monotonic() - started > commander_after_s:
+                on_commander_start()
+                commander = start_commander()
         for _ in range(20):  # what is still in flight
             rclpy.spin_once(node, timeout_sec=0.05)
         if sim.poll() is None:
@@ -120,3 +130,16 @@ def test_realtime_mode_publishes_at_100_hz_and_reports_missing_commands(ros_doma
     span = stamps[-1] - stamps[0]
     assert 2.7 < span < 3.6  # in real time, not faster (lockstep would be) nor much slower
     assert any(s.command_timeout_active for s in statuses)
+
+
+def test_realtime_mode_waits_for_a_matched_commander(ros_domain):
+    """Discovery is per direction: the simulator must not fly before a command writer matched its
+    reader (over a lossy link that took most of a 30 s flight once; tests/test_netns.py)."""
+    sequences, at_commander_start = [], []
+    out = observe_sim(["mode:=realtime", "duration_s:=1.0", "wait_for_subscribers:=1", "wait_for_commanders:=1"],
+                      HOVER_14V, lambda s: sequences.append(s.sequence), commander_after_s=6.0,
+                      on_commander_start=lambda: at_commander_start.append(max(sequences, default=-1)))
+    # 6 s with our reader matched but no writer: not one step flown (state 0 at most, sent at start)
+    assert len(at_commander_start) == 1 and at_commander_start[0] <= 0, (at_commander_start, out)
+    assert "0/1 motor command writers matched" in out
+    assert max(sequences) == 100  # then it flew its 1 s

@@ -90,6 +90,7 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         "attitude_noise_rad": scenario.attitude_noise_rad, "noise_seed": scenario.noise_seed,
         "command_delay_steps": scenario.command_delay_steps,
         "wait_for_subscribers": 3,  # recorder, shaper, controller: nobody misses the start
+        "wait_for_commanders": 1,  # and the controller's commands reach the simulator from the start
         **(sim_params or {})}, SIM_PARAMETERS, "simulator")
     sim = _params_file(params / "sim.yaml", "sixton_sim", sim_values)
     shaper = _params_file(params / "shaper.yaml", "sixton_reference_shaper",

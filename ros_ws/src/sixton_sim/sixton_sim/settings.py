@@ -5,6 +5,12 @@ from sixton_core.schema import Param
 SIM_PARAMETERS = (
     Param("vehicle_params_file", "", "YAML of physical constants; empty: the installed config/sixton_vehicle.yaml"),
     Param("mode", "realtime", "realtime | lockstep"),
+    # another vehicle of the same design (VehicleParams.perturbed): robustness campaigns
+    Param("mass_scale", 1.0, "the vehicle's mass times this [-]", (0.1, 10.0)),
+    Param("inertia_scale", 1.0, "every inertia times this [-]", (0.1, 10.0)),
+    Param("thrust_scale", 1.0, "every rotor's thrust coefficient times this [-]", (0.1, 10.0)),
+    Param("torque_scale", 1.0, "every rotor's drag-torque coefficient times this [-]", (0.1, 10.0)),
+    Param("motor_lag_scale", 1.0, "the motors' time constant times this [-]", (0.1, 10.0)),
     Param("period_s", 0.01, "control/state period [s]", (1e-4, 1.0)),
     Param("substep_s", 0.001, "RK4 substep [s]", (1e-5, 1.0)),
     Param("wind_up_profile", [0.0, 0.0], "vertical wind, flat [t0 [s], v0 [m/s, up], t1, v1, ...]"),
@@ -22,7 +28,12 @@ SIM_PARAMETERS = (
           (0.001, 60.0), read_only=False),
     Param("wait_for_subscribers", 0, "do not start flying until this many readers matched the state publisher "
           "(the orchestrator sets it so that no recorder or controller misses the start) [-]", (0, 1000)),
+    Param("wait_for_commanders", 0, "and until this many writers matched the motor command subscription (over a "
+          "lossy link endpoint discovery can complete one way long before the other) [-]", (0, 1000)),
     Param("timing_log_file", "", "CSV of per-step wall timings, written as the run goes (benchmarks); empty: none"),
     Param("duration_s", 0.0, "stop (exit 0) after this much sim time; 0: run until shut down [s]", (0.0, 1e6),
           read_only=False),
 )
+
+# the simulator parameters that make another vehicle of the design (VehicleParams.perturbed)
+PERTURBATIONS = ("mass_scale", "inertia_scale", "thrust_scale", "torque_scale", "motor_lag_scale")

@@ -24,7 +24,7 @@ from sixton_core.node_runner import run_node
 from sixton_core.schema import declare
 from sixton_msgs.msg import MotorCommand, SimulatorStatus, VehicleState
 
-from .settings import SIM_PARAMETERS
+from .settings import PERTURBATIONS, SIM_PARAMETERS
 from .simulator import CommandError, Disturbances, Profile, ProfileError, SixtonSimulator
 from .vehicle import VehicleConfigError, VehicleParams, default_params_path
 
@@ -43,7 +43,7 @@ class SimNode(Node):
         if self.mode not in ("realtime", "lockstep"):
             raise SimParameterError(f"parameter 'mode' must be 'realtime' or 'lockstep', got {self.mode!r}")
         path = gp("vehicle_params_file").value or str(default_params_path())
-        params = VehicleParams.from_yaml(path)
+        params = VehicleParams.from_yaml(path).perturbed(**{k: gp(k).value for k in PERTURBATIONS})
         disturbances = Disturbances(
             wind_up_mps=Profile.from_points(list(gp("wind_up_profile").value), "wind_up_profile"),
             battery_voltage_v=Profile.from_points(list(gp("battery_profile").value), "battery_profile"),
@@ -61,12 +61,15 @@ class SimNode(Node):
         self.resend_s = gp("lockstep_resend_s").value
         self.duration_s = gp("duration_s").value
         self.wait_for_subscribers = gp("wait_for_subscribers").value
+        self.wait_for_commanders = gp("wait_for_commanders").value
         self._connected = False
+        self._connect_log_wall = time.monotonic()
 
         self.state_pub = self.create_publisher(VehicleState, topics.STATE, topics.PUBLISH_QOS)
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS)
         self.status_pub = self.create_publisher(SimulatorStatus, topics.SIM_STATUS, topics.LATCHED_QOS)
-        self.create_subscription(MotorCommand, topics.MOTOR_COMMAND, self.on_command, topics.STREAM_QOS)
+        self.command_sub = self.create_subscription(MotorCommand, topics.MOTOR_COMMAND, self.on_command,
+                                                    topics.STREAM_QOS)
 
         self.mv = self.sim.mv_min.copy()  # idle until commanded
         self.last_command_time_s = 0.0
@@ -109,12 +112,20 @@ class SimNode(Node):
 
     # --- commands -------------------------------------------------------------------------
     def connected(self) -> bool:
-        """Everyone the run expects reads our state (matched readers of the state publisher).
-        The first time that holds, the current state is sent again: the readers that matched
-        late (the recorder) get it too, and the next command answers that copy."""
+        """Everyone the run expects reads our state (matched readers of the state publisher) and
+        the controller's command writer has matched our reader (discovery is per direction: over a
+        lossy link one side can match seconds before the other, and a flight started then is a
+        vehicle left on the ground). The first time that holds, the current state is sent again:
+        the readers that matched late (the recorder) get it too, and the next command answers
+        that copy."""
         if self._connected:
             return True
-        if self.state_pub.get_subscription_count() < self.wait_for_subscribers:
+        readers, writers = self.state_pub.get_subscription_count(), self.command_sub.get_publisher_count()
+        if readers < self.wait_for_subscribers or writers < self.wait_for_commanders:
+            if time.monotonic() - self._connect_log_wall > 5.0:
+                self._connect_log_wall = time.monotonic()
+                self.get_logger().info(f"waiting to fly: {readers}/{self.wait_for_subscribers} state readers, "
+                                       f"{writers}/{self.wait_for_commanders} motor command writers matched")
             return False
         self._connected = True
         if self.wait_for_subscribers:
