@@ -124,6 +124,7 @@ class SixtonSimulator:
         self.time_s = 0.0
         self.steps = 0
         self._rng = np.random.default_rng(self.disturbances.seed)
+        self._noise_step, self._noise = -1, np.zeros(8)   # the draw of step _noise_step
         self.x = np.zeros(19)
         self.x[QUAT] = quat_from_euler(0.0, 0.0, initial_yaw_rad)
         # motors idle at their lower speed limit on the ground
@@ -230,14 +231,19 @@ class SixtonSimulator:
             self.on_ground = True
 
     def measurement(self, noisy: bool = True) -> Measurement:
-        """Sensor view of the current state (noise from the seeded generator if configured)."""
+        """Sensor view of the current state (noise from the seeded generator if configured). The
+        noise is drawn once per step: every view of one step is the same (a state re-sent in
+        lockstep, or read twice, carries the same values), and step k's noise is the k-th draw
+        however often the step was read."""
         x, d = self.x, self.disturbances
         roll, pitch, yaw = euler_zyx(x[QUAT])
         rates = euler_rates(roll, pitch, x[RATES])
         altitude = x[2] + self.params.altitude_offset_m
         climb = x[5]
         if noisy and (d.attitude_noise_rad or d.rate_noise_radps or d.altitude_noise_m or d.climb_rate_noise_mps):
-            n = self._rng.standard_normal(8)
+            if self._noise_step != self.steps:
+                self._noise_step, self._noise = self.steps, self._rng.standard_normal(8)
+            n = self._noise
             roll, pitch, yaw = roll + d.attitude_noise_rad * n[0], pitch + d.attitude_noise_rad * n[1], \
                 yaw + d.attitude_noise_rad * n[2]
             rates = rates + d.rate_noise_radps * n[3:6]

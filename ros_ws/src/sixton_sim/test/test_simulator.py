@@ -98,6 +98,24 @@ def test_two_runs_are_identical_even_with_noise(params):
     assert np.array_equal(trajectory(), trajectory())
 
 
+def test_a_step_reads_the_same_however_often_it_is_read(params):
+    """Lockstep re-sends a state until it is answered: each copy must carry the same noisy values,
+    and the noise of later steps must not depend on how many copies there were."""
+    def trajectory(reads_per_step):
+        sim = SixtonSimulator(params, Disturbances(altitude_noise_m=0.01, attitude_noise_rad=0.01, seed=3))
+        out = []
+        for k in range(50):
+            views = [sim.measurement().mpc_state() for _ in range(reads_per_step(k))]
+            assert all(np.array_equal(v, views[0]) for v in views)
+            out.append(views[0])
+            sim.step(params.hover_mv(14.0))
+        return np.array(out)
+
+    once = trajectory(lambda k: 1)
+    assert np.array_equal(once, trajectory(lambda k: 1 + k % 4))
+    assert np.std(once[:, 6]) > 0.005          # the noise is there: altitude on the ground varies
+
+
 @pytest.mark.parametrize(("command", "message"), [([1.0] * 5, "needs 6 values"),
                                                   ([1.0, np.nan, 1, 1, 1, 1], "NaN/inf at rotor 2"),
                                                   ([np.inf] * 6, "NaN/inf at rotor 1")])
