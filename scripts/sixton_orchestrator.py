@@ -117,7 +117,9 @@ def cmd_campaign(args) -> int:
         camp = campaigns.load(args.campaign)
         out = Path(args.out) if args.out else REPO / "runs" / f"campaign_{camp.name}"
         results = campaigns.run_campaign(args.campaign, out, workers=args.workers, resume=args.resume,
-                                         count=args.count)
+                                         count=args.count, engine=args.engine, mode=args.mode,
+                                         address=args.address, run_timeout_s=args.run_timeout,
+                                         record=tuple(args.record))
     except campaigns.CampaignError as exc:
         print(f"[campaign] error: {exc}", file=sys.stderr)
         return 2
@@ -176,12 +178,21 @@ def main(argv=None) -> int:
     rep.add_argument("runs", nargs="+")
     rep.add_argument("--out")
     rep.set_defaults(func=cmd_report)
-    camp = sub.add_parser("campaign", help="many flights in process over sampled vehicles and environments")
+    camp = sub.add_parser("campaign", help="many flights over sampled vehicles and environments")
     camp.add_argument("campaign", help="a shipped campaign (scripts/campaigns/) or a YAML path")
     camp.add_argument("--count", type=int, help="runs per controller (default: the campaign's count)")
     camp.add_argument("--workers", type=int, default=2, help="processes flying in parallel")
     camp.add_argument("--resume", action="store_true", help="continue the runs already in --out")
     camp.add_argument("--out", help="results directory (default: runs/campaign_<name>)")
+    camp.add_argument("--mode", choices=["inprocess", "dds"], default="inprocess",
+                      help="inprocess: the nodes' objects in one process; dds: the stack as processes, lockstep")
+    camp.add_argument("--engine", choices=["local", "ray"], default="local",
+                      help="local: a process pool; ray: Ray tasks (a local Ray, or --address)")
+    camp.add_argument("--address", help="with --engine ray: join this Ray cluster (e.g. 10.0.0.5:6379)")
+    camp.add_argument("--run-timeout", type=float, default=300.0,
+                      help="wall time after which a run is recorded as failed and the campaign goes on [s]")
+    camp.add_argument("--record", type=int, nargs="*", default=[], metavar="RUN_INDEX",
+                      help="keep these runs' bags in <out>/bags (mode dds)")
     camp.set_defaults(func=cmd_campaign)
     rp = sub.add_parser("replay", help="publish a recorded run back onto its topics")
     rp.add_argument("bag")

@@ -3,6 +3,7 @@ keeps every finished run and resumes, success rates with Wilson intervals."""
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 import yaml
 from testenv import REPO, child_env
@@ -82,3 +83,72 @@ def test_the_command_line_reports_a_bad_file_in_one_line(tmp_path):
 def test_shipped_campaigns_load(name):
     c = campaigns.load(name)
     assert c.count >= 1000 and set(c.controllers) == {"mpc", "pid"}
+
+
+def _campaign_file(tmp_path, **changes):
+    path = tmp_path / "c.yaml"
+    path.write_text(yaml.safe_dump({**BASE, "controllers": ["mpc", "pid"], **changes}))
+    return path
+
+
+def test_the_ray_engine_gives_the_local_engines_table_bit_for_bit(tmp_path):
+    """A local Ray of two workers and a 20-run campaign: the same rows, NaN and all, as the
+    process pool (but the wall-clock columns)."""
+    path = _campaign_file(tmp_path, count=20, duration_s=2.0)
+    local = campaigns.run_campaign(path, tmp_path / "local", workers=2, progress=lambda _: None)
+    ray = campaigns.run_campaign(path, tmp_path / "ray", workers=2, engine="ray", progress=lambda _: None)
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(local).to_pydict()
+    assert len(table["run_index"]) == 40 and all(e == "" for e in table["error"])
+    assert len(set(table["vehicle.mass_scale"])) == 20          # 20 different vehicles really flew
+    assert campaigns.table_bytes(local) == campaigns.table_bytes(ray)
+    assert campaigns.table_bytes(local) != campaigns.table_bytes(
+        campaigns.run_campaign(_campaign_file(tmp_path, count=20, duration_s=2.0, seed=8), tmp_path / "other",
+                               workers=2, progress=lambda _: None))   # a table that can differ does
+
+
+def test_dds_mode_rows_and_states_equal_the_in_process_ones(tmp_path):
+    """The full stack as processes, the simulator flying each run's perturbed vehicle: the same
+    row as in process, and the recorded states (--record) are the in-process flight's."""
+    from bag_check import read_topics
+    from orchestration import inprocess
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    path = _campaign_file(tmp_path, count=2, duration_s=3.0)
+    ours = campaigns.run_campaign(path, tmp_path / "inprocess", workers=2, progress=lambda _: None)
+    dds = campaigns.run_campaign(path, tmp_path / "dds", workers=2, mode="dds", record=(1,), progress=lambda _: None)
+    assert campaigns.table_bytes(ours) == campaigns.table_bytes(dds)
+    camp = campaigns.load(path)
+    params = camp.sample(1)
+    assert params["vehicle.mass_scale"] != 1.0
+    nominal = VehicleParams.from_yaml(default_params_path())
+    sc = campaigns.run_scenario(camp, params, "mpc", 1)
+    # the controller keeps the nominal model; the simulator flies the perturbed vehicle
+    data = inprocess.fly(sc, vehicle=campaigns.perturbed_vehicle(nominal, params), law=inprocess.build_law(sc, nominal))
+    states = {}
+    for s in read_topics(tmp_path / "dds" / "bags" / "00001_mpc" / "bag", {"/sixton/state"})["/sixton/state"]:
+        states.setdefault(s.sequence, s)
+    assert sorted(states) == list(range(len(data.state.t)))
+    for key in ("roll", "pitch", "yaw", "altitude", "climb_rate"):
+        assert np.array_equal([getattr(states[q], key) for q in sorted(states)], data.state[key]), key
+    nominal_flight = inprocess.fly(sc, vehicle=nominal)     # and the perturbation did act in the node
+    assert not np.array_equal(nominal_flight.state["altitude"], data.state["altitude"])
+
+
+def test_a_run_over_its_time_budget_is_a_row_with_its_reason(tmp_path):
+    results = campaigns.run_campaign(_campaign_file(tmp_path, count=2, duration_s=30.0), tmp_path / "o", workers=2,
+                                     run_timeout_s=0.05, progress=lambda _: None)
+    import pyarrow.parquet as pq
+
+    errors = pq.read_table(results).to_pydict()["error"]
+    assert len(errors) == 4 and all("FlightTimeoutError" in e and "wall-time budget" in e for e in errors), errors
+
+
+@pytest.mark.parametrize(("kwargs", "message"), [({"engine": "spark"}, "engine: expected one of local, ray"),
+                                                 ({"mode": "ros"}, "mode: expected one of inprocess, dds"),
+                                                 ({"record": (0,)}, "mode dds only"),
+                                                 ({"record": (5,), "mode": "dds"}, r"record: run indices")])
+def test_bad_engine_mode_or_record_is_an_error_naming_it(tmp_path, kwargs, message):
+    with pytest.raises(campaigns.CampaignError, match=message):
+        campaigns.run_campaign(_campaign_file(tmp_path), tmp_path / "o", progress=lambda _: None, **kwargs)

@@ -27,13 +27,17 @@ Distributions: uniform [lo, hi]; normal {mean, std, min, max} (truncated by reje
 (seed, k) alone (numpy's SeedSequence), whatever else runs. The vehicle is perturbed in the
 simulator only: the controllers keep the nominal model, as a controller on a real vehicle does.
 
-Mode ``inprocess`` (the nodes' objects in one process: scripts/orchestration/inprocess.py) on a
-local process pool (engine ``local``). Not built yet: mode ``dds`` and engine ``ray`` (issue 15).
+Modes: ``inprocess`` (the nodes' objects in one process: scripts/orchestration/inprocess.py,
+deterministic) and ``dds`` (the full stack as processes in a ROS domain of its own, lockstep; the
+in-process path is this one without the transport: tests/test_inprocess.py). Engines: ``local``
+(a process pool) and ``ray`` (a local Ray, or a cluster's address); the same campaign and seed
+give the same table on both (tests/test_campaign.py).
 """
 from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -173,17 +177,17 @@ def load(name_or_path: str | Path) -> Campaign:
         raise CampaignError(str(exc)) from None
 
 
+def vehicle_scales(params: dict) -> dict:
+    """The run's perturbation factors, as the simulator's parameters name them
+    (sixton_sim.settings.PERTURBATIONS: vehicle.mass_scale -> mass_scale)."""
+    from sixton_sim.settings import PERTURBATIONS
+
+    return {name: float(params.get(f"vehicle.{name}", 1.0)) for name in PERTURBATIONS}
+
+
 def perturbed_vehicle(vehicle, params: dict):
     """The simulator's vehicle for one run (the controllers keep the nominal one)."""
-    def scale(name):
-        return float(params.get(name, 1.0))
-
-    return dataclasses.replace(
-        vehicle, mass_kg=vehicle.mass_kg * scale("vehicle.mass_scale"),
-        inertia_kgm2=vehicle.inertia_kgm2 * scale("vehicle.inertia_scale"),
-        thrust_coeff=vehicle.thrust_coeff * scale("vehicle.thrust_scale"),
-        torque_coeff=vehicle.torque_coeff * scale("vehicle.torque_scale"),
-        motor_time_constant_s=vehicle.motor_time_constant_s * scale("vehicle.motor_lag_scale"))
+    return vehicle.perturbed(**vehicle_scales(params))
 
 
 def run_scenario(campaign: Campaign, params: dict, controller: str, index: int) -> scenarios.Scenario:
@@ -199,7 +203,8 @@ def run_scenario(campaign: Campaign, params: dict, controller: str, index: int) 
     sc.attitude_noise_rad = float(params.get("sensors.attitude_noise_rad", sc.attitude_noise_rad))
     sc.altitude_noise_m = float(params.get("sensors.altitude_noise_m", sc.altitude_noise_m))
     sc.command_delay_steps = int(params.get("loop.command_delay_steps", sc.command_delay_steps))
-    sc.noise_seed = int(np.random.SeedSequence([campaign.seed, index, 1]).generate_state(1)[0])
+    # 31 bits: the simulator node's noise_seed range (a ROS integer parameter, [0, 2**31 - 1])
+    sc.noise_seed = int(np.random.SeedSequence([campaign.seed, index, 1]).generate_state(1)[0]) & 0x7FFFFFFF
     if "setpoint.tilt_rad" in params:
         tilt = float(params["setpoint.tilt_rad"])
         sc.setpoints = [{**sp, "roll": tilt, "pitch": -tilt} for sp in sc.setpoints]
@@ -228,9 +233,34 @@ def verdict(data) -> dict:
             "tilt_limit_held": bool(tilt_held), "settled": settled, **env}
 
 
-def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None) -> dict:
+MODES = ("inprocess", "dds")
+ENGINES = ("local", "ray")
+# the only columns that differ between two runs of one campaign: what the wall clock measured
+TIMING_COLUMNS = ("wall_time_s", "solve_time_p99_us")
+
+
+def _fly_dds(sc, params: dict, run_dir: Path, timeout_s: float):
+    """The run through the full stack: the nodes as processes in a ROS domain of their own,
+    lockstep, the simulator flying the perturbed vehicle; the recorded bag read back."""
+    from sixton_tools.run_data import load_run, one_sample_per_step
+
+    from .runner import Orchestrator
+
+    sc.mode = "lockstep"
+    # the orchestrator's own budget, as a multiple of the flight (it adds 60 s of bring-up)
+    factor = max(0.1, (timeout_s - 60.0) / max(sc.duration_s, 1e-3))
+    result = Orchestrator(sc, run_dir, respawn_controller=False, timeout_factor=factor, progress=lambda _: None,
+                          sim_params=vehicle_scales(params)).run()
+    return one_sample_per_step(load_run(result.bag_dir))
+
+
+def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None, mode: str = "inprocess",
+            run_timeout_s: float = 300.0, record_dir: Path | None = None) -> dict:
     """One run as a table row: every sampled parameter, the verdict and the metrics; a run that
-    raises is a row with its reason, never a lost run."""
+    raises or overruns ``run_timeout_s`` of wall time is a row with its reason, never a lost run.
+    ``record_dir``: keep the run's bag there (both modes write the recorder's bag format)."""
+    import shutil
+    import tempfile
     from dataclasses import asdict
 
     from sixton_sim.vehicle import VehicleParams, default_params_path
@@ -241,11 +271,17 @@ def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None) -> di
     params = campaign.sample(index)
     row = {"run_index": index, "controller": controller, **params}
     started = time.perf_counter()
+    scratch = None
     try:
-        nominal = vehicle or VehicleParams.from_yaml(default_params_path())
         sc = run_scenario(campaign, params, controller, index)
-        law = inprocess.build_law(sc, nominal)
-        data = inprocess.fly(sc, vehicle=perturbed_vehicle(nominal, params), law=law)
+        if mode == "dds":
+            scratch = None if record_dir else Path(tempfile.mkdtemp(prefix=f"sixton_campaign_{index}_"))
+            data = _fly_dds(sc, params, record_dir or scratch, run_timeout_s)
+        else:
+            nominal = vehicle or VehicleParams.from_yaml(default_params_path())
+            law = inprocess.build_law(sc, nominal)
+            data = inprocess.fly(sc, vehicle=perturbed_vehicle(nominal, params), law=law,
+                                 deadline_s=time.monotonic() + run_timeout_s)
         m = asdict(run_metrics(data, f"{campaign.name}_{index}_{controller}"))
         row.update(verdict(data))
         for ch, c in m["channels"].items():
@@ -255,14 +291,20 @@ def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None) -> di
             row[key] = float(m[key])
         row["error"] = ""
     except Exception as exc:   # recorded with its reason; the campaign goes on
-        row.update({"success": False, "error": f"{type(exc).__name__}: {exc}"})
+        row.update({"success": False, "error": f"{type(exc).__name__}: {exc}"[:2000]})
+    finally:
+        if scratch is not None:
+            shutil.rmtree(scratch, ignore_errors=True)
     row["wall_time_s"] = time.perf_counter() - started
     return row
 
 
 def _fly_task(task):
-    path, index, controller = task
-    return fly_run(load(path), index, controller)
+    """One (campaign file, run index, controller, mode, timeout, record dir) task: a pool's or
+    a Ray worker's unit of work; everything it needs is in the tuple."""
+    path, index, controller, mode, run_timeout_s, record_dir = task
+    return fly_run(load(path), index, controller, mode=mode, run_timeout_s=run_timeout_s,
+                   record_dir=Path(record_dir) if record_dir else None)
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
@@ -275,16 +317,65 @@ def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float,
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool = False, count: int | None = None,
-                 progress=print) -> Path:
-    """Fly every (run index, controller) of the campaign not yet in ``out``'s table; rows are
-    written as they come (a part file every 50 rows), so Ctrl-C keeps every finished run and
-    ``resume`` skips them. Returns the Parquet table's path."""
+# Ray: what one task really uses. An in-process flight is one busy core; a dds flight is four
+# node processes (simulator, controller, shaper, recorder) that share about two cores in lockstep.
+RAY_CPUS_PER_RUN = {"inprocess": 1, "dds": 2}
+
+
+def _local_results(tasks, workers: int):
+    """The local engine: a process pool; rows as they finish."""
     import multiprocessing
 
+    # spawn, not fork: a process that has DDS threads (rclpy) forks children that can deadlock
+    # (seen: a test suite's campaign hung after an rclpy test in the same process); dds runs get
+    # a fresh worker each (maxtasksperchild=1): no ROS state leaks from one run to the next
+    ctx = multiprocessing.get_context("spawn")
+    dds = any(t[3] == "dds" for t in tasks)
+    with ctx.Pool(workers, maxtasksperchild=1 if dds else None) as pool:
+        yield from pool.imap_unordered(_fly_task, tasks)
+
+
+def _ray_results(tasks, workers: int, address: str | None):
+    """The ray engine: one Ray task per run. ``address`` None starts a local Ray with ``workers``
+    CPUs (``ray.init()``); else it joins that cluster (``ray start --head`` prints the address;
+    every node needs this repository at the same path, set up with scripts/setup.sh)."""
+    import ray
+
+    scripts_dir = str(Path(__file__).resolve().parents[1])
+    pythonpath = os.pathsep.join(p for p in (scripts_dir, os.environ.get("PYTHONPATH", "")) if p)
+    init = {"address": address} if address else {"num_cpus": workers, "include_dashboard": False}
+    ray.init(**init, log_to_driver=False, configure_logging=False,
+             runtime_env={"env_vars": {"PYTHONPATH": pythonpath}})
+    try:
+        dds = any(t[3] == "dds" for t in tasks)
+        # a dds run leaves a process that has had rclpy and DDS threads: recycle it (max_calls=1)
+        remote = ray.remote(num_cpus=RAY_CPUS_PER_RUN["dds" if dds else "inprocess"], max_calls=1 if dds else 0,
+                            max_retries=0)(_fly_task)
+        pending = [remote.remote(t) for t in tasks]
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(ready[0])
+    finally:
+        ray.shutdown()
+
+
+def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool = False, count: int | None = None,
+                 progress=print, engine: str = "local", mode: str = "inprocess", address: str | None = None,
+                 run_timeout_s: float = 300.0, record: tuple[int, ...] = ()) -> Path:
+    """Fly every (run index, controller) of the campaign not yet in ``out``'s table; rows are
+    written as they come (a part file every 50 rows), so Ctrl-C keeps every finished run and
+    ``resume`` skips them. ``record``: run indices whose bags are kept (out/bags/<index>_<ctl>).
+    Returns the Parquet table's path: one row per run, sorted by (run_index, controller), the same
+    on every engine for the same campaign and seed (but for TIMING_COLUMNS)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
+    if engine not in ENGINES:
+        raise CampaignError(f"engine: expected one of {', '.join(ENGINES)}, got {engine!r}")
+    if mode not in MODES:
+        raise CampaignError(f"mode: expected one of {', '.join(MODES)}, got {mode!r}")
+    if workers < 1 or run_timeout_s <= 0:
+        raise CampaignError("workers must be >= 1 and the run timeout > 0 s")
     campaign = load(source)
     path = Path(source) if Path(source).suffix else CAMPAIGN_DIR / f"{source}.yaml"
     out.mkdir(parents=True, exist_ok=True)
@@ -297,35 +388,76 @@ def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool =
         t = pq.read_table(part, columns=["run_index", "controller"]).to_pydict()
         done |= set(zip(t["run_index"], t["controller"], strict=True))
     n_runs = count or campaign.count
-    tasks = [(str(path), k, c) for k in range(n_runs) for c in campaign.controllers if (k, c) not in done]
+    if any(not 0 <= k < n_runs for k in record):
+        raise CampaignError(f"record: run indices must lie in 0..{n_runs - 1}, got {list(record)}")
+    if record and mode != "dds":
+        # not built yet: the in-process loop writing the recorder's bag (issue 15)
+        raise CampaignError("record: bags are written in mode dds only so far (--mode dds)")
+
+    def record_dir(k, c):
+        return str(out / "bags" / f"{k:05d}_{c}") if k in record else ""
+
+    tasks = [(str(path.resolve()), k, c, mode, float(run_timeout_s), record_dir(k, c))
+             for k in range(n_runs) for c in campaign.controllers if (k, c) not in done]
     progress(f"[campaign] {campaign.name}: {n_runs} runs x {len(campaign.controllers)} controllers, "
-             f"{len(done)} done, {len(tasks)} to fly on {workers} workers")
+             f"{len(done)} done, {len(tasks)} to fly ({mode}) on {engine} with {workers} workers")
     buffer, written, started = [], len(list(parts.glob("*.parquet"))), time.monotonic()
 
     def flush():
         nonlocal buffer, written
         if buffer:
-            pq.write_table(pa.Table.from_pylist(buffer), parts / f"part-{written:05d}.parquet")
+            # every row with every column (a failed run's row has no metrics; the schema is not
+            # to be taken from whichever row came first)
+            keys = list(dict.fromkeys(k for r in buffer for k in r))
+            pq.write_table(pa.Table.from_pylist([{k: r.get(k) for k in keys} for r in buffer]),
+                           parts / f"part-{written:05d}.parquet")
             written += 1
             buffer = []
 
-    # spawn, not fork: a process that has DDS threads (rclpy) forks children that can deadlock
-    # (seen: a test suite's campaign hung after an rclpy test in the same process)
-    ctx = multiprocessing.get_context("spawn")
-    with ctx.Pool(workers) as pool:
-        try:
-            for i, row in enumerate(pool.imap_unordered(_fly_task, tasks), 1):
-                buffer.append(row)
-                if len(buffer) >= 50:
-                    flush()
-                elapsed = time.monotonic() - started
-                eta = elapsed / i * (len(tasks) - i)
-                if i == len(tasks) or i % max(1, len(tasks) // 100) == 0:
-                    progress(f"[campaign] {i}/{len(tasks)} flights, {elapsed:.0f} s, ETA {eta:.0f} s")
-        finally:
-            flush()
-    table = pq.ParquetDataset(parts).read()
-    result = out / "results.parquet"
+    results = _ray_results(tasks, workers, address) if engine == "ray" else _local_results(tasks, workers)
+    failed = 0
+    try:
+        for i, row in enumerate(results, 1):
+            buffer.append(row)
+            failed += bool(row["error"])
+            if len(buffer) >= 50:
+                flush()
+            elapsed = time.monotonic() - started
+            eta = elapsed / i * (len(tasks) - i)
+            if i == len(tasks) or i % max(1, len(tasks) // 100) == 0:
+                progress(f"[campaign] {i}/{len(tasks)} flights ({100 * i / len(tasks):.0f} %), {elapsed:.0f} s, "
+                         f"ETA {eta:.0f} s" + (f", {failed} with errors" if failed else ""))
+    finally:
+        flush()
+        results.close()
+    return write_table(parts, out / "results.parquet")
+
+
+def table_bytes(results: Path, drop: tuple[str, ...] = TIMING_COLUMNS) -> bytes:
+    """The table without ``drop``, as Arrow IPC bytes: two tables are bit-identical (NaN and
+    all) when these are equal."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(results)
+    table = table.drop([c for c in drop if c in table.column_names]).replace_schema_metadata(None)
+    sink = pa.BufferOutputStream()
+    with pa.ipc.new_stream(sink, table.schema) as writer:
+        writer.write_table(table)
+    return sink.getvalue().to_pybytes()
+
+
+def write_table(parts: Path, result: Path) -> Path:
+    """The part files as one table, rows sorted by (run_index, controller), columns in a fixed
+    order (the sampled parameters, then the metrics by name)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    rows = [r for part in sorted(parts.glob("*.parquet")) for r in pq.read_table(part).to_pylist()]
+    rows.sort(key=lambda r: (r["run_index"], r["controller"]))
+    head = ["run_index", "controller", "scenario"]
+    names = sorted({k for r in rows for k in r} - set(head))
+    table = pa.Table.from_pylist([{k: r.get(k) for k in head + names} for r in rows])
     pq.write_table(table, result)
     return result
 

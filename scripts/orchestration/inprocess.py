@@ -10,6 +10,7 @@ The result is a sixton_tools RunData, so the report's metrics and figures work o
 """
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import numpy as np
@@ -67,8 +68,14 @@ def build_simulator(scenario: Scenario, vehicle):
     return SixtonSimulator(vehicle, disturbances, command_delay_steps=scenario.command_delay_steps)
 
 
-def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None = None):
-    """Fly ``scenario`` in process; returns a sixton_tools.run_data.RunData (bag: None)."""
+class FlightTimeoutError(RuntimeError):
+    """The flight ran past its wall-clock deadline."""
+
+
+def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None = None,
+        deadline_s: float | None = None):
+    """Fly ``scenario`` in process; returns a sixton_tools.run_data.RunData (bag: None).
+    ``deadline_s``: a time.monotonic() past which the flight stops with FlightTimeoutError."""
     from sixton_core.reference_shaper import as_state_reference
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
@@ -84,6 +91,9 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
     shaper.reset([first.roll, first.pitch, first.yaw, first.altitude])
     target = None
     for k in range(steps + 1):
+        if deadline_s is not None and k % 100 == 0 and time.monotonic() > deadline_s:
+            raise FlightTimeoutError(f"flight stopped at {k * sim.period_s:.2f} s of {scenario.duration_s} s: "
+                                "its wall-time budget ran out")
         m = sim.measurement()
         active = [v for t, v in schedule if t <= m.time_s + 1e-9]
         target = active[-1] if active else (target if target is not None else shaper.value)
@@ -118,7 +128,9 @@ class _Recorder:
                                                             "within_certified_envelope")}
 
     def add(self, k: int, m, reference: np.ndarray, target: np.ndarray, result) -> None:
-        self.t[k] = m.time_s
+        from sixton_core.topics import stamped_seconds
+
+        self.t[k] = stamped_seconds(m.time_s)  # the bag's time axis exactly (its header stamps)
         x = m.mpc_state()
         for name, value in zip(self.STATE[:8], (x[0], x[2], x[4], x[6], x[1], x[3], x[5], x[7]), strict=True):
             self.state[name][k] = value

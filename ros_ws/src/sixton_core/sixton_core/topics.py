@@ -64,6 +64,17 @@ def set_stamp_nanoseconds(stamp, nanoseconds: int) -> None:
     stamp.sec, stamp.nanosec = divmod(nanoseconds, 1_000_000_000)
 
 
-def set_stamp(stamp, seconds: float) -> None:
+def _stamp_parts(seconds: float) -> tuple[int, int]:
     sec = math.floor(seconds)
-    stamp.sec, stamp.nanosec = sec, min(round((seconds - sec) * 1e9), 999_999_999)
+    return sec, min(round((seconds - sec) * 1e9), 999_999_999)
+
+
+def set_stamp(stamp, seconds: float) -> None:
+    stamp.sec, stamp.nanosec = _stamp_parts(seconds)
+
+
+def stamped_seconds(seconds: float) -> float:
+    """What a stamp set from ``seconds`` reads back as (stamp_seconds after set_stamp): the time
+    axis of a recorded run, for data that never went through a message."""
+    sec, nanosec = _stamp_parts(seconds)
+    return sec + 1e-9 * nanosec

@@ -10,7 +10,7 @@ State vector (19): position [m, world], velocity [m/s, world], quaternion body->
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -101,6 +101,21 @@ class VehicleParams:
         return np.concatenate([self.thrust_coeff, self.torque_coeff, self.rotor_position_m[:, 0],
                                self.rotor_position_m[:, 1], self.drag_coeff, self.inertia_kgm2,
                                [self.mass_kg, self.gravity_mps2, self.motor_time_constant_s]]).astype(np.float64)
+
+    def perturbed(self, mass_scale: float = 1.0, inertia_scale: float = 1.0, thrust_scale: float = 1.0,
+                  torque_scale: float = 1.0, motor_lag_scale: float = 1.0) -> VehicleParams:
+        """Another vehicle of the same design: mass, inertias, every rotor's thrust and drag-torque
+        coefficient and the motors' time constant times these factors [-], all else kept (the
+        hover speeds, limits and battery map too: a heavier vehicle needs more than the nominal
+        trim). Robustness campaigns fly these in the simulator; controllers keep the nominal one."""
+        for name, value in (("mass_scale", mass_scale), ("inertia_scale", inertia_scale),
+                            ("thrust_scale", thrust_scale), ("torque_scale", torque_scale),
+                            ("motor_lag_scale", motor_lag_scale)):
+            if not (math.isfinite(value) and value > 0):
+                raise VehicleConfigError(f"'{name}' must be a finite number > 0, got {value}")
+        return replace(self, mass_kg=self.mass_kg * mass_scale, inertia_kgm2=self.inertia_kgm2 * inertia_scale,
+                       thrust_coeff=self.thrust_coeff * thrust_scale, torque_coeff=self.torque_coeff * torque_scale,
+                       motor_time_constant_s=self.motor_time_constant_s * motor_lag_scale)
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> VehicleParams:

@@ -108,12 +108,15 @@ def _load_run(bag: Path, recover: bool) -> RunData:
                                                  "yaw_rate", "climb_rate"))
     setpoint = refs(rows["/sixton/setpoint"], ("roll", "pitch", "yaw", "altitude"))
     cmds = rows["/sixton/motor_command"]
-    command = Series(np.array([_stamp(c) for c in cmds]), {"mv": np.array([list(c.mv) for c in cmds]).reshape(-1, 6)})
+    command = Series(np.array([_stamp(c) for c in cmds]), {"mv": np.array([list(c.mv) for c in cmds]).reshape(-1, 6),
+                                                           "state_sequence": np.array([c.state_sequence for c in cmds],
+                                                                                      dtype=np.int64)})
     sts = rows["/sixton/controller_status"]
     status = Series(np.array([_stamp(s) for s in sts]), {
         k: np.array([getattr(s, k, math.nan) for s in sts], dtype=float)  # nan: a field older bags lack
         for k in ("iterations", "solve_time", "compute_time", "solver_status", "cost", "constraint_violation",
                   "slack_attitude", "slack_terminal", "iteration_limit", "iteration_bound")})
+    status.values["state_sequence"] = np.array([s.state_sequence for s in sts], dtype=np.int64)
     status.values["failsafe_active"] = np.array([s.failsafe_active for s in sts], dtype=bool)
     status.values["saturated"] = np.array([s.saturated for s in sts], dtype=bool)
     status.values["within_certified_envelope"] = np.array([getattr(s, "within_certified_envelope", False)
@@ -121,3 +124,28 @@ def _load_run(bag: Path, recover: bool) -> RunData:
     controller = sts[-1].controller if sts else ""
     solver = sts[-1].solver if sts else ""
     return RunData(bag, state, reference, setpoint, command, status, controller, solver, counts)
+
+
+def _first_per(series: Series, keys: np.ndarray, wanted: np.ndarray) -> Series:
+    """The first sample of each wanted key, in the keys' order of first appearance."""
+    _, first = np.unique(keys, return_index=True)
+    first = np.sort(first)
+    first = first[np.isin(keys[first], wanted)]
+    return Series(series.t[first], {k: v[first] for k, v in series.values.items()})
+
+
+def one_sample_per_step(data: RunData) -> RunData:
+    """The run with each simulator step once: the first copy of every state (lockstep re-sends a
+    state until it is answered, and the bag records every copy), and the first command and
+    controller status answering each of those states (the watchdog's statuses before the first
+    state and after the last are not a step's). This is what an in-process flight records
+    (scripts/orchestration/inprocess.py), so metrics of the two agree."""
+    st = data.state
+    sequences = np.unique(st["sequence"])
+    state = _first_per(st, st["sequence"], sequences)
+    command = _first_per(data.command, data.command["state_sequence"], sequences) \
+        if "state_sequence" in data.command.values else data.command
+    status = _first_per(data.status, data.status["state_sequence"], sequences) \
+        if "state_sequence" in data.status.values else data.status
+    return RunData(data.bag, state, data.reference, data.setpoint, command, status, data.controller, data.solver,
+                   data.counts)
