@@ -264,6 +264,7 @@ def bench_lockstep(args, out_dir: Path) -> None:
                     ("startup_stop_s", "start+stop s", ".1f"), ("step_ms", "step ms", ".2f"),
                     ("sim_ms", "sim ms", ".2f"), ("round_trip_ms", "trip ms", ".2f"), ("ctl_ms", "ctl ms", ".2f"),
                     ("solve_ms", "solve ms", ".3f"), ("transport_ms", "DDS+sched", ".2f")])
+    (out_dir / "lockstep.json").write_text(json.dumps({"duration_s": 30.0, "runs": rows}, indent=1))
 
 
 def bench_soak(args, out_dir: Path) -> int:
@@ -273,6 +274,7 @@ def bench_soak(args, out_dir: Path) -> int:
     _, _, timing, procs, _ = fly("nominal_mpc", "mpc", "realtime", duration, out_dir, rerun=True)
     row = realtime_rows("mpc", timing, procs)
     failed = False
+    growths = {}
     print(f"\nSoak, {duration:.0f} s: RSS growth per node = median RSS of the last minute - median of the "
           f"second minute (bound {args.rss_bound_mb:.0f} MB)")
     for label, samples in sorted(procs.items()):
@@ -280,6 +282,7 @@ def bench_soak(args, out_dir: Path) -> int:
         early, late = rss[(t > 60) & (t < 120)], rss[t > t[-1] - 60]
         growth = float(np.median(late) - np.median(early)) if early.size and late.size else float("nan")
         ok = growth <= args.rss_bound_mb
+        growths[label] = growth
         failed |= not ok
         print(f"  {label:13s} RSS {np.median(early):7.1f} -> {np.median(late):7.1f} MB  growth {growth:+6.1f} MB  "
               f"{'ok' if ok else 'OVER BOUND'}")
@@ -303,7 +306,8 @@ def bench_soak(args, out_dir: Path) -> int:
                   f"{'ok' if ok else 'MORE MISSES THAN THE BENCHMARK'}")
     else:
         print(f"  (no {benchmark}: run the real-time benchmark first to compare misses with its figure)")
-    (out_dir / "soak.json").write_text(json.dumps({"floor": floor, "run": row, "failed": failed}, indent=1))
+    (out_dir / "soak.json").write_text(json.dumps({"floor": floor, "run": row, "rss_growth_mb": growths,
+                                                   "rss_bound_mb": args.rss_bound_mb, "failed": failed}, indent=1))
     print(f"plot: {plot_realtime({'mpc': (timing, procs)}, out_dir)}")
     return 1 if failed else 0
 

@@ -194,6 +194,87 @@ def shaping_section(sh) -> list[str]:
     return [*lines, ""]
 
 
+def realtime_section(rt, ls, soak) -> list[str]:
+    """The stack across its processes (scripts/bench_realtime.py: bench_out/realtime/*.json)."""
+    lines = ["## The stack across processes (scripts/bench_realtime.py)", ""]
+    if rt is None and ls is None and soak is None:
+        return [*lines, "(no bench_out/realtime/*.json: run scripts/bench_realtime.py and --soak)", ""]
+    if rt is not None:
+        fl = rt["floor"]
+        lines += [f"Real time, nominal, 100 Hz, recorder and live Rerun on; {rt['runs'][0]['steps']} steps per "
+                  "controller. The machine's floor, measured in the same run: a bare 100 Hz loop sleeping to "
+                  f"absolute deadlines woke a period or more late at {fl['miss_rate_pct']:.2f} % of its "
+                  f"{fl['steps']} ticks (period p99 {fl['period_p99_ms']:.2f} ms, max {fl['period_max_ms']:.1f} ms): "
+                  "this VM's host preempts it, and the stack's misses are to be read against that floor.", "",
+                  "| controller | period p50 / p99 / max [ms] | latency state -> command p50 / p99 / max [ms] | "
+                  "deadline misses [%] | misses / floor | CPU controller / sim / shaper / recorder / Rerun "
+                  "[% of a core] |", "|---|---|---|---|---|---|"]
+        for r in rt["runs"]:
+            ratio = r["miss_rate_pct"] / fl["miss_rate_pct"] if fl["miss_rate_pct"] > 0 else float("nan")
+            cpu = " / ".join(_num(r.get(f"cpu_{k}"), "{:.0f}") for k in
+                             ("controller", "sim", "shaper", "recorder", "rerun_bridge"))
+            lines.append(f"| {r['controller']} | {r['period_p50_ms']:.2f} / {r['period_p99_ms']:.1f} / "
+                         f"{r['period_max_ms']:.0f} | {r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / "
+                         f"{r['latency_max_ms']:.1f} | {r['miss_rate_pct']:.2f} | {_num(ratio, '{:.2f}')} | {cpu} |")
+        lines.append("")
+    if ls is not None:
+        lines += [f"Lockstep, {ls['duration_s']:.0f} s nominal through the orchestrator (four processes). Per step, "
+                  "medians: sim = its step and publish; round trip = state published -> its command at the "
+                  "simulator; ctl = the controller's callback with the solve; the rest is DDS and scheduling.", "",
+                  "| controller | wall [s] | x real time (all / loop) | start + stop [s] | sim [ms] | round trip "
+                  "[ms] | ctl [ms] | solve [ms] | DDS + scheduling [ms] |", "|---|---|---|---|---|---|---|---|---|"]
+        for r in ls["runs"]:
+            lines.append(f"| {r['controller']} | {r['total_s']:.1f} | {r['speed_total']:.1f} / {r['speed_loop']:.1f} | "
+                         f"{r['startup_stop_s']:.1f} | {r['sim_ms']:.2f} | {r['round_trip_ms']:.2f} | "
+                         f"{r['ctl_ms']:.2f} | {r['solve_ms']:.3f} | {r['transport_ms']:.2f} |")
+        lines.append("")
+    if soak is not None:
+        r, fl = soak["run"], soak["floor"]
+        growth = ", ".join(f"{k} {v:+.1f}" for k, v in sorted(soak.get("rss_growth_mb", {}).items()))
+        lines += [f"Soak, real time, MPC, {r['steps'] / 100:.0f} s: deadline misses {r['miss_rate_pct']:.2f} % "
+                  f"(floor {fl['miss_rate_pct']:.2f} %), latency p99 {r['latency_p99_ms']:.2f} ms; RSS growth from "
+                  f"the second minute to the last [MB]: {growth or '-'}; "
+                  f"{'FAILED its bounds' if soak['failed'] else 'within its bounds'}.", ""]
+    return lines
+
+
+def campaigns_section(camp) -> list[str]:
+    """Throughput and the shipped campaigns (scripts/bench_campaign.py: bench_out/campaigns.json)."""
+    lines = ["## Campaigns (scripts/bench_campaign.py)", ""]
+    if camp is None:
+        return [*lines, "(no bench_out/campaigns.json: run scripts/bench_campaign.py)", ""]
+    if "steps" in camp:
+        lines += ["In process, one core, a 30 s nominal flight (the fastest of three). Per step [us]: simulator "
+                  "= its RK4 step and the measurement, shaper, controller (the law's whole step, of which the "
+                  "solve), loop = the rest (recording the step).", "",
+                  "| controller | step [us] | simulator | shaper | controller | of which solve | loop | "
+                  "x real time | x real time with the law's build | build [s] |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+        for r in camp["steps"]:
+            lines.append(f"| {r['controller']} | {r['step_us']:.1f} | {r['simulator_us']:.1f} | {r['shaper_us']:.1f} | "
+                         f"{r['controller_us']:.1f} | {r['solve_us']:.1f} | {r['loop_us']:.1f} | "
+                         f"{r['x_real_time_flying']:.0f} | {r['x_real_time_with_build']:.0f} | {r['build_s']:.3f} |")
+        lines.append("")
+    for name, c in camp.get("campaigns", {}).items():
+        lines += [f"### `{name}`: {c['description']}", "",
+                  f"{c['count']} runs per controller of {c['flight_s']:.0f} s flights, in process on {c['workers']} "
+                  f"workers: {c['flights']} flights in {c['wall_s']:.0f} s of wall time ({c['flights_per_s']:.1f} "
+                  f"flights/s, {c['x_real_time_per_core']:.0f}x real time per core, the laws' builds included). "
+                  "Success: no ground contact after take-off, the soft tilt limit held within 0.02 rad, settled in "
+                  "the last 3 s (scripts/orchestration/campaign.py, verdict).", "",
+                  "| controller | runs | success | rate | 95 % Wilson | ground contact | tilt limit exceeded | "
+                  "not settled | errors |", "|---|---|---|---|---|---|---|---|---|"]
+        for controller, sm in c["summary"].items():
+            f = c["failures"][controller]
+            lo, hi = sm["wilson95"]
+            lines.append(f"| {controller} | {sm['runs']} | {sm['successes']} | {100 * sm['success_rate']:.1f} % | "
+                         f"[{100 * lo:.1f}, {100 * hi:.1f}] % | {f['ground_contact']} | {f['tilt_limit_exceeded']} | "
+                         f"{f['not_settled']} | {f['errors']} |")
+        lines += ["", f"Success against each sampled parameter: `bench_out/campaigns/{name}/success_by_parameter.png`.",
+                  ""]
+    return lines
+
+
 def readme_block(flight) -> str:
     if flight is None:
         return "(run scripts/bench_flight.py, then scripts/results.py)"
@@ -228,8 +309,10 @@ def main() -> int:
         "hand. Machine: the project's 2-core VM.",
         "",
     ]
+    realtime = [_load(bench / "realtime", n) for n in ("realtime.json", "lockstep.json", "soak.json")]
+    camp = _load(bench, "campaigns.json")
     lines += (flight_section(flight) + envelope_section(env) + margins_section(mar) + solver_section(sol)
-              + shaping_section(sh))
+              + shaping_section(sh) + campaigns_section(camp) + realtime_section(*realtime))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")

@@ -73,9 +73,11 @@ class FlightTimeoutError(RuntimeError):
 
 
 def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None = None,
-        deadline_s: float | None = None):
+        deadline_s: float | None = None, timings: dict | None = None):
     """Fly ``scenario`` in process; returns a sixton_tools.run_data.RunData (bag: None).
-    ``deadline_s``: a time.monotonic() past which the flight stops with FlightTimeoutError."""
+    ``deadline_s``: a time.monotonic() past which the flight stops with FlightTimeoutError.
+    ``timings``: filled with the wall time [s] spent in each phase (simulator, shaper,
+    controller, solve: the part of controller spent in the solver, loop: the rest) and steps."""
     from sixton_core.reference_shaper import as_state_reference
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
@@ -90,19 +92,36 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
     first = sim.measurement()
     shaper.reset([first.roll, first.pitch, first.yaw, first.altitude])
     target = None
+    clock = time.perf_counter
+    spent = dict.fromkeys(("simulator", "shaper", "controller", "solve"), 0.0)
+    started = clock()
     for k in range(steps + 1):
         if deadline_s is not None and k % 100 == 0 and time.monotonic() > deadline_s:
             raise FlightTimeoutError(f"flight stopped at {k * sim.period_s:.2f} s of {scenario.duration_s} s: "
-                                "its wall-time budget ran out")
+                                     "its wall-time budget ran out")
+        t0 = clock()
         m = sim.measurement()
+        t1 = clock()
         active = [v for t, v in schedule if t <= m.time_s + 1e-9]
         target = active[-1] if active else (target if target is not None else shaper.value)
         value, rate = shaper.step(target, sim.period_s)
         reference = as_state_reference(value, rate)
+        t2 = clock()
         result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v)
+        t3 = clock()
         rec.add(k, m, reference, target, result)
+        t4 = clock()
         if k < steps:
             sim.step(result.mv)
+        t5 = clock()
+        spent["simulator"] += (t1 - t0) + (t5 - t4)
+        spent["shaper"] += t2 - t1
+        spent["controller"] += t3 - t2
+        spent["solve"] += result.solve_time_s
+    if timings is not None:
+        total = clock() - started
+        timings.update(spent, steps=steps + 1, total=total,
+                       loop=total - spent["simulator"] - spent["shaper"] - spent["controller"])
     return rec.run_data(scenario, law)
 
 

@@ -24,6 +24,7 @@ arithmetic on the affine maps, so the margins and the gap hold for every QP insi
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -85,13 +86,19 @@ class OperatingEnvelope:
         hi = np.minimum(np.asarray(self.state_max, float), np.asarray(self.reference_max, float) + err)
         return lo, hi
 
+    @functools.cached_property
+    def _boxes(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) of the stacked (|x - r|, r, x, |d|): one comparison per step."""
+        inf8, inf4 = np.full(N_X, -np.inf), np.full(4, -np.inf)
+        return (np.concatenate([inf8, self.reference_min, self.state_min, inf4]),
+                np.concatenate([self.error_max, self.reference_max, self.state_max, self.disturbance_max]))
+
     def contains(self, state: np.ndarray, reference: np.ndarray, disturbance: np.ndarray) -> bool:
         """True if this step's parameters lie in the envelope (so the certified bound applies);
         ``state`` with its yaw already taken the short way round to the reference."""
-        return bool(np.all(np.abs(state - reference) <= self.error_max)
-                    and np.all(reference >= self.reference_min) and np.all(reference <= self.reference_max)
-                    and np.all(state >= self.state_min) and np.all(state <= self.state_max)
-                    and np.all(np.abs(disturbance) <= self.disturbance_max))
+        lower, upper = self._boxes
+        v = np.concatenate([np.abs(state - reference), reference, state, np.abs(disturbance)])
+        return bool(((v >= lower) & (v <= upper)).all())
 
 
 @dataclass(frozen=True)

@@ -159,6 +159,8 @@ class _OsqpSolver:
         return res.x, names.get(status, SOLVER_INVALID_INPUT), int(res.info.iter), elapsed
 
 
+GPAD_STATUS = {gpad.SOLVED: SOLVER_SOLVED, gpad.MAX_ITERATIONS: SOLVER_MAX_ITERATIONS,
+               gpad.PRIMAL_INFEASIBLE: SOLVER_INFEASIBLE}
 TILT_FLOOR_RAD = 0.1  # a lift-limited tilt axis keeps at least this share of the budget (lift_limited_tilt)
 
 
@@ -185,8 +187,13 @@ class MpcController:
         self.settings, self.solver_settings = settings, solver
         self.model = prediction_model(vehicle, settings.sample_time_s)
         self.qp = condense(self.model, settings)
+        # the soft tilt rows and the axis each bounds (a lift-limited tilt moves their b)
+        tilt = self.qp.tilt_axis if self.qp.tilt_axis is not None else np.full(self.qp.n_con, -1)
+        self._tilt_rows = np.flatnonzero(tilt >= 0)
+        self._tilt_row_axis = tilt[self._tilt_rows]
         self._vehicle = vehicle
         self._cos_min = lift_cos_min(vehicle, settings) if settings.thrust_margin > 0 else None
+        self._cos_min_at = (math.nan, math.nan)   # (voltage [V], lift_cos_min there): the last one computed
         self._yaw_filter = None
         if max(settings.yaw_reference_limits) > 0:
             rate, accel = settings.yaw_reference_limits
@@ -330,9 +337,8 @@ class MpcController:
         (None, NaN or <= 0: MpcSettings.design_voltage_v)."""
         x = np.asarray(x, dtype=float)
         r = np.asarray(r, dtype=float)
-        bad = [n for n, v in zip(("state", "reference"), (x, r), strict=True) if not np.all(np.isfinite(v))]
-        if bad:
-            return self.failsafe(f"{bad[0]} has NaN/inf")
+        if not (np.isfinite(x).all() and np.isfinite(r).all()):
+            return self.failsafe(f"{'state' if not np.isfinite(x).all() else 'reference'} has NaN/inf")
         x = x.copy()
         x[4] = r[4] + math.remainder(x[4] - r[4], 2 * math.pi)  # yaw error the short way round
         if self.settings.takeoff_altitude_m > 0:
@@ -343,15 +349,18 @@ class MpcController:
         if self._cos_min is not None:
             cos_min = self._cos_min
             if battery_voltage_v is not None and math.isfinite(battery_voltage_v) and battery_voltage_v > 0:
-                cos_min = lift_cos_min(self._vehicle, self.settings, battery_voltage_v)
-            tilt_limits = lift_limited_tilt(r[[0, 2]], self.settings.max_tilt_rad, cos_min, TILT_FLOOR_RAD)
-        if self.settings.feasible_target and np.any(np.abs(r[[0, 2]]) > tilt_limits):
+                if self._cos_min_at[0] != battery_voltage_v:   # the pack voltage changes slowly
+                    self._cos_min_at = (battery_voltage_v, lift_cos_min(self._vehicle, self.settings,
+                                                                        battery_voltage_v))
+                cos_min = self._cos_min_at[1]
+            tilt_limits = lift_limited_tilt(r[0:3:2], self.settings.max_tilt_rad, cos_min, TILT_FLOOR_RAD)
+        if self.settings.feasible_target and (abs(r[0]) > tilt_limits[0] or abs(r[2]) > tilt_limits[1]):
             # the closest steady state the constraints allow (target calculation): a tilt beyond
             # the soft limit is held at the limit, not chased with the slack
             r = r.copy()
-            clipped = np.abs(r[[0, 2]]) > tilt_limits
-            r[[0, 2]] = np.clip(r[[0, 2]], -tilt_limits, tilt_limits)
-            r[[1, 3]] = np.where(clipped, 0.0, r[[1, 3]])
+            for angle, limit in ((0, tilt_limits[0]), (2, tilt_limits[1])):
+                if abs(r[angle]) > limit:
+                    r[angle], r[angle + 1] = math.copysign(limit, r[angle]), 0.0
         limit = self.settings.altitude_error_limit_m
         if limit > 0 and abs(r[6] - x[6]) > limit:
             r = r.copy()
@@ -362,21 +371,19 @@ class MpcController:
             terms = rigid_body_terms(x, self._inertia, self._gravity)
             x, known, angle_drift = terms.state, terms.accel_drift, terms.angle_drift
             r = r.copy()
-            r[[1, 3, 5]] = body_rates(r[0], r[2], r[[1, 3, 5]])
+            r[1:6:2] = body_rates(r[0], r[2], r[1:6:2])
         d = self._observe(x, known, angle_drift)
         c = self.qp.linear_term(x, r, d, self.u_prev, angle_drift)
         b = self.qp.bounds(x, d, known[3], angle_drift)
         if self.settings.takeoff_climb_accel_mps2 > 0 and x[6] < self.settings.takeoff_altitude_m:
             b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]
         if self._cos_min is not None:
-            tilt = self.qp.tilt_axis
-            b[tilt >= 0] += tilt_limits[tilt[tilt >= 0]] - self.settings.max_tilt_rad
+            b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
         info = None
         if self.solver_settings.solver == "gpad":
             c, b = c.astype(self._dtype), b.astype(self._dtype)
             w, info = self._gpad.solve(c, b)
-            status = {gpad.SOLVED: SOLVER_SOLVED, gpad.MAX_ITERATIONS: SOLVER_MAX_ITERATIONS,
-                      gpad.PRIMAL_INFEASIBLE: SOLVER_INFEASIBLE}.get(info.status, SOLVER_INVALID_INPUT)
+            status = GPAD_STATUS.get(info.status, SOLVER_INVALID_INPUT)
             iterations, elapsed, gap = info.iterations, info.solve_time, float(info.gap)
         else:
             w, status, iterations, elapsed = self._osqp.solve(c, b)

@@ -239,15 +239,22 @@ def rigid_body_terms(x: np.ndarray, inertia_kgm2: np.ndarray, gravity_mps2: floa
     (20 % roll overshoot on the eq. 7 step from hover with the hover kinematics, measured in
     scripts/bench_flight.py), and pitching at 0.5 rad of roll moves the heading; the body rates
     obey eq. 3's torques exactly, the Euler angles follow them through W."""
+    # scalar arithmetic: the per-step cost of the flight profile (scripts/bench_campaign.py
+    # measures it); the same products and sums as body_rates and np.cross
     phi, theta = float(x[0]), float(x[2])
-    eta_dot = np.array([x[1], x[3], x[5]], dtype=float)
-    w = body_rates(phi, theta, eta_dot)
-    J = np.asarray(inertia_kgm2, dtype=float)
-    accel = np.empty(4)
-    accel[:3] = -np.cross(w, J * w) / J
-    accel[3] = gravity_mps2 * (math.cos(phi) * math.cos(theta) - 1.0)
-    state = np.asarray(x, dtype=float).copy()
-    state[[1, 3, 5]] = w
+    phi_dot, theta_dot, psi_dot = float(x[1]), float(x[3]), float(x[5])
+    sp, cp, st, ct = math.sin(phi), math.cos(phi), math.sin(theta), math.cos(theta)
+    p = phi_dot - st * psi_dot
+    q = cp * theta_dot + sp * ct * psi_dot
+    r = -sp * theta_dot + cp * ct * psi_dot
+    jx, jy, jz = (float(v) for v in inertia_kgm2)
+    hx, hy, hz = jx * p, jy * q, jz * r
+    accel = np.array([-(q * hz - r * hy) / jx, -(r * hx - p * hz) / jy, -(p * hy - q * hx) / jz,
+                      gravity_mps2 * (cp * ct - 1.0)])
+    state = np.array(x, dtype=float)
+    state[1], state[3], state[5] = p, q, r
+    w = np.array([p, q, r])
+    eta_dot = np.array([phi_dot, theta_dot, psi_dot])
     return RigidBodyTerms(state=state, angle_drift=eta_dot - w, accel_drift=accel)
 
 
