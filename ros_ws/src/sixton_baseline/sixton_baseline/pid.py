@@ -145,7 +145,8 @@ class PidGains:
     vertical_acceleration_limit: float = 8.0      # [m/s^2]
     derivative_filter_s: float = 0.02
     # Landed logic (as flight stacks do): below this altitude reading the roll/pitch set-points are
-    # level and the attitude integrators are held, so that they cannot wind up against the ground.
+    # level, the heading is held and the attitude integrators are held, so that they cannot wind
+    # up against the ground.
     takeoff_altitude_m: float = 0.2
 
     def validate(self) -> None:
@@ -209,8 +210,11 @@ class CascadedPid:
         for axis in range(3):
             angle, rate = x[2 * axis], x[2 * axis + 1]
             angle_ref, rate_ref = r[2 * axis], r[2 * axis + 1]
-            if landed and axis < 2:
-                angle_ref, rate_ref = 0.0, 0.0
+            if landed:
+                # on the gear: level, and the heading held where it points (the gear's friction
+                # holds the yaw; a yaw demand there only takes the rotors' range from the lift:
+                # a vehicle 5 % heavier than the model never lifted off)
+                angle_ref, rate_ref = (0.0, 0.0) if axis < 2 else (angle, 0.0)
                 self.rate[axis].integral = 0.0
             error = angle_ref - angle
             if axis == 2:

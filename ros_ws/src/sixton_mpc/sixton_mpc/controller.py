@@ -99,17 +99,21 @@ FLIGHT_SETTINGS = MpcSettings(
     # target calculation: the altitude aimed at is at most 5 m away (a 20 m climb at 0.6 rad of
     # tilt otherwise held the collective at its limit until the vehicle rolled over)
     altitude_error_limit_m=5.0,
-    # the heading followed within what the drag torques can brake inside the horizon
-    yaw_reference_limits=(0.9, 1.5),
+    # the heading followed within what the drag torques can brake inside the horizon (0.8 rad/s,
+    # 1.2 rad/s^2: with the heading held on the gear the turn starts after lift-off, and 0.9 / 1.5
+    # overshot 5.9 %; scripts/bench_flight.py)
+    yaw_reference_limits=(0.8, 1.2),
     # weights found by scripts/bench_flight.py's targets (the altitude error otherwise dominates
     # the cost at take-off; pitch moves the heavier arm B)
     state_weights=(10.0, 0.2, 10.0, 0.6, 20.0, 1.0, 2.0, 1.0),
     input_rate_weight=0.2,
-    # the PID's landed logic; while landed the climb rows allow 1.25 m/s^2 (the heading first),
-    # after lift-off the tilt references return at 3 rad/s
-    takeoff_altitude_m=0.2,
-    takeoff_climb_accel_mps2=1.25,
-    takeoff_tilt_rate_radps=3.0,
+    # landed phase: below 0.12 m (2 cm above the ground's reading) level tilt references, the
+    # observer held and the heading held where the vehicle points (the gear's friction holds it;
+    # a yaw demand there took the lift: a vehicle 20 % heavier than the model never lifted off,
+    # scripts/bench_campaign.py); after lift-off the tilt references return at 10 rad/s
+    takeoff_altitude_m=0.12,
+    takeoff_hold_heading=True,
+    takeoff_tilt_rate_radps=10.0,
     soft_stages="spread",             # the soft rows see the whole horizon, not its first 50 ms
     # the feasible target holds the soft limits in steady state, so the slacks need neither an
     # exact penalty nor the paper's rho = 1e4: with them GPAD's p99 on the stress scenarios was
@@ -310,6 +314,10 @@ class MpcController:
             self._xa = None
             self._released_tilt = np.zeros(2)
             r[:4] = 0.0
+            if self.settings.takeoff_hold_heading:
+                r[4], r[5] = x[4], 0.0
+                if self._yaw_filter is not None:
+                    self._yaw_filter.value = None   # after lift-off it starts where the vehicle points
             return r
         if self._released_tilt is None:
             return r

@@ -83,6 +83,9 @@ class MpcSettings:
     # > 0: while landed the climb rows allow only this [m/s^2]: the rotors turn the vehicle to its
     # heading before they lift it (the PID's slow spool-up does the same)
     takeoff_climb_accel_mps2: float = 0.0
+    # while landed the yaw reference is the heading the vehicle has (the gear's friction holds it:
+    # a yaw demand on the ground only takes the rotors' range from the lift)
+    takeoff_hold_heading: bool = False
     # > 0 each: the yaw reference is followed through a rate [rad/s] and acceleration [rad/s^2]
     # limiter matched to what the rotors' drag torques can do (the shaper's 1 rad/s slew asks more
     # than a 1.5 rad/s^2 yaw can brake from within a 0.2 s horizon)

@@ -46,6 +46,7 @@ MPC_FIELDS = {
                                 False),
     "takeoff_climb_accel_mps2": ("while landed the climb rows allow only this; 0: no take-off limit [m/s^2]",
                                  (0.0, 100.0), False),
+    "takeoff_hold_heading": ("while landed the yaw reference is the heading the vehicle has", None, False),
     "yaw_reference_limits": ("yaw reference followed within [rate [rad/s], acceleration [rad/s^2]]; 0, 0: as "
                              "given", None, False),
     "kinematics": ("hover: Euler rates as the rate states (paper) | body: body rates, the rest of the "
