@@ -19,6 +19,7 @@ from sixton_core.control_result import (
     SOLVER_MAX_ITERATIONS,
     SOLVER_NONE,
     SOLVER_SOLVED,
+    SOLVER_SOLVED_INACCURATE,
     ControlResult,
 )
 from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings
@@ -164,7 +165,7 @@ class _OsqpSolver:
 
 
 GPAD_STATUS = {gpad.SOLVED: SOLVER_SOLVED, gpad.MAX_ITERATIONS: SOLVER_MAX_ITERATIONS,
-               gpad.PRIMAL_INFEASIBLE: SOLVER_INFEASIBLE}
+               gpad.PRIMAL_INFEASIBLE: SOLVER_INFEASIBLE, gpad.SOLVED_INACCURATE: SOLVER_SOLVED_INACCURATE}
 TILT_FLOOR_RAD = 0.1  # a lift-limited tilt axis keeps at least this share of the budget (lift_limited_tilt)
 
 

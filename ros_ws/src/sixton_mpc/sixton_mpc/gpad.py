@@ -26,6 +26,7 @@ SOLVED = _gpad_double.SOLVED
 MAX_ITERATIONS = _gpad_double.MAX_ITERATIONS
 PRIMAL_INFEASIBLE = _gpad_double.PRIMAL_INFEASIBLE
 INVALID_INPUT = _gpad_double.INVALID_INPUT
+SOLVED_INACCURATE = _gpad_double.SOLVED_INACCURATE
 InvalidInputError = (_gpad_double.InvalidInputError, _gpad_float.InvalidInputError)
 
 

@@ -54,10 +54,49 @@ def paper_disturbances(case: str):
             "battery": Disturbances(battery_voltage_v=Profile.from_points([0, 14, 2, 14, 4, 11.9], "b"))}[case]
 
 
+def conditioned_qp(rng: np.random.Generator, cond: float, kind: str):
+    """A random feasible QP (H, c, G, b) whose H has condition number ``cond``: ``kind`` "rotated"
+    (eigenvalues log-spaced over [1, cond] in a random basis: truly ill-conditioned) or "scaled"
+    (a well-conditioned H seen through badly scaled variables, D A D with D log-spaced over
+    [1, sqrt(cond)]: what raw physical units do; G and the optimum scaled alike). 3..14 variables,
+    n..4n rows; the unconstrained optimum lies outside the feasible set."""
+    n = int(rng.integers(3, 15))
+    m = int(rng.integers(n, 4 * n))
+    if kind == "rotated":
+        q = np.linalg.qr(rng.standard_normal((n, n)))[0]
+        H = q @ np.diag(np.logspace(0, np.log10(cond), n)) @ q.T
+        scale = np.ones(n)
+    elif kind == "scaled":
+        a = rng.standard_normal((n, n))
+        a = a @ a.T + n * np.eye(n)
+        scale = np.logspace(0, np.log10(cond) / 2, n)
+        rng.shuffle(scale)
+        H = scale[:, None] * a * scale[None, :]
+    else:
+        raise ValueError(f"kind must be 'rotated' or 'scaled', not {kind!r}")
+    H = 0.5 * (H + H.T)
+    x_feasible = rng.standard_normal(n) / scale
+    G = rng.standard_normal((m, n)) / scale[None, :]
+    b = G @ x_feasible + 0.5 * rng.random(m)
+    c = -H @ (x_feasible + 3 * rng.standard_normal(n) / scale)
+    return H, c, G, b
+
+
+def in_raw_units(H, G, steps, mv_trim, mv_half_range):
+    """MPC QPs (H, G, [(c, b), ...]) with the rotor inputs in the paper's raw (RPS)^2 instead of
+    normalised: u = (mv - trim) / half_range for the first len(trim) variables, the slacks kept.
+    The same problems; cond(H) about 1e9 instead of about 1e3."""
+    n, k = H.shape[0], len(mv_trim)
+    s, o = np.ones(n), np.zeros(n)
+    s[:k], o[:k] = 1 / np.asarray(mv_half_range), -np.asarray(mv_trim) / np.asarray(mv_half_range)
+    return ((s[:, None] * H) * s[None, :], G * s[None, :],
+            [(s * (H @ o + c), b - G @ o) for c, b in steps])
+
+
 def mpc_closed_loop_qps(constraint_horizon: int = 5, seconds: float = 6.0, case: str = "nominal",
-                        shaping: str = "slew", every: int = 1):
+                        shaping: str = "slew", every: int = 1, raw_units: bool = False):
     """(H, G, [(c, b), ...]) of the paper profile's QPs met in a closed loop (``closed_loop``),
-    logged at every ``every``-th step."""
+    logged at every ``every``-th step; ``raw_units``: the rotor inputs in (RPS)^2 (in_raw_units)."""
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
     from sixton_mpc.controller import MpcController, SolverSettings
@@ -68,4 +107,6 @@ def mpc_closed_loop_qps(constraint_horizon: int = 5, seconds: float = 6.0, case:
     logged = []
     ctl.on_solve = lambda c, b, w, info: logged.append((c.copy(), b.copy()))
     closed_loop(ctl, vehicle, seconds, disturbances=paper_disturbances(case), shaping=shaping)
+    if raw_units:
+        return in_raw_units(ctl.qp.H, ctl.qp.G, logged[::every], ctl.model.mv_trim, ctl.model.mv_half_range)
     return ctl.qp.H, ctl.qp.G, logged[::every]

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 import quadprog
-from sixton_mpc.qp_data import mpc_closed_loop_qps, paper_random_qp  # noqa: F401  (the tests' QPs)
+from sixton_mpc.qp_data import conditioned_qp, mpc_closed_loop_qps, paper_random_qp  # noqa: F401  (the tests' QPs)
 
 
 def reference_solution(H, c, G, b):

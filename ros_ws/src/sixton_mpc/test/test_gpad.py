@@ -3,7 +3,7 @@ import threading
 
 import numpy as np
 import pytest
-from qp_generators import accuracy, mpc_closed_loop_qps, paper_random_qp, reference_solution
+from qp_generators import accuracy, conditioned_qp, mpc_closed_loop_qps, paper_random_qp, reference_solution
 from sixton_mpc import gpad
 
 N_RANDOM_QPS = 1000
@@ -331,3 +331,50 @@ def test_mpc_qps_of_a_closed_loop_meet_tolerance(ncy, precision, eps):
         if info.status != gpad.SOLVED or violation > eps or suboptimality > eps:
             failures.append((k, info.status, info.iterations, violation, suboptimality))
     assert len(steps) >= 100 and failures == []
+
+
+def _float_rounded(*arrays):
+    """The data exactly as the float build receives it, in double (the QP it is asked to solve)."""
+    return [np.asarray(a, np.float32).astype(np.float64) for a in arrays]
+
+
+def test_float_never_claims_solved_falsely():
+    """SOLVED means both tolerances hold for the QP the solver was given (its float data), in exact
+    arithmetic: checked against a double active-set solution on 2100 float solves over cond(H)
+    1e2..1e10, random (rotated and badly scaled) and the MPC's own QPs in raw (RPS)^2 units, with
+    and without variable scaling. Before the exact certificate, 13 of the rotated cond >= 1e8 QPs
+    came back SOLVED 0.9 % to 280 % above the optimum; and without variable scaling 69 of the 200
+    raw-unit MPC QPs were reported infeasible."""
+    rng = np.random.default_rng(11)
+    cases = [(conditioned_qp(rng, cond, kind), {}) for cond in (1e2, 1e4, 1e6, 1e8, 1e10)
+             for kind in ("rotated", "scaled") for _ in range(150)]
+    H, G, steps = mpc_closed_loop_qps(constraint_horizon=5, seconds=6.0, case="wind", every=3, raw_units=True)
+    assert np.linalg.cond(H) > 1e9
+    cases += [((H, c, G, b), opts) for opts in ({}, {"scale_variables": False}, {"warm_start": False})
+              for c, b in steps[:200]]
+    assert len(cases) >= 2000
+    outcomes, false_solved, false_infeasible = {}, [], []
+    for k, ((H, c, G, b), opts) in enumerate(cases):
+        H, c, G, b = _float_rounded(H, c, G, b)
+        H = 0.5 * (H + H.T)
+        try:
+            _, f_star = reference_solution(H, c, G, b)
+        except ValueError:   # not convex once rounded to float (rotated, cond 1e10): no reference
+            outcomes["no reference"] = outcomes.get("no reference", 0) + 1
+            continue
+        try:
+            solver = gpad.Solver(H, G, precision="float", max_iter=5000, **opts)
+        except gpad.InvalidInputError:
+            outcomes["refused"] = outcomes.get("refused", 0) + 1
+            continue
+        w, info = solver.solve(c.astype(np.float32), b.astype(np.float32))
+        outcomes[info.status] = outcomes.get(info.status, 0) + 1
+        violation, suboptimality = accuracy(H, c, G, b, w, f_star)
+        if info.status == gpad.SOLVED and (violation > 1e-3 or suboptimality > 1e-3):
+            false_solved.append((k, violation, suboptimality))
+        if info.status == gpad.PRIMAL_INFEASIBLE:
+            false_infeasible.append(k)   # every QP here is feasible
+    print("float outcomes:", outcomes)
+    assert false_solved == [] and false_infeasible == []
+    assert outcomes.get(gpad.SOLVED, 0) >= 1500            # most are solved, and checked
+    assert outcomes.get(gpad.SOLVED_INACCURATE, 0) >= 1     # the ill-conditioned ones say so

@@ -12,6 +12,7 @@ uint8 SOLVER_SOLVED=1          # both termination tests met
 uint8 SOLVER_MAX_ITERATIONS=2  # iteration cap hit; command comes from the averaged primal iterate, clipped to the hard limits
 uint8 SOLVER_INFEASIBLE=3      # QP detected primal infeasible; failsafe command used
 uint8 SOLVER_INVALID_INPUT=4   # NaN/inf or inconsistent data reached the solver; failsafe command used
+uint8 SOLVER_SOLVED_INACCURATE=5  # tests met in the solver's working precision only, not certified (float, ill-conditioned QP); command used, clipped to the hard limits
 uint8 solver_status
 
 uint32 iterations              # solver iterations of this step [-]

@@ -43,10 +43,17 @@ typedef enum {
 
 /* ---- Solve outcome ----------------------------------------------------------------------- */
 typedef enum {
-    GPAD_SOLVED = 1,              /* both termination tests met */
+    GPAD_SOLVED = 1,              /* both termination tests met, certified in double on the
+                                     caller's data: (Gw-b)_i <= eps_g max(1,|b_i|) for every row
+                                     and V(w) - d(lambda) <= eps_v max(1, |V*|) with d(lambda) a
+                                     lower bound on V* (weak duality), a rounding margin included */
     GPAD_MAX_ITERATIONS = 2,      /* iteration cap: w is the averaged primal iterate */
     GPAD_PRIMAL_INFEASIBLE = 3,   /* dual certificate of infeasibility found; w not meaningful */
-    GPAD_INVALID_INPUT = 4        /* the solve call got invalid data (see the error code) */
+    GPAD_INVALID_INPUT = 4,       /* the solve call got invalid data (see the error code) */
+    GPAD_SOLVED_INACCURATE = 5    /* the iteration met both tests in working precision
+                                     GPAD_UNCERTIFIED_PATIENCE times but the exact certificate
+                                     did not hold (rounding, ill-conditioned H): w is the best
+                                     such point, info->gap is -1 */
 } gpad_status;
 
 /* ---- Settings (defaults: GPAD_DEFAULT_* below, filled by gpad_default_settings) -------- */
@@ -93,8 +100,10 @@ typedef struct {
     gpad_int iterations;        /* iterations taken */
     gpad_int restarts;          /* momentum restarts taken */
     gpad_real objective;        /* 1/2 w'Hw + c'w at the returned w */
-    gpad_real max_violation;    /* max_i (G w - b)_i of the returned w, >= 0 (original units) */
-    gpad_real gap;              /* V(w) - d(lambda) >= V(w) - V*, or -1 if not certified */
+    gpad_real max_violation;    /* max_i (G w - b)_i of the returned w, >= 0 (original units; in
+                                   double on the caller's data when SOLVED) */
+    gpad_real gap;              /* V(w) - d(lambda) >= V(w) - V* (the exact certificate's), or -1
+                                   if not certified */
     gpad_real dual_norm;        /* ||y||_2 of the duals kept as the next warm start, in the solver's
                                    scaled, merged duals: the quantity settings.dual_bound bounds */
 } gpad_info;

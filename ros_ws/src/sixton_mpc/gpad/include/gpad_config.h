@@ -3,11 +3,10 @@
  * GPAD_FLOAT  defined: single precision (the paper's Cortex-A8 step: its VFP/NEON units are
  *             fast in float only); undefined: double precision.
  *
- * What float can certify depends on the conditioning of the scaled H (measured at eps 1e-3 on
- * random QPs, n <= 14, m <= 40, against DAQP): cond 1e3: 200 of 200 solved to 1e-3; cond 1e4:
- * 176 (the rest end at the iteration cap and say so); cond 1e6: 82, and 1 in 131 reported solved
- * missed eps_v by rounding in its own certificate (1.7e-3). The MPC's QPs (normalised MVs) are
- * well inside: use double for anything worse conditioned.
+ * What float can solve depends on the conditioning of the scaled H: the MPC's QPs (normalised
+ * MVs) are well inside; ill-conditioned ones end GPAD_SOLVED_INACCURATE or at the cap and say
+ * so (never GPAD_SOLVED: the certificate is exact, see below; test_gpad.py measures the counts
+ * over cond(H) 1e2..1e10). Use double for anything badly conditioned.
  */
 #ifndef GPAD_CONFIG_H
 #define GPAD_CONFIG_H
@@ -27,6 +26,15 @@ typedef double gpad_real;
 #define GPAD_EPS_MACHINE 2.220446049250313e-16
 #define GPAD_PRECISION_NAME "double"
 #endif
+
+/* The certificate behind GPAD_SOLVED is evaluated in double in both builds (once per solve that
+ * passed the working-precision tests: O(m n + n^2)), on the caller's own H, G, c and b, so that
+ * SOLVED means both tolerances hold for that data whatever the rounding of the iteration; a float
+ * iterate that keeps passing its own tests without this certificate ends GPAD_SOLVED_INACCURATE
+ * after GPAD_UNCERTIFIED_PATIENCE such passes. */
+typedef double gpad_cert_real;
+#define GPAD_CERT_EPS_MACHINE 2.220446049250313e-16
+#define GPAD_UNCERTIFIED_PATIENCE 25
 
 /* Index type: QPs of a flight controller are small; int is wide enough and cheap on ARM. */
 typedef int gpad_int;

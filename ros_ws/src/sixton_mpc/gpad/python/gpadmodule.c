@@ -33,7 +33,7 @@ enum info_field {
     INFO_SOLVE_TIME, INFO_DUAL_NORM, INFO_FIELD_COUNT
 };
 static PyStructSequence_Field info_fields[INFO_FIELD_COUNT + 1] = {
-    [INFO_STATUS] = {"status", "gpad status code (SOLVED, MAX_ITERATIONS, PRIMAL_INFEASIBLE)"},
+    [INFO_STATUS] = {"status", "gpad status code (SOLVED, MAX_ITERATIONS, PRIMAL_INFEASIBLE, SOLVED_INACCURATE)"},
     [INFO_STATUS_TEXT] = {"status_text", "the status in words"},
     [INFO_ITERATIONS] = {"iterations", "iterations taken"},
     [INFO_RESTARTS] = {"restarts", "momentum restarts taken"},
@@ -466,7 +466,8 @@ PyMODINIT_FUNC MODULE_INIT(void) {
         PyModule_AddIntConstant(m, "SOLVED", GPAD_SOLVED) < 0 ||
         PyModule_AddIntConstant(m, "MAX_ITERATIONS", GPAD_MAX_ITERATIONS) < 0 ||
         PyModule_AddIntConstant(m, "PRIMAL_INFEASIBLE", GPAD_PRIMAL_INFEASIBLE) < 0 ||
-        PyModule_AddIntConstant(m, "INVALID_INPUT", GPAD_INVALID_INPUT) < 0) {
+        PyModule_AddIntConstant(m, "INVALID_INPUT", GPAD_INVALID_INPUT) < 0 ||
+        PyModule_AddIntConstant(m, "SOLVED_INACCURATE", GPAD_SOLVED_INACCURATE) < 0) {
         Py_DECREF(m);
         return NULL;
     }

@@ -42,6 +42,10 @@ struct gpad_solver {
     gpad_real *row_scale;       /* s_r */
     gpad_real *b_red, *tol_red;
     gpad_real *lam, *lam_prev, *lam_next, *lam_check, *y, *res_hat, *res_bar, *res_z;
+    /* the exact certificate (gpad_cert_real, double in both builds): the caller's H (symmetrised)
+     * and G, H's Cholesky factor, a bound on its condition number, scratch */
+    gpad_cert_real *cert_h, *cert_l, *cert_g, *cert_q, *cert_y;
+    gpad_real *w_cert;          /* a candidate in original variables (n) */
 };
 
 /* ---------------------------------------------------------------------------------------- */
@@ -71,6 +75,8 @@ static size_t layout_bytes(gpad_int n, gpad_int m) {
     total += align_up(mm * sizeof(gpad_int)) * 2u + align_up(mm * r);  /* row_group, row_tight, row_alpha */
     total += align_up(mm * nn * r) * 2u;                             /* G~, P' */
     total += align_up(mm * r) * 11u;                                 /* per reduced row */
+    total += align_up(nn * nn * sizeof(gpad_cert_real)) * 2u + align_up(mm * nn * sizeof(gpad_cert_real)) +
+             align_up(nn * sizeof(gpad_cert_real)) * 3u + align_up(nn * r); /* the exact certificate */
     return total;
 }
 
@@ -253,6 +259,12 @@ static int carve_all(gpad_solver *s, carver *cv) {
     if (!(s->p_t = (gpad_real *)carve(cv, m * n * r))) return 0;
     for (i = 0; i < sizeof mvec / sizeof mvec[0]; ++i)
         if (!(*mvec[i] = (gpad_real *)carve(cv, m * r))) return 0;
+    if (!(s->cert_h = (gpad_cert_real *)carve(cv, n * n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_l = (gpad_cert_real *)carve(cv, n * n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_g = (gpad_cert_real *)carve(cv, m * n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_q = (gpad_cert_real *)carve(cv, n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_y = (gpad_cert_real *)carve(cv, 2 * n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->w_cert = (gpad_real *)carve(cv, n * r))) return 0;
     return 1;
 }
 
@@ -449,6 +461,31 @@ static void setup_tolerances(gpad_solver *s) {
     }
 }
 
+/* Phase 7: the exact certificate's data: the caller's H (symmetrised as phase 3 does) and G in
+ * gpad_cert_real, and H's Cholesky factor in it. */
+static int setup_certificate(gpad_solver *s, const gpad_real *H, const gpad_real *G) {
+    gpad_int n = s->n, i, j, k;
+    gpad_cert_real *a = s->cert_l;
+    for (i = 0; i < n; ++i)
+        for (j = 0; j < n; ++j)
+            s->cert_h[(size_t)i * n + j] = 0.5 * ((gpad_cert_real)H[(size_t)i * n + j] + (gpad_cert_real)H[(size_t)j * n + i]);
+    for (i = 0; i < s->m * n; ++i) s->cert_g[i] = (gpad_cert_real)G[i];
+    memcpy(a, s->cert_h, (size_t)n * n * sizeof(gpad_cert_real));
+    for (j = 0; j < n; ++j) {
+        gpad_cert_real diag = a[(size_t)j * n + j];
+        for (k = 0; k < j; ++k) diag -= a[(size_t)j * n + k] * a[(size_t)j * n + k];
+        if (!(diag > 0)) return GPAD_ERR_NOT_POSITIVE_DEFINITE;
+        diag = sqrt(diag);
+        a[(size_t)j * n + j] = diag;
+        for (i = j + 1; i < n; ++i) {
+            gpad_cert_real t = a[(size_t)i * n + j];
+            for (k = 0; k < j; ++k) t -= a[(size_t)i * n + k] * a[(size_t)j * n + k];
+            a[(size_t)i * n + j] = t / diag;
+        }
+    }
+    return GPAD_OK;
+}
+
 int gpad_setup(gpad_solver **out, void *workspace, size_t bytes, gpad_int n, gpad_int m,
                const gpad_real *H, const gpad_real *G, const gpad_settings *settings) {
     gpad_solver *s;
@@ -464,6 +501,7 @@ int gpad_setup(gpad_solver **out, void *workspace, size_t bytes, gpad_int n, gpa
     setup_rows(s, G);
     setup_lipschitz(s, l, k);
     setup_tolerances(s);
+    if ((err = setup_certificate(s, H, G)) != GPAD_OK) return err;
     s->magic = GPAD_MAGIC;
     gpad_update_settings(s, settings); /* computes the iteration bound */
     gpad_reset_duals(s);
@@ -558,6 +596,107 @@ static gpad_real finish(const gpad_solver *s, const gpad_real *w_scaled, const g
     return worst;
 }
 
+
+/* --- the exact certificate ------------------------------------------------------------- */
+
+/* x <- H^-1 x with H's gpad_cert_real Cholesky factor l */
+static void cert_solve(const gpad_cert_real *l, gpad_cert_real *x, gpad_int n) {
+    gpad_int i, k;
+    for (i = 0; i < n; ++i) {
+        gpad_cert_real t = x[i];
+        for (k = 0; k < i; ++k) t -= l[(size_t)i * n + k] * x[k];
+        x[i] = t / l[(size_t)i * n + i];
+    }
+    for (i = n - 1; i >= 0; --i) {
+        gpad_cert_real t = x[i];
+        for (k = i + 1; k < n; ++k) t -= l[(size_t)k * n + i] * x[k];
+        x[i] = t / l[(size_t)i * n + i];
+    }
+}
+
+/* Does w (original variables, as returned) meet both tolerances for the caller's c and b, with
+ * the duals lam (reduced rows, >= 0) as the witness? In gpad_cert_real on the caller's data:
+ *   rows  (G w - b)_i <= eps_g max(1, |b_i|) for every i;
+ *   gap   V(w) - d <= eps_v max(1, |V*|) (bounded with lower d <= V* <= V(w)), where
+ *         d = -1/2 q'H^-1 q - lambda'b, q = c + G'lambda, is the dual function at the duals lambda
+ *         mapped to the original rows: a lower bound on V* for any lambda >= 0 (weak duality),
+ *         whatever the rounding of the iteration that found it. q'H^-1 q = y'Hy - 2 y'r + r'H^-1 r
+ *         with y = H^-1 q and r = H y - q: one refinement step, so the Cholesky's rounding enters
+ *         only squared. What is left of the double rounding (each sum within (terms) x its size
+ *         of magnitudes x eps) is added to the gap before it is compared.
+ * Returns 1 if both hold; *gap and *violation (max(0, max_i (Gw-b)_i)) are set either way. */
+static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_real *c, const gpad_real *b,
+                         const gpad_real *lam, gpad_cert_real *gap, gpad_cert_real *violation) {
+    gpad_int n = s->n, i, j, r;
+    gpad_cert_real *q = s->cert_q, *y = s->cert_y, *res = s->cert_y + n;
+    gpad_cert_real eps_g = s->settings.eps_g, eps_v = s->settings.eps_v, worst = 0, v = 0, v_mag = 0;
+    gpad_cert_real lb = 0, lb_mag = 0, q_err = 0, yhy = 0, yhy_mag = 0, yr = 0, yr_mag = 0, corr = 0, lower, margin;
+    gpad_cert_real gamma = 2.0 * (gpad_cert_real)(n + s->m + 4) * GPAD_CERT_EPS_MACHINE, smallest = 0;
+    int rows_ok = 1;
+    for (i = 0; i < s->m; ++i) {
+        const gpad_cert_real *g = s->cert_g + (size_t)i * n;
+        gpad_cert_real t = -(gpad_cert_real)b[i], mag = GPAD_FABS(b[i]), bi = b[i];
+        for (j = 0; j < n; ++j) {
+            t += g[j] * (gpad_cert_real)w[j];
+            mag += fabs(g[j] * (gpad_cert_real)w[j]);
+        }
+        if (t > worst) worst = t;
+        /* the row within its tolerance after its own rounding */
+        if (t + gamma * mag > eps_g * (fabs(bi) > 1 ? fabs(bi) : 1)) rows_ok = 0;
+    }
+    *violation = worst;
+    for (i = 0; i < n; ++i) { /* V(w) = sum_i w_i (1/2 (Hw)_i + c_i) */
+        const gpad_cert_real *h = s->cert_h + (size_t)i * n;
+        gpad_cert_real hw = 0, hw_mag = 0, wi = w[i];
+        for (j = 0; j < n; ++j) {
+            hw += h[j] * (gpad_cert_real)w[j];
+            hw_mag += fabs(h[j] * (gpad_cert_real)w[j]);
+        }
+        v += wi * (0.5 * hw + (gpad_cert_real)c[i]);
+        v_mag += fabs(wi) * (0.5 * hw_mag + fabs((gpad_cert_real)c[i]));
+    }
+    for (j = 0; j < n; ++j) q[j] = c[j];
+    for (r = 0; r < s->mr; ++r) { /* q = c + G'lambda, lambda on each reduced row's tightest member */
+        gpad_cert_real li;
+        i = s->row_tight[r];
+        if (!(lam[r] > 0)) continue;
+        li = (gpad_cert_real)lam[r] * (gpad_cert_real)s->row_scale[r] / (gpad_cert_real)s->row_alpha[i];
+        for (j = 0; j < n; ++j) q[j] += li * s->cert_g[(size_t)i * n + j];
+        lb += li * (gpad_cert_real)b[i];
+        lb_mag += fabs(li * (gpad_cert_real)b[i]);
+        for (j = 0; j < n; ++j) q_err += fabs(li * s->cert_g[(size_t)i * n + j]);
+    }
+    for (j = 0; j < n; ++j) q_err += fabs((gpad_cert_real)c[j]);
+    memcpy(y, q, (size_t)n * sizeof(gpad_cert_real));
+    cert_solve(s->cert_l, y, n);
+    for (i = 0; i < n; ++i) { /* r = H y - q; y'Hy; y'r */
+        const gpad_cert_real *h = s->cert_h + (size_t)i * n;
+        gpad_cert_real hy = 0, hy_mag = 0;
+        for (j = 0; j < n; ++j) {
+            hy += h[j] * y[j];
+            hy_mag += fabs(h[j] * y[j]);
+        }
+        res[i] = hy - q[i];
+        yhy += y[i] * hy;
+        yhy_mag += fabs(y[i]) * hy_mag;
+    }
+    for (i = 0; i < n; ++i) {
+        yr += y[i] * res[i];
+        yr_mag += fabs(y[i] * res[i]);
+    }
+    memcpy(q, res, (size_t)n * sizeof(gpad_cert_real));
+    cert_solve(s->cert_l, q, n); /* H^-1 r: r is tiny, its own rounding does not matter */
+    for (i = 0; i < n; ++i) corr += res[i] * q[i];
+    lower = -0.5 * (yhy - 2 * yr + (corr > 0 ? corr : 0)) - lb;
+    /* q's own rounding moves q'H^-1 q by about 2 |dq| |y| (|dq| <= gamma x q's magnitudes) */
+    margin = gamma * (v_mag + 0.5 * yhy_mag + yr_mag + lb_mag);
+    for (j = 0; j < n; ++j) margin += 2 * gamma * q_err * fabs(y[j]);
+    *gap = v - lower;
+    if (lower > 0) smallest = lower;
+    else if (v < 0) smallest = -v;
+    return rows_ok && *gap + margin <= eps_v * (smallest > 1 ? smallest : 1);
+}
+
 /* --- solve, phase by phase ------------------------------------------------------------ */
 
 /* Phase 1: per-solve data: c~, w0 = -H~^-1 c~, merged bounds and row tolerances (scaled). Returns
@@ -633,15 +772,20 @@ static void solve_dual_step(gpad_solver *s, gpad_real theta, gpad_real theta_pre
     }
 }
 
-/* Phase 5 (each iteration): termination. A cheap trigger on (w^, y); then a pass certified with
- * the projected duals lam+, whose d(lam+) = V(z) + lam+' g(z) is a true lower bound on V* since
- * lam+ >= 0. The best of z, w^ and w_bar that meets both tolerances is returned (1) into w. */
-static int solve_certify(gpad_solver *s, gpad_real eps_v, const gpad_real *b, gpad_real *w, gpad_info *info) {
-    gpad_int n = s->n, mr = s->mr;
+/* Phase 5 (each iteration): termination. A cheap trigger on (w^, y); then a pass with the
+ * projected duals lam+ >= 0: the candidates z, w^ and w_bar that meet both tolerances in working
+ * precision, best objective first, each put to the exact certificate (certify_exact) with lam+ as
+ * its witness; the first that holds is returned (1) into w, SOLVED. Returns 2 when some candidate
+ * met the working-precision tests but none the exact certificate; with give_up set that candidate
+ * is returned SOLVED_INACCURATE (1). 0: not yet. */
+static int solve_certify(gpad_solver *s, gpad_real eps_v, const gpad_real *c, const gpad_real *b, gpad_real *w,
+                         gpad_info *info, int give_up) {
+    gpad_int n = s->n, mr = s->mr, i;
     gpad_real v_hat = objective(s->h_scaled, s->c_scaled, s->w_hat, n), gap_hat = -dot(s->y, s->res_hat, mr);
-    const gpad_real *cand[3], *cres[3], *best = NULL, *best_res = NULL;
-    gpad_real cv[3], v_z, lower, best_v = 0;
-    int q;
+    const gpad_real *cand[3], *cres[3];
+    gpad_real cv[3], v_z, lower;
+    gpad_cert_real gap = 0, violation = 0;
+    int q, order[3], passed = 0, k, t;
     if (!((excess_violation(s, s->res_hat) <= 0 || excess_violation(s, s->res_bar) <= 0) &&
           gap_hat <= gap_tolerance(eps_v, v_hat - gap_hat, v_hat)))
         return 0;
@@ -651,20 +795,27 @@ static int solve_certify(gpad_solver *s, gpad_real eps_v, const gpad_real *b, gp
     cand[0] = s->w_z, cand[1] = s->w_hat, cand[2] = s->w_bar;
     cres[0] = s->res_z, cres[1] = s->res_hat, cres[2] = s->res_bar;
     cv[0] = v_z, cv[1] = v_hat, cv[2] = objective(s->h_scaled, s->c_scaled, s->w_bar, n);
-    for (q = 0; q < 3; ++q)
-        if (excess_violation(s, cres[q]) <= 0 && cv[q] - lower <= gap_tolerance(eps_v, lower, cv[q]) &&
-            (!best || cv[q] < best_v)) {
-            best = cand[q];
-            best_res = cres[q];
-            best_v = cv[q];
+    for (q = 0; q < 3; ++q) /* the candidates meeting the working-precision tests, lowest V first */
+        if (excess_violation(s, cres[q]) <= 0 && cv[q] - lower <= gap_tolerance(eps_v, lower, cv[q])) {
+            for (k = passed; k > 0 && cv[order[k - 1]] > cv[q]; --k) order[k] = order[k - 1];
+            order[k] = q;
+            ++passed;
         }
-    if (!best) return 0;
+    if (!passed) return 0;
+    for (k = 0; k < passed; ++k) {
+        q = order[k];
+        for (i = 0; i < n; ++i) s->w_cert[i] = s->d[i] * cand[q][i];
+        if (certify_exact(s, s->w_cert, c, b, s->lam_next, &gap, &violation)) break;
+    }
+    if (k == passed && !give_up) return 2;
+    t = k < passed ? q : order[0];
     memcpy(s->lam, s->lam_next, (size_t)mr * sizeof(gpad_real));
     s->has_duals = 1;
-    info->status = GPAD_SOLVED;
-    info->objective = best_v;
-    info->gap = best_v - lower;
-    info->max_violation = finish(s, best, best_res, b, w);
+    info->status = k < passed ? GPAD_SOLVED : GPAD_SOLVED_INACCURATE;
+    info->objective = cv[t];
+    info->gap = k < passed ? (gpad_real)gap : -1;
+    info->max_violation = finish(s, cand[t], cres[t], b, w);
+    if (k < passed) info->max_violation = (gpad_real)violation;
     info->dual_norm = GPAD_SQRT(dot(s->lam, s->lam, mr));
     return 1;
 }
@@ -690,27 +841,52 @@ static void solve_advance(gpad_solver *s, gpad_real *theta, gpad_real *theta_pre
 }
 
 /* Phase 7 (every infeasibility_check_every iterations): duals growing along d >= 0 with G~'d ~ 0
- * and b~'d < 0 prove the QP infeasible (Farkas). Returns 1 then. */
-static int solve_infeasible(gpad_solver *s) {
-    gpad_int n = s->n, mr = s->mr, j, r;
-    gpad_real dmax = 0, bd = 0, gd_max = 0;
-    gpad_real *gd = s->w_z; /* n scratch */
-    memset(gd, 0, (size_t)n * sizeof(gpad_real));
+ * and b~'d < 0 prove the QP infeasible (Farkas). The ray found in working precision is checked
+ * again on the caller's G and b in gpad_cert_real (mapped to the original rows, relative to its
+ * own magnitudes): in float, badly scaled feasible QPs passed the scaled test (69 of 200 MPC QPs
+ * in raw (RPS)^2 units without variable scaling; test_gpad.py). Returns 1 then. */
+static int solve_infeasible(gpad_solver *s, const gpad_real *b) {
+    gpad_int n = s->n, mr = s->mr, i, j, r;
+    gpad_real dmax = 0, bdf = 0, gd_maxf = 0;
+    gpad_real *gdf = s->w_z; /* n scratch */
+    gpad_cert_real *gd = s->cert_q, bd = 0, gd_max = 0, d_mag = 0, b_mag = 0;
+    int found;
+    memset(gdf, 0, (size_t)n * sizeof(gpad_real));
     for (r = 0; r < mr; ++r) {
         gpad_real dr = s->lam[r] - s->lam_check[r];
         if (dr <= 0) continue;
         if (dr > dmax) dmax = dr;
-        bd += s->b_red[r] * dr;
-        for (j = 0; j < n; ++j) gd[j] += s->g_red[(size_t)r * n + j] * dr;
+        bdf += s->b_red[r] * dr;
+        for (j = 0; j < n; ++j) gdf[j] += s->g_red[(size_t)r * n + j] * dr;
     }
     for (j = 0; j < n; ++j)
-        if (GPAD_FABS(gd[j]) > gd_max) gd_max = GPAD_FABS(gd[j]);
+        if (GPAD_FABS(gdf[j]) > gd_maxf) gd_maxf = GPAD_FABS(gdf[j]);
+    found = dmax > 0 && gd_maxf <= s->settings.eps_infeasible * dmax * s->g_norm && bdf < -s->settings.eps_infeasible * dmax;
+    if (found) { /* the same ray in the original rows, on the caller's data, in gpad_cert_real */
+        for (j = 0; j < n; ++j) gd[j] = 0;
+        for (r = 0; r < mr; ++r) {
+            gpad_cert_real dr = (gpad_cert_real)s->lam[r] - (gpad_cert_real)s->lam_check[r], di, gi_max = 0;
+            if (dr <= 0) continue;
+            i = s->row_tight[r];
+            di = dr * (gpad_cert_real)s->row_scale[r] / (gpad_cert_real)s->row_alpha[i];
+            for (j = 0; j < n; ++j) {
+                gd[j] += di * s->cert_g[(size_t)i * n + j];
+                if (fabs(s->cert_g[(size_t)i * n + j]) > gi_max) gi_max = fabs(s->cert_g[(size_t)i * n + j]);
+            }
+            bd += di * (gpad_cert_real)b[i];
+            d_mag += di * gi_max;
+            b_mag += di * (fabs((gpad_cert_real)b[i]) > 1 ? fabs((gpad_cert_real)b[i]) : 1);
+        }
+        for (j = 0; j < n; ++j)
+            if (fabs(gd[j]) > gd_max) gd_max = fabs(gd[j]);
+        found = gd_max <= s->settings.eps_infeasible * d_mag && bd < -s->settings.eps_infeasible * b_mag;
+    }
     memcpy(s->lam_check, s->lam, (size_t)mr * sizeof(gpad_real));
-    return dmax > 0 && gd_max <= s->settings.eps_infeasible * dmax * s->g_norm && bd < -s->settings.eps_infeasible * dmax;
+    return found;
 }
 
 int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real *w, gpad_info *info) {
-    gpad_int it;
+    gpad_int it, uncertified = 0; /* passes of the working-precision tests the exact certificate refused */
     gpad_real theta = 1, theta_prev = 1, eps_v;
     gpad_info local;
     if (!info) info = &local;
@@ -727,11 +903,14 @@ int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real
     eps_v = solve_aim_inside(s, s->settings.eps_g, s->settings.eps_v);
     solve_start_duals(s);
     for (it = 0; it < s->settings.max_iter; ++it) {
+        int outcome;
         solve_dual_step(s, theta, theta_prev);
         info->iterations = it + 1;
-        if (solve_certify(s, eps_v, b, w, info)) return GPAD_OK;
+        outcome = solve_certify(s, eps_v, c, b, w, info, uncertified + 1 >= GPAD_UNCERTIFIED_PATIENCE);
+        if (outcome == 1) return GPAD_OK;
+        uncertified += outcome == 2;
         solve_advance(s, &theta, &theta_prev, info);
-        if ((it + 1) % s->settings.infeasibility_check_every == 0 && s->mr > 0 && solve_infeasible(s)) {
+        if ((it + 1) % s->settings.infeasibility_check_every == 0 && s->mr > 0 && solve_infeasible(s, b)) {
             info->status = GPAD_PRIMAL_INFEASIBLE;
             s->has_duals = 0; /* diverging duals are no warm start */
             return GPAD_OK;
@@ -826,6 +1005,7 @@ const char *gpad_status_message(int status) {
     case GPAD_MAX_ITERATIONS: return "iteration cap reached";
     case GPAD_PRIMAL_INFEASIBLE: return "primal infeasible";
     case GPAD_INVALID_INPUT: return "invalid input";
+    case GPAD_SOLVED_INACCURATE: return "solved in working precision only (not certified)";
     default: return "unknown status";
     }
 }
