@@ -18,6 +18,7 @@ from sixton_core import topics
 from sixton_core.controller_node_base import describe
 from sixton_core.node_runner import run_node
 from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
+from sixton_core.schema import refuse_unknown_overrides
 from sixton_msgs.msg import FlightReference, VehicleState
 
 
@@ -34,6 +35,7 @@ class ShaperNode(Node):
         self.declare_parameter("schedule", [0.0], describe(
             "setpoint schedule, flat [t [s], roll [rad], pitch [rad], yaw [rad], altitude [m], ...] applied "
             "on the state's time (deterministic); [0.0] (no entries): follow /sixton/setpoint instead"))
+        refuse_unknown_overrides(self)
         gp = self.get_parameter
         self.shaper = ReferenceShaper(ShaperSettings(mode=gp("mode").value,
                                                      rate_limits=tuple(gp("rate_limits").value),

@@ -24,6 +24,7 @@ from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, Veh
 from . import topics
 from .node_runner import run_node
 from .pairing import StateReferencePairing
+from .schema import refuse_unknown_overrides
 
 
 def describe(text: str, lo: float | None = None, hi: float | None = None, integer: bool = False,
@@ -61,6 +62,7 @@ class ControllerNodeBase(LifecycleNode):
             "answer a state only with the reference stamped for it (deterministic lockstep); "
             "false: use the latest reference"))
         self.declare_law_parameters()
+        refuse_unknown_overrides(self)
         self.law = None
         self.active = False
         self.pairing = StateReferencePairing(sync=False)

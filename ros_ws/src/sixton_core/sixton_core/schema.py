@@ -73,3 +73,43 @@ def check(values: dict, schema: Sequence[Param], where: str) -> dict:
 
 def defaults(schema: Sequence[Param]) -> dict:
     return {p.name: p.default for p in schema}
+
+
+# --- what a running node is given -------------------------------------------------------------
+def refuse_unknown_overrides(node) -> None:
+    """Raise (rclpy's ParameterException: the node runner turns it into a one-line error and exit
+    code 2) if a parameter file or a ``-p name:=value`` gave this node a name it never declared:
+    ROS would otherwise ignore it and the node would fly its default, silently. Call it once every
+    parameter is declared."""
+    from rclpy.exceptions import ParameterException
+
+    unknown = sorted(set(node._parameter_overrides) - set(node._parameters))
+    if unknown:
+        raise ParameterException(f"{node.get_name()}: unknown parameter(s) (a typo?); declared: "
+                                 f"{sorted(node._parameters)}", unknown)
+
+
+def guard_changes(node, schema: Sequence[Param], apply) -> None:
+    """Let ``node`` take changes of the writable parameters of ``schema`` while it runs: each new
+    value checked against the schema (type, finite, range; the refusal names the parameter and
+    why), and only a whole valid set applied, through ``apply(name, value)``. Read-only ones are
+    refused by rclpy itself ("Trying to set a read-only parameter")."""
+    from rcl_interfaces.msg import SetParametersResult
+
+    writable = {p.name: p for p in schema if not p.read_only}
+
+    def on_set(parameters) -> SetParametersResult:
+        typed = []
+        for parameter in parameters:
+            p = writable.get(parameter.name)
+            if p is None:
+                continue   # rclpy's own (use_sim_time), or read-only: refused before this
+            try:
+                typed.append((p.name, _typed(p, parameter.value, node.get_name())))
+            except ValueError as exc:
+                return SetParametersResult(successful=False, reason=str(exc))
+        for name, value in typed:
+            apply(name, value)
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(on_set)

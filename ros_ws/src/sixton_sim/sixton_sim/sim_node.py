@@ -21,7 +21,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sixton_core import topics
 from sixton_core.node_runner import run_node
-from sixton_core.schema import declare
+from sixton_core.schema import declare, guard_changes, refuse_unknown_overrides
 from sixton_msgs.msg import MotorCommand, SimulatorStatus, VehicleState
 
 from .settings import PERTURBATIONS, SIM_PARAMETERS
@@ -105,10 +105,24 @@ class SimNode(Node):
         else:
             self.create_timer(self.resend_s / 4, self.lockstep_watchdog)
         self.create_timer(1.0, self.publish_status)
+        guard_changes(self, SIM_PARAMETERS, self.apply_parameter)
+        refuse_unknown_overrides(self)
         self.publish_state()
         self.publish_status()
         self.get_logger().info(f"simulating the Sixton in {self.mode} mode, period {period * 1e3:.1f} ms, "
                                f"RK4 substep {substep * 1e3:.2f} ms, constants from {path}")
+
+    def apply_parameter(self, name: str, value) -> None:
+        """A writable parameter changed while running (checked against SIM_PARAMETERS first)."""
+        if name == "command_timeout_s":
+            self.command_timeout_s = value
+        elif name == "timeout_mv_scale":
+            self.timeout_mv = value * self.sim.params.hover_mv(self.sim.params.nominal_voltage_v)
+        elif name == "lockstep_resend_s":
+            self.resend_s = value
+        elif name == "duration_s":
+            self.duration_s = value
+        self.get_logger().info(f"parameter {name} set to {value}")
 
     # --- commands -------------------------------------------------------------------------
     def connected(self) -> bool:

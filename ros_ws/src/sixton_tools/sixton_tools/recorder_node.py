@@ -20,6 +20,7 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from sixton_core import topics
 from sixton_core.node_runner import run_node
+from sixton_core.schema import refuse_unknown_overrides
 
 from .bag import BagError, BagWriter
 from .msgdefs import message_class
@@ -54,6 +55,7 @@ class RecorderNode(Node):
         super().__init__("sixton_recorder")
         self.declare_parameter("output", "", ParameterDescriptor(
             description="bag directory to create (must not exist or be empty)", read_only=True))
+        refuse_unknown_overrides(self)
         out = self.get_parameter("output").value
         if not out:
             raise ValueError("parameter 'output' (the bag directory) is required")
