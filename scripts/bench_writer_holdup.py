@@ -92,6 +92,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=int, default=10)
     parser.add_argument("--domain", type=int, default=80, help="ROS domain of the probe (not the stack's)")
+    parser.add_argument("--json", help="also write the runs' worst publish() per phase [s] here")
     parser.add_argument("--reader", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.reader:
@@ -102,7 +103,7 @@ def main() -> int:
     profile = os.environ.get("FASTDDS_DEFAULT_PROFILES_FILE") or os.environ.get("FASTRTPS_DEFAULT_PROFILES_FILE")
     print(f"Fast DDS profile: {profile or 'none (defaults)'}; worst publish() per phase [ms]")
     print(f"{'run':>4} " + " ".join(f"{p:>10}" for p in PHASES))
-    held = 0
+    held, runs = 0, []
     for run in range(1, args.runs + 1):
         os.environ["ROS_DOMAIN_ID"] = str(args.domain)
         # each run in a fresh process: rclpy's context and Fast DDS's SHM segments start clean
@@ -111,11 +112,16 @@ def main() -> int:
                              capture_output=True, text=True, timeout=120, env=os.environ.copy())
         if out.returncode != 0:
             print(f"{run:4d} failed: {out.stderr.strip()[-300:]}")
+            runs.append({"failed": out.stderr.strip()[-300:]})
             continue
         worst = json.loads(out.stdout.strip().splitlines()[-1])
         held += any(v >= BLOCKED_S for v in worst.values())
+        runs.append(worst)
         print(f"{run:4d} " + " ".join(f"{1e3 * worst.get(p, float('nan')):10.1f}" for p in PHASES), flush=True)
     print(f"runs with a publish() blocked >= {BLOCKED_S} s: {held} of {args.runs}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"profile": profile, "blocked_s": BLOCKED_S, "held": held, "runs": runs}, f, indent=1)
     return 0
 
 

@@ -1,10 +1,16 @@
 <?xml version="1.0" encoding="UTF-8" ?>
-<!-- Fast DDS profile of the Sixton stack: talk on this host only (loopback UDP and shared
-     memory), so that no socket is opened on another interface. ROS_AUTOMATIC_DISCOVERY_RANGE=
-     LOCALHOST alone limits discovery but still binds every interface. scripts/env.sh points
+<!-- Fast DDS profile of the Sixton stack: talk on this host only (loopback UDP), so that no
+     socket is opened on another interface. ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST alone limits
+     discovery but still binds every interface. scripts/env.sh points
      FASTDDS_DEFAULT_PROFILES_FILE here unless SIXTON_NETWORK=any (leaving the host on purpose).
-     - 4 MB shared-memory segment per process (default 512 kB): measured, a recorder stopped for
-       1 s held the lockstep loop up with the default (buffers it had not read yet filled it).
+     - Loopback UDP only, no shared memory: measured by scripts/bench_transport.py (the figures in
+       docs/results.md, "Fast DDS transport"): with shared memory a stopped or killed reader held
+       a writer's publish() up for up to 2 s in 3 of 10 runs (the controller's failsafe test then
+       heard nothing for 1.5 s: 2 of ~60 runs failed), with UDP in 0 of 10 (worst 13 ms); UDP
+       costs about 0.2 ms of state -> command latency and 15 % of lockstep speed, and loses no
+       recorded sample either. A flight stack takes the bounded hold-up. The SHM descriptor below
+       stays defined (unused) for that comparison: 4 MB segment, since with the default 512 kB a
+       recorder stopped for 1 s held the lockstep loop up.
      - Lost samples repaired within a 100 ms heartbeat (default 3 s): a reader that fell behind (the
        recorder, niced, on a busy machine) drops samples at the transport; with a 3 s heartbeat
        the writers of a lockstep run (about 650 samples/s, history 1000) had forgotten them before
@@ -31,7 +37,6 @@
     <participant profile_name="sixton_localhost" is_default_profile="true">
       <rtps>
         <userTransports>
-          <transport_id>sixton_shm</transport_id>
           <transport_id>sixton_loopback_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -275,6 +275,32 @@ def campaigns_section(camp) -> list[str]:
     return lines
 
 
+def transport_section(tr, repeat=None) -> list[str]:
+    """Shared memory against loopback UDP (scripts/bench_transport.py: bench_out/transport.json),
+    and the failsafe test repeated with the stack's profile (scripts/repeat_test.py)."""
+    lines = ["## Fast DDS transport (scripts/bench_transport.py)", ""]
+    if repeat is not None:
+        lines += [f"`{repeat['node_id']}` repeated {repeat['count']} times in fresh processes "
+                  f"(scripts/repeat_test.py, profile {Path(repeat['profile']).name or 'default'}): "
+                  f"**{repeat['passed']} of {repeat['count']} passed**.", ""]
+    if tr is None:
+        return [*lines, "(no bench_out/transport.json: run scripts/bench_transport.py)", ""]
+    lines += [f"The stack's profile (scripts/fastdds_localhost.xml) uses: **{tr['stack_profile']}**. Each variant "
+              "measured in turn on this machine; hold-up = a publish() blocked >= 0.5 s by a stopped or killed "
+              "reader; misses against the floor of a bare 100 Hz loop measured in the same run.", "",
+              "| variant | hold-ups | worst publish() [ms] | latency p50 / p99 [ms] | deadline misses [%] (floor) | "
+              "lockstep 30 s wall [s] / round trip [ms] | recorder stalled 1 s: lossless | failsafe test |",
+              "|---|---|---|---|---|---|---|---|"]
+    for r in tr["variants"]:
+        h, rt, ls = r["holdup"], r.get("realtime"), r.get("lockstep")
+        rep = [f"{r[k]['passed']} / {r[k]['runs']}" if k in r else "-" for k in ("recorder_stall", "failsafe")]
+        lines.append(f"| {r['profile']} | {h['held']} / {h['runs']} | {h['worst_publish_ms']:.0f} | "
+                     + (f"{rt['latency_p50_ms']:.2f} / {rt['latency_p99_ms']:.2f} | {rt['miss_rate_pct']:.2f} "
+                        f"({rt['floor_miss_rate_pct']:.2f}) | {ls['total_s']:.1f} / {ls['round_trip_ms']:.2f}"
+                        if rt and ls else "- | - | -") + f" | {rep[0]} | {rep[1]} |")
+    return [*lines, ""]
+
+
 def readme_block(flight) -> str:
     if flight is None:
         return "(run scripts/bench_flight.py, then scripts/results.py)"
@@ -311,8 +337,11 @@ def main() -> int:
     ]
     realtime = [_load(bench / "realtime", n) for n in ("realtime.json", "lockstep.json", "soak.json")]
     camp = _load(bench, "campaigns.json")
+    transport = _load(bench, "transport.json")
+    repeat = _load(bench, "failsafe_repeat.json")
     lines += (flight_section(flight) + envelope_section(env) + margins_section(mar) + solver_section(sol)
-              + shaping_section(sh) + campaigns_section(camp) + realtime_section(*realtime))
+              + shaping_section(sh) + campaigns_section(camp) + realtime_section(*realtime)
+              + transport_section(transport, repeat))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")
