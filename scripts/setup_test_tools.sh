@@ -14,6 +14,10 @@ command -v tc >/dev/null 2>&1 || need+=(iproute2)
 command -v nft >/dev/null 2>&1 || need+=(nftables)  # packet loss on the namespace link where tc netem is missing
 [ ${#need[@]} -eq 0 ] && exit 0
 if [ "$(id -u)" != 0 ] || ! command -v apt-get >/dev/null 2>&1; then
+  if [ "${CI:-}" = true ]; then   # under CI the tests need them: a skipped test proves nothing
+    echo "[setup] error: test tools missing (${need[*]}) and not root or no apt-get to install them (CI=true)" >&2
+    exit 1
+  fi
   echo "[setup] test tools missing (${need[*]}): not root or no apt-get, so the tests that need them will say so" >&2
   exit 0
 fi

@@ -54,13 +54,31 @@ def run_with_deadline(fn, seconds):
     return out[0] if out else ("hang", None)
 
 
-def test_fuzzed_bags_give_a_clear_error_every_time_never_a_hang(small_bag, tmp_path):
+def wrong_in(run, recover: bool) -> str:
+    """What a successful read of small_bag got wrong ("" if nothing): every state and command must
+    be the original one, in order, from the first; without recover, all 300 of each."""
+    seqs, alts = run.state["sequence"], run.state["altitude"]
+    cmds, answered = run.command["mv"], run.command["state_sequence"]
+    if not recover and (len(seqs) != 300 or len(answered) != 300):
+        return f"a complete read returned {len(seqs)} states and {len(answered)} commands, not 300 each"
+    if list(seqs) != list(range(len(seqs))) or list(answered) != list(range(len(answered))):
+        return "states or commands out of order, repeated or with gaps"
+    if not np.array_equal(alts, [0.1 + k * 0.01 for k in seqs]):
+        return "a state's altitude differs from the one written"
+    if not np.array_equal(cmds, np.tile([1546.0, 1362.0] * 3, (len(cmds), 1))):
+        return "a command's mv differs from the one written"
+    return ""
+
+
+def fuzz(small_bag, tmp_path, cases: int) -> dict:
+    """Read ``cases`` corrupted copies of small_bag both ways; counts of reads, BagErrors and reads
+    that returned data other than the original (with the case)."""
     from sixton_tools.bag import BagError, mcap_path
 
     original = mcap_path(small_bag).read_bytes()
     rng = np.random.default_rng(1234)
-    outcomes = {"read": 0, "BagError": 0}
-    for case in range(N_FUZZ_CASES):
+    outcomes = {"read": 0, "BagError": 0, "wrong": []}
+    for case in range(cases):
         data = bytearray(original)
         if case % 2:  # truncation anywhere
             data = data[: int(rng.integers(0, len(data)))]
@@ -80,8 +98,27 @@ def test_fuzzed_bags_give_a_clear_error_every_time_never_a_hang(small_bag, tmp_p
                 outcomes["BagError"] += 1
             else:
                 outcomes["read"] += 1
-    print(f"fuzz: {N_FUZZ_CASES} corrupted files x 2 modes: {outcomes}")
+                why = wrong_in(value, recover)
+                if why:
+                    outcomes["wrong"].append((case, recover, why))
+    return outcomes
+
+
+def test_fuzzed_bags_give_the_original_data_or_a_clear_error_never_a_hang(small_bag, tmp_path):
+    outcomes = fuzz(small_bag, tmp_path, N_FUZZ_CASES)
+    print(f"fuzz: {N_FUZZ_CASES} corrupted files x 2 modes: {outcomes['read']} read, {outcomes['BagError']} "
+          f"BagError, {len(outcomes['wrong'])} wrong")
+    assert outcomes["wrong"] == []
     assert outcomes["BagError"] > 0 and outcomes["read"] > 0
+
+
+def test_the_fuzz_comparison_sees_wrong_data_when_crcs_are_not_checked(small_bag, tmp_path, monkeypatch):
+    """The comparison above has teeth: with the readers' CRC checks off (a planted fault) some
+    corrupted files read as wrong data, and it says so (measured: 26 of 480 reads)."""
+    from sixton_tools import bag
+
+    monkeypatch.setattr(bag, "VALIDATE_CRCS", False)
+    assert len(fuzz(small_bag, tmp_path, N_FUZZ_CASES)["wrong"]) > 0
 
 
 def test_recorder_killed_mid_run_leaves_a_readable_bag(ros_domain, tmp_path):
@@ -126,6 +163,9 @@ BAD_SCENARIOS = [
      "disturbances: {wind_up: [[0, 0], [0, 5]]}\n", "disturbances.wind_up"),
     ("duration_s: 30\ncontroller: mpc\nsetpoints: [{time_s: 0, roll: .nan, pitch: 0, yaw: 0, altitude: 5}]\n",
      "setpoints[0].roll"),
+    # expect: was parsed and never checked by anything: a promise without a test, removed
+    ("duration_s: 30\ncontroller: mpc\nsetpoints: [{time_s: 0, roll: 0, pitch: 0, yaw: 0, altitude: 5}]\n"
+     "expect: {roll: 0.01}\n", "['expect']"),
     ("- just\n- a list\n", "expected a mapping"),
     ("duration_s: [30\n", "not valid YAML"),
 ]

@@ -25,7 +25,7 @@ import sys
 import numpy as np
 import pytest
 from bag_check import final_errors, read_topics, tracks
-from testenv import REPO, child_env
+from testenv import REPO, child_env, require
 
 RESULTS = REPO / "runs" / "test_netns"
 SIM_IP, CTL_IP = "10.77.0.1", "10.77.0.2"
@@ -79,8 +79,9 @@ class Link:
             if netem.returncode == 0:
                 how.append(f"netem on {dev}: 2 ms delay, {percent} % loss outgoing")
                 continue
-            if not shutil.which("nft"):
-                pytest.skip(f"neither tc netem ({netem.stderr.strip()}) nor nft is available to make loss")
+            require(shutil.which("nft") is not None,
+                    f"neither tc netem ({netem.stderr.strip()}) nor nft is available to make loss "
+                    "(scripts/setup_test_tools.sh installs nftables)")
             _in(ns, "nft", "add", "table", "inet", "sixton_loss")
             _in(ns, "nft", "add", "chain", "inet", "sixton_loss", "input",
                 "{ type filter hook input priority 0; policy accept; }")
@@ -96,14 +97,14 @@ class Link:
 
 @pytest.fixture(scope="module")
 def link():
-    if os.geteuid() != 0 or not shutil.which("ip"):
-        pytest.skip("network namespaces need root and iproute2 (scripts/setup_test_tools.sh installs it)")
+    require(os.geteuid() == 0 and shutil.which("ip") is not None,
+            "network namespaces need root and iproute2 (scripts/setup_test_tools.sh installs it)")
     made = Link()
     try:
         made.up()
     except subprocess.CalledProcessError as exc:
         made.down()
-        pytest.skip(f"cannot create network namespaces here: {exc.stderr.strip()}")
+        require(False, f"cannot create network namespaces here: {exc.stderr.strip()}")
     yield made
     made.down()
 

@@ -7,11 +7,10 @@ import sys
 import time
 
 import numpy as np
-import pytest
 import rclpy
 from bag_check import read_topics
 from cdp_screenshot import chromium, free_port, screenshot
-from testenv import REPO, child_env, helper_command
+from testenv import REPO, child_env, helper_command, require
 
 sys.path.insert(0, str(REPO / "scripts"))
 
@@ -56,9 +55,9 @@ def test_replayed_states_make_a_fresh_mpc_command_what_was_recorded(flown, ros_d
     assert np.mean(diffs < 1e-6) >= 0.98, (np.percentile(diffs, [50, 90, 99]), out[-1500:])
 
 
-@pytest.mark.skipif(chromium() is None, reason="Debian's chromium is not installed "
-                    "(scripts/setup_test_tools.sh installs it when run as root)")
 def test_served_web_viewer_renders_the_runs_plots(flown, tmp_path):
+    require(chromium() is not None, "Debian's chromium is not installed "
+            "(scripts/setup_test_tools.sh installs it when run as root)")
     from sixton_tools.rerun_view import disable_analytics, serve_command
 
     rrd = flown("nominal_mpc") / "run.rrd"

@@ -17,7 +17,6 @@
     shaper: {mode: slew, rate_limits: [1, 1, 1, 10], acceleration_limits: [5, 5, 5, 10]}
     mpc: {constraint_horizon: 5, solver: gpad, ...}   # any mpc_node parameter
     pid: {...}                                          # any pid_node parameter
-    expect: {...}                                       # tolerances the integration tests check
 """
 from __future__ import annotations
 
@@ -30,7 +29,7 @@ import yaml
 
 SCENARIO_DIR = Path(__file__).resolve().parents[1] / "scenarios"
 TOP_KEYS = {"name", "description", "controller", "mode", "duration_s", "setpoints", "disturbances", "shaper",
-            "mpc", "pid", "expect"}
+            "mpc", "pid"}
 SETPOINT_KEYS = {"time_s", "roll", "pitch", "yaw", "altitude"}
 DISTURBANCE_KEYS = {"wind_up", "battery", "altitude_noise_m", "attitude_noise_rad", "noise_seed",
                     "command_delay_steps"}
@@ -140,7 +139,6 @@ class Scenario:
     shaper: dict = field(default_factory=dict)
     mpc: dict = field(default_factory=dict)
     pid: dict = field(default_factory=dict)
-    expect: dict = field(default_factory=dict)
     source: Path | None = None
 
     def with_overrides(self, controller: str | None = None, mode: str | None = None,
@@ -193,7 +191,7 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         raise ScenarioError("setpoints: time_s must increase strictly")
     dist = _mapping(data.get("disturbances"), "disturbances", DISTURBANCE_KEYS)
     shaper = _mapping(data.get("shaper"), "shaper", _shaper_keys())
-    for key in ("mpc", "pid", "expect"):
+    for key in ("mpc", "pid"):
         if not isinstance(data.get(key, {}) or {}, dict):
             raise ScenarioError(f"{key}: expected a mapping")
     controller = _choice(data["controller"], "controller", ("mpc", "pid"))
@@ -227,7 +225,7 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         attitude_noise_rad=_number(dist.get("attitude_noise_rad", 0.0), "disturbances.attitude_noise_rad", 0.0),
         noise_seed=seed, command_delay_steps=delay, shaper=shaper, mpc=dict(data.get("mpc") or {}),
         pid=dict(data.get("pid") or {}),
-        expect=dict(data.get("expect") or {}), source=source)
+        source=source)
 
 
 def read_yaml(name_or_path: str | Path, folder: Path, what: str, error: type[ValueError]) -> tuple[Path, object]:

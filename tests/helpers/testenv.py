@@ -19,3 +19,14 @@ def child_env(**extra: str) -> dict[str, str]:
 def helper_command(script: str, *args: str) -> list[str]:
     """Command line running tests/helpers/<script> with this interpreter."""
     return [sys.executable, str(HELPERS / script), *args]
+
+
+def require(available: bool, what: str) -> None:
+    """A test that needs a tool, root or a capability: under CI (CI=true) its absence fails the
+    test naming it (a skipped test proves nothing there); elsewhere it skips, saying how to get it."""
+    import pytest
+
+    if not available:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"required under CI, missing: {what}")
+        pytest.skip(what)

@@ -1,5 +1,7 @@
 """HotLoop: every message once and in order, timers on time, services answered, entities made
 after the loop started (a lifecycle transition) served too."""
+import itertools
+import statistics
 import time
 
 import pytest
@@ -42,7 +44,9 @@ def test_messages_arrive_once_and_in_order_and_timers_fire(context):
     ticks.clear()
     spin_for([loop], 0.5)
     assert 20 <= len(ticks) <= 26  # 50 Hz for 0.5 s
-    assert all(t >= start for t in ticks)
+    gaps = [b - a for a, b in itertools.pairwise(ticks)]
+    assert 0.015 <= statistics.median(gaps) <= 0.025   # a 50 Hz timer, not its ticks in a burst
+    assert ticks[0] - start < 0.1
 
 
 def test_services_are_answered_and_late_subscriptions_are_served(context):

@@ -40,11 +40,34 @@ def test_certified_gap_bounds_the_true_suboptimality():
 @pytest.mark.parametrize("switch", ["scale_variables", "scale_rows", "remove_duplicates", "jacobi",
                                     "adaptive_restart", "warm_start"])
 def test_each_speed_up_can_be_switched_off(switch):
+    """Off, every QP is still solved; and the switch does something: on the same QPs the
+    iterations (or, for merging, the reduced rows; for warm start, a second, nearby solve) differ."""
+    changed = 0
     for H, c, G, b, f_star in random_qps(seed=3, count=50):
-        w, info = gpad.Solver(H, G, max_iter=200_000, **{switch: False}).solve(c, b)
+        base = {}
+        if switch in ("scale_variables", "scale_rows"):
+            # with Jacobi on, the dual is invariant to both (G D (D H D)^-1 D G' = G H^-1 G', and
+            # Jacobi renormalises the rows): measured, not one iteration changed on these QPs; so
+            # they are compared where they act, with Jacobi off
+            base = {"jacobi": False}
+        if switch == "remove_duplicates":
+            G, b = np.vstack([G, 3.0 * G[:2]]), np.concatenate([b, 3.0 * b[:2] + 0.1])
+            _, f_star = reference_solution(H, c, G, b)
+        off = gpad.Solver(H, G, max_iter=200_000, **{**base, switch: False})
+        on = gpad.Solver(H, G, max_iter=200_000, **base)
+        w, info = off.solve(c, b)
+        _, info_on = on.solve(c, b)
+        if switch == "warm_start":   # only a second solve can tell
+            w, info = off.solve(c, b + 1e-3)
+            _, info_on = on.solve(c, b + 1e-3)
+            violation, suboptimality = accuracy(H, c, G, b + 1e-3, w, reference_solution(H, c, G, b + 1e-3)[1])
+        else:
+            violation, suboptimality = accuracy(H, c, G, b, w, f_star)
         assert info.status == gpad.SOLVED
-        violation, suboptimality = accuracy(H, c, G, b, w, f_star)
         assert violation <= 1e-3 and suboptimality <= 1e-3
+        changed += (off.reduced_rows != on.reduced_rows if switch == "remove_duplicates"
+                    else info.iterations != info_on.iterations)
+    assert changed > 0, f"switching {switch} off changed nothing on 50 QPs"
 
 
 def test_duplicate_rows_are_merged_and_keep_the_tightest_bound():
@@ -59,7 +82,10 @@ def test_duplicate_rows_are_merged_and_keep_the_tightest_bound():
     violation, suboptimality = accuracy(H, c, G2, b2, w, f_star)
     assert info.status == gpad.SOLVED and violation <= 1e-7 and suboptimality <= 1e-7
     duals = solver.get_duals()
-    assert np.all(duals >= 0) and np.all(duals[3:G.shape[0]][duals[3:G.shape[0]] > 0] >= 0)
+    assert np.all(duals >= 0)
+    # a merged row's multiplier belongs to its tightest member: the looser originals carry none
+    assert np.all(duals[:3] == 0) and np.any(duals[G.shape[0]:] > 0)
+    assert np.allclose(duals * (G2 @ w - b2), 0, atol=1e-6)   # complementary slackness
     # KKT stationarity with the reported duals, in original units
     assert np.allclose(H @ w + c + G2.T @ duals, 0, atol=1e-4)
 
@@ -378,3 +404,30 @@ def test_float_never_claims_solved_falsely():
     assert false_solved == [] and false_infeasible == []
     assert outcomes.get(gpad.SOLVED, 0) >= 1500            # most are solved, and checked
     assert outcomes.get(gpad.SOLVED_INACCURATE, 0) >= 1     # the ill-conditioned ones say so
+
+
+def test_a_long_solve_lets_other_python_threads_run():
+    """The GIL is released during solve(): a Python thread keeps counting while one long solve
+    runs (a solver that held the GIL would freeze it for the whole solve)."""
+    rng = np.random.default_rng(21)
+    H, c, G, b = paper_random_qp(60, rng)
+    # tolerances it cannot meet: it runs its 40000 iterations (about 0.2 s here)
+    solver = gpad.Solver(H, G, eps_g=1e-15, eps_v=1e-15, max_iter=40_000, warm_start=False)
+    done, counted, during = threading.Event(), [0], []
+
+    def solve():
+        import time
+
+        t0, before = time.perf_counter(), counted[0]
+        solver.solve(c, b)
+        during.append((counted[0] - before, time.perf_counter() - t0))   # counted while inside C
+        done.set()
+
+    worker = threading.Thread(target=solve)
+    worker.start()
+    while not done.is_set():
+        counted[0] += 1
+    worker.join()
+    increments, seconds = during[0]
+    assert seconds > 0.05, f"the solve took {seconds * 1e3:.1f} ms: too short to tell"
+    assert increments > 10_000, (increments, seconds)

@@ -1,5 +1,6 @@
 """The C core on its own: native double/float builds, no allocation in setup or solve, and the
 paper's Cortex-A8 build under qemu-arm compared with the x86 result."""
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -92,9 +93,11 @@ def test_allocation_counter_catches_an_allocation(tmp_path):
 ARM_MISSING = [t for t in ("arm-linux-gnueabihf-gcc", "qemu-arm") if shutil.which(t) is None]
 
 
-@pytest.mark.skipif(bool(ARM_MISSING), reason=f"ARM toolchain absent ({ARM_MISSING}); "
-                    "scripts/setup_test_tools.sh installs gcc-arm-linux-gnueabihf and qemu-user")
 def test_cortex_a8_build_matches_x86(qp_set, tmp_path):
+    if ARM_MISSING:   # under CI a missing toolchain fails the test: a skip there would prove nothing
+        (pytest.fail if os.environ.get("CI") == "true" else pytest.skip)(
+            f"ARM toolchain absent ({ARM_MISSING}); scripts/setup_test_tools.sh installs "
+            "gcc-arm-linux-gnueabihf and qemu-user")
     native = build(tmp_path / "x86")
     arm = build(tmp_path / "arm", "CROSS=arm")
     for precision, eps in (("double", "1e-6"), ("float", "1e-3")):

@@ -23,6 +23,9 @@ from mcap.writer import CompressionType, Writer
 
 from .msgdefs import full_definition, ros_type_name
 
+# A flipped bit is an error, not data: both readers check every CRC (tests/test_faults.py turns
+# this off to show that its comparison with the original would see the wrong data then).
+VALIDATE_CRCS = True
 # One chunk bounds what a killed recorder loses: 64 KiB is about half a second of a full run.
 CHUNK_BYTES = 64 * 1024
 
@@ -184,10 +187,17 @@ def read_bag(bag: str | Path, topics: set[str] | None = None, recover: bool = Fa
     try:
         with open(path, "rb") as f:
             try:
-                reader = make_reader(f, validate_crcs=True)  # a flipped bit is an error, not data
-                for schema, channel, message in reader.iter_messages(topics=list(topics) if topics else None):
-                    yield BagMessage(channel.topic, schema.name, schema.data.decode(), message.log_time,
-                                     message.data)
+                reader = make_reader(f, validate_crcs=VALIDATE_CRCS)
+                messages = (BagMessage(channel.topic, schema.name, schema.data.decode(), message.log_time,
+                                       message.data)
+                            for schema, channel, message in
+                            reader.iter_messages(topics=list(topics) if topics else None))
+                if recover:
+                    # all or nothing: a file that fails halfway is read again from its start by the
+                    # recovery below, and what was already yielded would come twice (found by
+                    # tests/test_faults.py comparing every read with the original)
+                    messages = list(messages)
+                yield from messages
                 return
             except BagError:
                 raise
@@ -205,7 +215,7 @@ def _recover(path: Path, topics: set[str] | None) -> Iterator[BagMessage]:
     channels: dict[int, Channel] = {}
     try:
         with open(path, "rb") as f:
-            stream = StreamReader(f, skip_magic=False, emit_chunks=False, validate_crcs=True,
+            stream = StreamReader(f, skip_magic=False, emit_chunks=False, validate_crcs=VALIDATE_CRCS,
                                   record_size_limit=1 << 28)  # a corrupt length must not allocate GBs
             for record in _complete_records(stream):
                 if isinstance(record, Schema):

@@ -155,41 +155,52 @@ static gpad_real objective(const gpad_real *h, const gpad_real *c, const gpad_re
     return v;
 }
 
-/* In-place Cholesky H = L L' (lower triangle of a); 0 if not positive definite. */
-static int cholesky(gpad_real *a, gpad_int n) {
-    gpad_int i, j, k;
-    for (j = 0; j < n; ++j) {
-        gpad_real diag = a[(size_t)j * n + j];
-        for (k = 0; k < j; ++k) diag -= a[(size_t)j * n + k] * a[(size_t)j * n + k];
-        if (!(diag > 0) || !is_finite(diag)) return 0;
-        diag = GPAD_SQRT(diag);
-        a[(size_t)j * n + j] = diag;
-        for (i = j + 1; i < n; ++i) {
-            gpad_real s = a[(size_t)i * n + j];
-            for (k = 0; k < j; ++k) s -= a[(size_t)i * n + k] * a[(size_t)j * n + k];
-            a[(size_t)i * n + j] = s / diag;
-        }
-    }
-    return 1;
+/* NaN and inf of the certificate's type fail (bit test, as is_finite). */
+static int is_finite_cert(gpad_cert_real v) {
+    uint64_t u;
+    memcpy(&u, &v, sizeof u);
+    return (u & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
 }
 
-/* x <- L^-1 x (forward) or L'^-1 x (backward), L lower triangular in l. */
-static void forward(const gpad_real *l, gpad_real *x, gpad_int n) {
-    gpad_int i, k;
-    for (i = 0; i < n; ++i) {
-        gpad_real s = x[i];
-        for (k = 0; k < i; ++k) s -= l[(size_t)i * n + k] * x[k];
-        x[i] = s / l[(size_t)i * n + i];
+/* In-place Cholesky A = L L' (lower triangle of a; 0 if not positive definite) and
+ * x <- L^-1 x (forward), x <- L'^-1 x (backward), for one real type: defined once for the
+ * iteration's gpad_real and once for the certificate's gpad_cert_real. */
+#define GPAD_DEFINE_CHOLESKY(suffix, real, root, finite)                                             \
+    static int cholesky##suffix(real *a, gpad_int n) {                                               \
+        gpad_int i, j, k;                                                                            \
+        for (j = 0; j < n; ++j) {                                                                    \
+            real diag = a[(size_t)j * n + j];                                                        \
+            for (k = 0; k < j; ++k) diag -= a[(size_t)j * n + k] * a[(size_t)j * n + k];             \
+            if (!(diag > 0) || !finite(diag)) return 0;                                              \
+            diag = root(diag);                                                                       \
+            a[(size_t)j * n + j] = diag;                                                             \
+            for (i = j + 1; i < n; ++i) {                                                            \
+                real t = a[(size_t)i * n + j];                                                       \
+                for (k = 0; k < j; ++k) t -= a[(size_t)i * n + k] * a[(size_t)j * n + k];            \
+                a[(size_t)i * n + j] = t / diag;                                                     \
+            }                                                                                        \
+        }                                                                                            \
+        return 1;                                                                                    \
+    }                                                                                                \
+    static void forward##suffix(const real *l, real *x, gpad_int n) {                                \
+        gpad_int i, k;                                                                               \
+        for (i = 0; i < n; ++i) {                                                                    \
+            real t = x[i];                                                                           \
+            for (k = 0; k < i; ++k) t -= l[(size_t)i * n + k] * x[k];                                \
+            x[i] = t / l[(size_t)i * n + i];                                                         \
+        }                                                                                            \
+    }                                                                                                \
+    static void backward##suffix(const real *l, real *x, gpad_int n) {                               \
+        gpad_int i, k;                                                                               \
+        for (i = n - 1; i >= 0; --i) {                                                               \
+            real t = x[i];                                                                           \
+            for (k = i + 1; k < n; ++k) t -= l[(size_t)k * n + i] * x[k];                            \
+            x[i] = t / l[(size_t)i * n + i];                                                         \
+        }                                                                                            \
     }
-}
-static void backward(const gpad_real *l, gpad_real *x, gpad_int n) {
-    gpad_int i, k;
-    for (i = n - 1; i >= 0; --i) {
-        gpad_real s = x[i];
-        for (k = i + 1; k < n; ++k) s -= l[(size_t)k * n + i] * x[k];
-        x[i] = s / l[(size_t)i * n + i];
-    }
-}
+
+GPAD_DEFINE_CHOLESKY(, gpad_real, GPAD_SQRT, is_finite)
+GPAD_DEFINE_CHOLESKY(_cert, gpad_cert_real, sqrt, is_finite_cert)
 
 /* Largest eigenvalue of a symmetric matrix a (n x n, destroyed), cyclic Jacobi rotations. */
 static gpad_real max_eigenvalue(gpad_real *a, gpad_int n) {
@@ -464,25 +475,14 @@ static void setup_tolerances(gpad_solver *s) {
 /* Phase 7: the exact certificate's data: the caller's H (symmetrised as phase 3 does) and G in
  * gpad_cert_real, and H's Cholesky factor in it. */
 static int setup_certificate(gpad_solver *s, const gpad_real *H, const gpad_real *G) {
-    gpad_int n = s->n, i, j, k;
+    gpad_int n = s->n, i, j;
     gpad_cert_real *a = s->cert_l;
     for (i = 0; i < n; ++i)
         for (j = 0; j < n; ++j)
             s->cert_h[(size_t)i * n + j] = 0.5 * ((gpad_cert_real)H[(size_t)i * n + j] + (gpad_cert_real)H[(size_t)j * n + i]);
     for (i = 0; i < s->m * n; ++i) s->cert_g[i] = (gpad_cert_real)G[i];
     memcpy(a, s->cert_h, (size_t)n * n * sizeof(gpad_cert_real));
-    for (j = 0; j < n; ++j) {
-        gpad_cert_real diag = a[(size_t)j * n + j];
-        for (k = 0; k < j; ++k) diag -= a[(size_t)j * n + k] * a[(size_t)j * n + k];
-        if (!(diag > 0)) return GPAD_ERR_NOT_POSITIVE_DEFINITE;
-        diag = sqrt(diag);
-        a[(size_t)j * n + j] = diag;
-        for (i = j + 1; i < n; ++i) {
-            gpad_cert_real t = a[(size_t)i * n + j];
-            for (k = 0; k < j; ++k) t -= a[(size_t)i * n + k] * a[(size_t)j * n + k];
-            a[(size_t)i * n + j] = t / diag;
-        }
-    }
+    if (!cholesky_cert(a, n)) return GPAD_ERR_NOT_POSITIVE_DEFINITE;
     return GPAD_OK;
 }
 
@@ -601,17 +601,8 @@ static gpad_real finish(const gpad_solver *s, const gpad_real *w_scaled, const g
 
 /* x <- H^-1 x with H's gpad_cert_real Cholesky factor l */
 static void cert_solve(const gpad_cert_real *l, gpad_cert_real *x, gpad_int n) {
-    gpad_int i, k;
-    for (i = 0; i < n; ++i) {
-        gpad_cert_real t = x[i];
-        for (k = 0; k < i; ++k) t -= l[(size_t)i * n + k] * x[k];
-        x[i] = t / l[(size_t)i * n + i];
-    }
-    for (i = n - 1; i >= 0; --i) {
-        gpad_cert_real t = x[i];
-        for (k = i + 1; k < n; ++k) t -= l[(size_t)k * n + i] * x[k];
-        x[i] = t / l[(size_t)i * n + i];
-    }
+    forward_cert(l, x, n);
+    backward_cert(l, x, n);
 }
 
 /* Does w (original variables, as returned) meet both tolerances for the caller's c and b, with
