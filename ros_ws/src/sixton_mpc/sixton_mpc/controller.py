@@ -111,10 +111,11 @@ FLIGHT_SETTINGS = MpcSettings(
     # landed phase: below 0.12 m (2 cm above the ground's reading) level tilt references, the
     # observer held and the heading held where the vehicle points (the gear's friction holds it;
     # a yaw demand there took the lift: a vehicle 20 % heavier than the model never lifted off,
-    # scripts/bench_campaign.py); after lift-off the tilt references return at 10 rad/s
+    # scripts/bench_campaign.py); after lift-off the tilt references return at 3 rad/s (10 rad/s
+    # took the reference rates out of the certified operating envelope, certification.py)
     takeoff_altitude_m=0.12,
     takeoff_hold_heading=True,
-    takeoff_tilt_rate_radps=10.0,
+    takeoff_tilt_rate_radps=3.0,
     soft_stages="spread",             # the soft rows see the whole horizon, not its first 50 ms
     # the feasible target holds the soft limits in steady state, so the slacks need neither an
     # exact penalty nor the paper's rho = 1e4: with them GPAD's p99 on the stress scenarios was
