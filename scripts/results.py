@@ -320,6 +320,26 @@ def readme_block(flight) -> str:
     return "\n".join(rows)
 
 
+def readme_campaigns_block(camp) -> str:
+    if camp is None or not camp.get("campaigns"):
+        return "(run scripts/bench_campaign.py, then scripts/results.py)"
+    rows = ["| campaign (runs per controller) | MPC success [95 % Wilson] | PID success [95 % Wilson] |",
+            "|---|---|---|"]
+    for name, c in camp["campaigns"].items():
+        cells = []
+        for controller in ("mpc", "pid"):
+            sm = c["summary"].get(controller)
+            cells.append("-" if sm is None else f"{100 * sm['success_rate']:.1f} % [{100 * sm['wilson95'][0]:.1f}, "
+                         f"{100 * sm['wilson95'][1]:.1f}]")
+        rows.append(f"| `{name}` ({c['count']}) | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def _replace_block(text: str, name: str, body: str) -> str:
+    block = f"<!-- results:{name} -->\n{body}\n<!-- /results:{name} -->"
+    return re.sub(rf"<!-- results:{name} -->.*?<!-- /results:{name} -->", lambda _: block, text, flags=re.S)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--bench", default=str(REPO / "bench_out"))
@@ -347,8 +367,8 @@ def main() -> int:
     out.write_text("\n".join(lines) + "\n")
     readme = REPO / "README.md"
     text = readme.read_text()
-    block = f"<!-- results:flight -->\n{readme_block(flight)}\n<!-- /results:flight -->"
-    new = re.sub(r"<!-- results:flight -->.*?<!-- /results:flight -->", lambda _: block, text, flags=re.S)
+    new = _replace_block(_replace_block(text, "flight", readme_block(flight)), "campaigns",
+                         readme_campaigns_block(camp))
     if new != text:
         readme.write_text(new)
     print(f"wrote {out}" + (" and README's results block" if new != text else ""))
