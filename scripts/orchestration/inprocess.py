@@ -147,9 +147,7 @@ class _Recorder:
                                                             "within_certified_envelope")}
 
     def add(self, k: int, m, reference: np.ndarray, target: np.ndarray, result) -> None:
-        from sixton_core.topics import stamped_seconds
-
-        self.t[k] = stamped_seconds(m.time_s)  # the bag's time axis exactly (its header stamps)
+        self.t[k] = m.time_s
         x = m.mpc_state()
         for name, value in zip(self.STATE[:8], (x[0], x[2], x[4], x[6], x[1], x[3], x[5], x[7]), strict=True):
             self.state[name][k] = value
@@ -172,7 +170,11 @@ class _Recorder:
         self.flags["within_certified_envelope"][k] = result.within_envelope
 
     def run_data(self, scenario: Scenario, law):
+        from sixton_core.topics import stamped_seconds
         from sixton_tools.run_data import RunData, Series
+
+        # the bag's time axis exactly (its header stamps), once per flight, not in the step loop
+        self.t = np.array([stamped_seconds(t) for t in self.t])
 
         state = Series(self.t, dict(self.state))
         state.values["position"] = self.position

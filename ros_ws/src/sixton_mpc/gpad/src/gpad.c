@@ -628,8 +628,9 @@ static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_re
         const gpad_cert_real *g = s->cert_g + (size_t)i * n;
         gpad_cert_real t = -(gpad_cert_real)b[i], mag = GPAD_FABS(b[i]), bi = b[i];
         for (j = 0; j < n; ++j) {
-            t += g[j] * (gpad_cert_real)w[j];
-            mag += fabs(g[j] * (gpad_cert_real)w[j]);
+            gpad_cert_real gw = g[j] * (gpad_cert_real)w[j];
+            t += gw;
+            mag += fabs(gw);
         }
         if (t > worst) worst = t;
         /* the row within its tolerance after its own rounding */
@@ -640,8 +641,9 @@ static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_re
         const gpad_cert_real *h = s->cert_h + (size_t)i * n;
         gpad_cert_real hw = 0, hw_mag = 0, wi = w[i];
         for (j = 0; j < n; ++j) {
-            hw += h[j] * (gpad_cert_real)w[j];
-            hw_mag += fabs(h[j] * (gpad_cert_real)w[j]);
+            gpad_cert_real hwj = h[j] * (gpad_cert_real)w[j];
+            hw += hwj;
+            hw_mag += fabs(hwj);
         }
         v += wi * (0.5 * hw + (gpad_cert_real)c[i]);
         v_mag += fabs(wi) * (0.5 * hw_mag + fabs((gpad_cert_real)c[i]));
@@ -652,10 +654,13 @@ static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_re
         i = s->row_tight[r];
         if (!(lam[r] > 0)) continue;
         li = (gpad_cert_real)lam[r] * (gpad_cert_real)s->row_scale[r] / (gpad_cert_real)s->row_alpha[i];
-        for (j = 0; j < n; ++j) q[j] += li * s->cert_g[(size_t)i * n + j];
+        for (j = 0; j < n; ++j) {
+            gpad_cert_real lg = li * s->cert_g[(size_t)i * n + j];
+            q[j] += lg;
+            q_err += fabs(lg);
+        }
         lb += li * (gpad_cert_real)b[i];
         lb_mag += fabs(li * (gpad_cert_real)b[i]);
-        for (j = 0; j < n; ++j) q_err += fabs(li * s->cert_g[(size_t)i * n + j]);
     }
     for (j = 0; j < n; ++j) q_err += fabs((gpad_cert_real)c[j]);
     memcpy(y, q, (size_t)n * sizeof(gpad_cert_real));
@@ -664,8 +669,9 @@ static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_re
         const gpad_cert_real *h = s->cert_h + (size_t)i * n;
         gpad_cert_real hy = 0, hy_mag = 0;
         for (j = 0; j < n; ++j) {
-            hy += h[j] * y[j];
-            hy_mag += fabs(h[j] * y[j]);
+            gpad_cert_real hyj = h[j] * y[j];
+            hy += hyj;
+            hy_mag += fabs(hyj);
         }
         res[i] = hy - q[i];
         yhy += y[i] * hy;
