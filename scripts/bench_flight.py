@@ -33,7 +33,7 @@ OVERSHOOT_TARGET_PCT = 5.0
 # settling and IAE "no worse than the PID's": equal within this relative tolerance (rounding of
 # the report's 10 ms grid)
 TOLERANCE = 0.02
-# The causes (README "Why the paper's MPC overshot"): each flight-profile change taken back alone
+# The causes (docs/results.md, "Causes"): each flight-profile change taken back alone
 ABLATION = {
     "flight": {},
     "without terminal cost": {"terminal_cost": "none"},
@@ -72,7 +72,7 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 # its 0.2 s horizon), the PID's rate loop turns a little faster. Roll and pitch in the 0.5 rad
 # cases: the yaw turn's deceleration at 0.5 rad of tilt moves the Euler roll and pitch by up to
 # 0.014 rad (W(eta) couples the body yaw rate into them) and the body kinematics hold that drift
-# constant over the horizon, so the 2 % band (0.01 rad) is left once more (README "MPC profiles").
+# constant over the horizon, so the 2 % band (0.01 rad) is left once more (docs/guide.md "MPC profiles").
 KNOWN_GAPS = {
     ("nominal", "yaw", "iae"): 1.06, ("wind", "yaw", "iae"): 1.06, ("battery", "yaw", "iae"): 1.06,
     ("nominal", "yaw", "settling_time_s"): 1.25, ("wind", "yaw", "settling_time_s"): 1.25,

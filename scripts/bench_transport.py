@@ -16,7 +16,7 @@ one after the other (nothing else should run meanwhile):
   scripts/bench_transport.py [--holdup-runs 10] [--stall-runs 5] [--failsafe-runs 10] [--duration 20]
 
 Output: bench_out/transport.json and a table; scripts/results.py renders it. The profile the
-stack ships is the one this measures best; README.md "Topics" says which and why.
+stack ships is the one this measures best; docs/guide.md "Topics" says which and why.
 """
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 nodes' own objects, scripts/orchestration/inprocess.py; the DDS runs of tests/test_scenarios.py
 fly the same).
 
-Targets (README "MPC profiles"; scripts/bench_flight.py prints the figures): on every paper
+Targets (docs/guide.md "MPC profiles"; scripts/bench_flight.py prints the figures): on every paper
 scenario (nominal, wind, battery and the aggressive variants) the flight profile overshoots at
 most 5 % per channel, settles (2 % band) and integrates its error (IAE) no worse than the PID,
 violates no hard limit and rejects the wind and the battery drop no worse than the paper
@@ -41,7 +41,7 @@ def test_flight_profile_meets_its_targets_against_the_pid(vehicle, case):
     pid = bench_flight.fly(case, "pid", vehicle=vehicle)
     paper = bench_flight.fly(case, "mpc", {"profile": "paper"}, vehicle=vehicle)
     misses = bench_flight.target_misses(case, flight, pid, paper)
-    # every miss is a known gap (bench_flight.KNOWN_GAPS, README "MPC profiles") within its bound
+    # every miss is a known gap (bench_flight.KNOWN_GAPS, docs/guide.md "MPC profiles") within its bound
     unknown = [m for m in misses if m["known_gap"] is None]
     assert not unknown, unknown
     for m in misses:

@@ -1,5 +1,5 @@
 """Topic names, QoS profiles and message <-> vector conversions shared by every Sixton node
-(README.md, "Topics", says why each QoS is what it is)."""
+(docs/guide.md, "Topics", says why each QoS is what it is)."""
 from __future__ import annotations
 
 import math
@@ -19,7 +19,7 @@ CLOCK = "/clock"
 STREAM_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 # Publishers keep a deep history, so that a reader that falls behind (the recorder on a busy
 # machine) still gets every sample re-sent: 1000 samples = 10 s of flight, about 2 s of wall time
-# in lockstep (README.md, "Topics": what was measured with a depth of 100).
+# in lockstep (docs/guide.md, "Topics").
 PUBLISH_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 # The recorder's readers: ten times the writers' history. A reader's own keep-last queue that
 # overflows while it catches up overwrites samples without a lost-sample event: with a depth of

@@ -61,8 +61,8 @@ class MpcSettings:
     state_weights: tuple = (10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5)  # W_phi ... W_h_dot (paper)
     null_space_weight: float = 1.0    # w_null on the inputs' null-space component (moves no state)
     input_weight: float = 0.0         # w_u on the whole normalised deviation from trim
-    # w_du on normalised increments (the P_z du term of eq. 4). 1: measured (scripts/bench_shaping.py),
-    # GPAD's warm-started p99 drops from 66 to 41 iterations, max 129 -> 78 (slew shaping)
+    # w_du on normalised increments (the P_z du term of eq. 4). 1: it lowers GPAD's warm-started
+    # p99 and max with slew shaping (scripts/bench_shaping.py)
     input_rate_weight: float = 1.0
     rho_stage: float = 1e4            # rho1
     rho_terminal: float = 1e4         # rho2
