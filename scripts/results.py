@@ -275,6 +275,29 @@ def campaigns_section(camp) -> list[str]:
     return lines
 
 
+def standby_section(sb) -> list[str]:
+    """A controller lost mid-flight, with and without a hot standby (scripts/bench_standby.py)."""
+    lines = ["## Controller loss and the hot standby (scripts/bench_standby.py)", ""]
+    if sb is None:
+        return [*lines, "(no bench_out/standby.json: run scripts/bench_standby.py)", ""]
+    g = sb["goals"]
+    lines += [f"Nominal MPC flight, the primary controller lost at {sb['fault_at_s']:.0f} s of sim time (hovering "
+              "at 5 m): SIGKILL (respawned by the orchestrator) or SIGSTOP (resumed 6 s of wall time later; in "
+              "lockstep a hung controller without a standby stops sim time, so the loss costs wall time only). "
+              "Without a standby (the respawn of earlier sessions) against `--standby`. From the bags: the longest "
+              "gap between fresh commands, the altitude lost and the attitude excursion over the next "
+              f"{sb['window_s']:.0f} s. Goals with a standby: gap <= {g['gap_periods']} periods, altitude lost "
+              f"<= {g['altitude_lost_m']} m.", "",
+              "| mode | fault | standby | gap [periods] | altitude lost [m] | attitude excursion [rad] | "
+              "takeovers | goals |", "|---|---|---|---|---|---|---|---|"]
+    for r in sb["runs"]:
+        takes = "; ".join(f"{b} at {t:.2f} s" for t, _, b in r["takeovers"]) or "-"
+        lines.append(f"| {r['mode']} | {r['fault']} | {'yes' if r['standby'] else 'no'} | {r['gap_periods']} | "
+                     f"{r['altitude_lost_m']:.3f} | {r['attitude_excursion_rad']:.5f} | {takes} | "
+                     f"{'met' if r['meets_goals'] else 'missed'} |")
+    return [*lines, ""]
+
+
 def transport_section(tr, repeat=None) -> list[str]:
     """Shared memory against loopback UDP (scripts/bench_transport.py: bench_out/transport.json),
     and the failsafe test repeated with the stack's profile (scripts/repeat_test.py)."""
@@ -361,7 +384,7 @@ def main() -> int:
     repeat = _load(bench, "failsafe_repeat.json")
     lines += (flight_section(flight) + envelope_section(env) + margins_section(mar) + solver_section(sol)
               + shaping_section(sh) + campaigns_section(camp) + realtime_section(*realtime)
-              + transport_section(transport, repeat))
+              + transport_section(transport, repeat) + standby_section(_load(bench, "standby.json")))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n".join(lines) + "\n")

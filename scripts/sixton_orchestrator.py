@@ -53,7 +53,7 @@ def cmd_run(args) -> int:
                   f"/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{args.port + 1}%2Fproxy")
     try:
         result = Orchestrator(scen, run_dir, respawn_controller=not args.no_respawn, domain=args.domain,
-                              live_view=live, controller_netns=args.controller_netns).run()
+                              live_view=live, controller_netns=args.controller_netns, standby=args.standby).run()
     except BaseException:
         if server is not None:
             server.terminate()
@@ -164,6 +164,9 @@ def main(argv=None) -> int:
     run.add_argument("--port", type=int, default=9090, help="web viewer port (serve)")
     run.add_argument("--domain", type=int, help="ROS domain to use (default: a free one of 1..101)")
     run.add_argument("--no-respawn", action="store_true", help="a dead controller fails the run")
+    run.add_argument("--standby", action="store_true",
+                     help="a hot standby controller (same law, warm): it takes over when the primary stops "
+                          "answering; a dead one is respawned as the new standby")
     run.add_argument("--controller-netns", metavar="NS", help="start the controller in network namespace NS "
                      "(ip netns exec; the simulator's computer apart: use with SIXTON_NETWORK=any)")
     run.add_argument("--no-report", action="store_true")

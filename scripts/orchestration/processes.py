@@ -33,6 +33,7 @@ class NodeSpec:
     max_respawns: int = 3
     niceness: int = 0               # > 0: lower CPU priority (nodes off the loop's critical path)
     netns: str | None = None        # run in this network namespace (ip netns exec): a computer apart
+    node_name: str | None = None    # the node's name instead of its default (-r __node:=...)
 
 
 def executable_path(package: str, executable: str) -> Path:
@@ -51,6 +52,8 @@ def executable_path(package: str, executable: str) -> Path:
 
 def command_for(spec: NodeSpec) -> list[str]:
     ros_args = ["--ros-args"]
+    if spec.node_name:
+        ros_args += ["-r", f"__node:={spec.node_name}"]
     for f in spec.params_files:
         ros_args += ["--params-file", str(f)]
     prefix = ["ip", "netns", "exec", spec.netns] if spec.netns else []
@@ -113,6 +116,11 @@ class ProcessGroup:
     def stop_all(self, order: list[str] | None = None, grace_s: float = 5.0) -> dict[str, int]:
         """SIGINT, then SIGTERM, then SIGKILL; returns each node's exit code (negative: signal)."""
         labels = order or list(self.nodes)
+        for label in labels:  # a stopped (SIGSTOP) node handles no signal until it runs again
+            try:
+                self.signal(label, signal.SIGCONT)
+            except ProcessLookupError:
+                pass
         for sig, wait_s in ((signal.SIGINT, grace_s), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
             alive = [lb for lb in labels if self.nodes[lb].process.poll() is None]
             if not alive:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import fcntl
 import os
+import signal
 import sys
 import time
 from dataclasses import dataclass, field
@@ -72,10 +73,23 @@ def _share(package: str, name: str) -> Path:
 OFF_PATH_NICENESS = 10
 
 
+STANDBY_SUFFIX = "_standby"
+
+
+def controller_node_names(scenario: Scenario, standby: bool) -> dict[str, str]:
+    """label -> node name of the run's controllers: "controller", and "standby" with a hot standby."""
+    name = CONTROLLER_NODES[scenario.controller][2]
+    return {"controller": name, **({"standby": name + STANDBY_SUFFIX} if standby else {})}
+
+
 def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_controller: bool,
-               sim_params: dict | None = None, controller_netns: str | None = None) -> list[NodeSpec]:
+               sim_params: dict | None = None, controller_netns: str | None = None,
+               standby: bool = False) -> list[NodeSpec]:
     """The run's nodes with their parameter files (package YAML, then the run's overrides;
-    ``sim_params``: more simulator parameters, e.g. a benchmark's timing_log_file)."""
+    ``sim_params``: more simulator parameters, e.g. a benchmark's timing_log_file; ``standby``:
+    a second controller of the same law, node name + "_standby", fed the same states and
+    references and commanding too: the simulator applies the primary's commands while it answers,
+    the standby's once it does not)."""
     params = run_dir / "params"
     params.mkdir(parents=True, exist_ok=True)
     lockstep = scenario.mode == "lockstep"
@@ -89,8 +103,11 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         "battery_profile": battery, "altitude_noise_m": scenario.altitude_noise_m,
         "attitude_noise_rad": scenario.attitude_noise_rad, "noise_seed": scenario.noise_seed,
         "command_delay_steps": scenario.command_delay_steps,
-        "wait_for_subscribers": 3,  # recorder, shaper, controller: nobody misses the start
-        "wait_for_commanders": 1,  # and the controller's commands reach the simulator from the start
+        # recorder, shaper, controller (and standby): nobody misses the start
+        "wait_for_subscribers": 4 if standby else 3,
+        # and the controllers' commands reach the simulator from the start
+        "wait_for_commanders": 2 if standby else 1,
+        **({"primary_controller": CONTROLLER_NODES[scenario.controller][2]} if standby else {}),
         **(sim_params or {})}, SIM_PARAMETERS, "simulator")
     sim = _params_file(params / "sim.yaml", "sixton_sim", sim_values)
     shaper = _params_file(params / "shaper.yaml", "sixton_reference_shaper",
@@ -102,7 +119,26 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     overrides.setdefault("sync_reference", lockstep)
     if lockstep:
         overrides.setdefault("stale_timeout_s", 2.0)
+    # the simulator and the recorder read every command and status from the first
+    overrides.setdefault("wait_for_command_readers", 2)
+    overrides.setdefault("wait_for_status_readers", 1)
+    if standby:
+        # lockstep: a standby that fell behind catches up on every state it missed
+        if lockstep:
+            overrides.setdefault("queue_depth", 100)
     controller = _params_file(params / "controller.yaml", node_name, overrides)
+    package_yaml = _share(package, yaml_name)
+    controllers = [NodeSpec("controller", package, exe, [package_yaml, controller], respawn=respawn_controller,
+                            netns=controller_netns)]
+    if standby:
+        # the same files under the standby's node name (a parameter file is keyed by node name)
+        shipped = yaml.safe_load(package_yaml.read_text())[node_name]["ros__parameters"]
+        name = node_name + STANDBY_SUFFIX
+        controllers.append(NodeSpec("standby", package, exe,
+                                    [_params_file(params / "standby_package.yaml", name, shipped),
+                                     _params_file(params / "standby.yaml", name, overrides),
+                                     ], respawn=respawn_controller, netns=controller_netns,
+                                    node_name=name))
     recorder = _params_file(params / "recorder.yaml", "sixton_recorder", {"output": str(bag_dir),
                                                                            "use_sim_time": True})
     return [
@@ -111,8 +147,7 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         NodeSpec("recorder", "sixton_tools", "recorder", [recorder], niceness=OFF_PATH_NICENESS),
         NodeSpec("shaper", "sixton_baseline", "reference_shaper", [_share("sixton_baseline", "shaper.yaml"), shaper],
                  niceness=OFF_PATH_NICENESS),
-        NodeSpec("controller", package, exe, [_share(package, yaml_name), controller], respawn=respawn_controller,
-                 netns=controller_netns),
+        *controllers,
         NodeSpec("sim", "sixton_sim", "sim_node", [sim]),
     ]
 
@@ -123,8 +158,16 @@ class Orchestrator:
     def __init__(self, scenario: Scenario, run_dir: Path, respawn_controller: bool = True,
                  timeout_factor: float = 4.0, progress=print, domain: int | None = None,
                  live_view: dict | None = None, sim_params: dict | None = None,
-                 controller_netns: str | None = None):
+                 controller_netns: str | None = None, standby: bool = False,
+                 faults: list[tuple[float, float, str, int]] | None = None):
         self.scenario = scenario
+        self.standby = standby  # a hot standby controller (node_specs)
+        # (sim time [s], then wall time [s], node label, signal): sent once the run's sim time has
+        # reached the first and the wall time after it has passed (tests and benchmarks kill or
+        # stop a controller mid-flight; a hung controller stops lockstep's sim time, so a resume
+        # waits in wall time); sim time as the orchestrator hears it
+        self.faults = sorted(faults or [])
+        self._due: list[tuple[float, str, int]] = []   # (wall time to send, label, signal)
         self.run_dir = run_dir
         self.bag_dir = run_dir / "bag"
         self.respawn_controller = respawn_controller
@@ -166,8 +209,8 @@ class Orchestrator:
         time.sleep(node.spec.respawn_delay_s)
         started = time.monotonic()
         group.start(node.spec)
-        if label == "controller":
-            self._bring_up_controller(group)
+        if label in self.controller_names:
+            self._bring_up_controller(group, label)
         self.progress(f"[orchestrator] {label} back after {time.monotonic() - started:.2f} s "
                       f"(sim time {self.sim_time:.2f} s)")
 
@@ -201,7 +244,8 @@ class Orchestrator:
         finally:
             self.node.destroy_client(client)
 
-    def _lifecycle(self, node_name: str, transition_id: int, goal_state: int, group: ProcessGroup) -> None:
+    def _lifecycle(self, node_name: str, transition_id: int, goal_state: int, group: ProcessGroup,
+                   label: str = "controller") -> None:
         from lifecycle_msgs.srv import ChangeState, GetState
 
         deadline = time.monotonic() + 60.0
@@ -221,15 +265,19 @@ class Orchestrator:
                 return  # an earlier, retried request did it
             if result is not None and not result.success and state is not None:
                 raise RunError(f"{node_name}: lifecycle transition {transition_id} failed; its log:\n"
-                               f"{group.log_tail('controller')}")
+                               f"{group.log_tail(label)}")
         raise RunError(f"{node_name}: lifecycle transition {transition_id} timed out")
 
-    def _bring_up_controller(self, group: ProcessGroup) -> None:
+    @property
+    def controller_names(self) -> dict[str, str]:
+        return controller_node_names(self.scenario, self.standby)
+
+    def _bring_up_controller(self, group: ProcessGroup, label: str = "controller") -> None:
         from lifecycle_msgs.msg import State, Transition
 
-        node_name = CONTROLLER_NODES[self.scenario.controller][2]
-        self._lifecycle(node_name, Transition.TRANSITION_CONFIGURE, State.PRIMARY_STATE_INACTIVE, group)
-        self._lifecycle(node_name, Transition.TRANSITION_ACTIVATE, State.PRIMARY_STATE_ACTIVE, group)
+        node_name = self.controller_names[label]
+        self._lifecycle(node_name, Transition.TRANSITION_CONFIGURE, State.PRIMARY_STATE_INACTIVE, group, label)
+        self._lifecycle(node_name, Transition.TRANSITION_ACTIVATE, State.PRIMARY_STATE_ACTIVE, group, label)
 
     # --- the run ------------------------------------------------------------------------
     def run(self) -> RunResult:
@@ -261,20 +309,22 @@ class Orchestrator:
         exit_codes: dict[str, int] = {}
         try:
             specs = {s.label: s for s in node_specs(self.scenario, self.run_dir, self.bag_dir, self.respawn_controller,
-                                                      self.sim_params, self.controller_netns)}
+                                                      self.sim_params, self.controller_netns, self.standby)}
             self.progress(f"[orchestrator] {self.scenario.name}: {self.scenario.controller}, {self.scenario.mode}, "
                           f"{self.scenario.duration_s:.0f} s, ROS domain {lease.domain}, run dir {self.run_dir}")
             # lockstep: the simulator starts with the others (it holds its first state until every
             # reader is there and the controller answers); real time: only once the graph is up
-            for label in ["recorder", "shaper", "controller"] + (["sim"] if lockstep else []):
+            for label in ["recorder", "shaper", *self.controller_names] + (["sim"] if lockstep else []):
                 group.start(specs[label])
             if self.live_view is not None:
                 bridge = _params_file(self.run_dir / "params" / "rerun_bridge.yaml", "sixton_rerun_bridge",
                                       {**self.live_view, "use_sim_time": True})
                 group.start(NodeSpec("rerun_bridge", "sixton_tools", "rerun_bridge", [bridge]))
-            self._bring_up_controller(group)
+            for label in self.controller_names:
+                self._bring_up_controller(group, label)
+            readers = 2 + len(self.controller_names)
             self._wait("the recorder, shaper and controller to subscribe to the state",
-                       lambda: self.node.count_subscribers(topics.STATE) >= 3, 60.0, group)
+                       lambda: self.node.count_subscribers(topics.STATE) >= readers, 60.0, group)
             if not lockstep:
                 group.start(specs["sim"])
             self._fly(group)
@@ -283,7 +333,8 @@ class Orchestrator:
         except LaunchError as exc:
             raise RunError(str(exc)) from None
         finally:
-            order = [lb for lb in ("sim", "controller", "shaper", "rerun_bridge", "recorder") if lb in group.nodes]
+            order = [lb for lb in ("sim", "controller", "standby", "shaper", "rerun_bridge", "recorder")
+                     if lb in group.nodes]
             exit_codes = group.stop_all(order=order) if group.nodes else {}
             self.node.destroy_node()
             rclpy.try_shutdown()
@@ -312,6 +363,15 @@ class Orchestrator:
                     raise RunError(f"the simulator exited with code {sim.returncode}; its log:\n"
                                    f"{group.log_tail('sim')}")
                 return
+            while self.faults and self.sim_time >= self.faults[0][0]:
+                _, after_s, label, sig = self.faults.pop(0)
+                self._due.append((time.monotonic() + after_s, label, sig))
+            for due in [d for d in self._due if time.monotonic() >= d[0]]:
+                self._due.remove(due)
+                _, label, sig = due
+                self.events.append(f"sent {signal.Signals(sig).name} to {label} at sim time {self.sim_time:.2f} s")
+                self.progress(f"[orchestrator] {self.events[-1]}")
+                group.signal(label, sig)
             self._check_alive(group, allow=("sim",))
             now = time.monotonic()
             if now - start > wall_limit:

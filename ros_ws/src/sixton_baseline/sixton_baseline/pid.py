@@ -191,6 +191,11 @@ class CascadedPid:
         for pid in [*self.angle, *self.rate, self.altitude, self.climb]:
             pid.reset()
 
+    def track(self, mv) -> None:
+        """The command the plant got in the last step was another controller's (hot standby):
+        nothing to do. The cascade's states (integrals, derivative filters) follow the measured
+        errors alone, so a standby PID is already where the flying one is."""
+
     def failsafe(self, reason: str) -> ControlResult:
         self.reset()
         return ControlResult(mv=self.failsafe_mv.copy(), solver_status=SOLVER_NONE, iterations=0,
@@ -213,7 +218,7 @@ class CascadedPid:
             if landed:
                 # on the gear: level, and the heading held where it points (the gear's friction
                 # holds the yaw; a yaw demand there only takes the rotors' range from the lift:
-                # a vehicle 5 % heavier than the model never lifted off)
+                # heavier vehicles of the robustness campaign never lifted off)
                 angle_ref, rate_ref = (0.0, 0.0) if axis < 2 else (angle, 0.0)
                 self.rate[axis].integral = 0.0
             error = angle_ref - angle

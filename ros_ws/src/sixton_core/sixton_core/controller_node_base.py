@@ -58,6 +58,12 @@ class ControllerNodeBase(LifecycleNode):
         self.declare_parameter("queue_depth", 10, describe(
             "depth of the state and reference queues: deeper for replays that must not drop any", 1, 100000,
             integer=True))
+        self.declare_parameter("wait_for_command_readers", 0, describe(
+            "answer no state until the command writer has matched this many readers (the simulator and the "
+            "recorder: a writer matched mid-flight can lose the samples written while it matches); 0: at once",
+            0, 1000, integer=True))
+        self.declare_parameter("wait_for_status_readers", 0, describe(
+            "and the status writer this many (the recorder)", 0, 1000, integer=True))
         self.declare_parameter("sync_reference", False, describe(
             "answer a state only with the reference stamped for it (deterministic lockstep); "
             "false: use the latest reference"))
@@ -73,6 +79,8 @@ class ControllerNodeBase(LifecycleNode):
         self._arrival_wall = time.perf_counter()
         self._status = ControllerStatus()
         self._status.controller = self.controller_name
+        # the source the simulator's arbiter tells a hot standby's commands from the primary's by
+        self._command.source = self._status.source = self.get_name()
 
     # --- subclass interface -----------------------------------------------------------------
     def declare_law_parameters(self) -> None:
@@ -93,11 +101,13 @@ class ControllerNodeBase(LifecycleNode):
             return TransitionCallbackReturn.FAILURE
         self.stale_timeout_s = self.get_parameter("stale_timeout_s").value
         self.sync_reference = self.get_parameter("sync_reference").value
+        self.wait_for_readers = (self.get_parameter("wait_for_command_readers").value,
+                                 self.get_parameter("wait_for_status_readers").value)
         self.pairing = StateReferencePairing(self.sync_reference)
         # The recorder needs these writers' deep history to catch up after a stall. A stopped
         # simulator (a reliable reader that no longer acknowledges) can hold such a writer up:
-        # measured, with Fast DDS's heartbeat at 10 ms the failsafe came late in 1 of 3 runs of
-        # tests/test_mpc_node.py; at 100 ms (scripts/fastdds_localhost.xml) it did not.
+        # the heartbeat period in scripts/fastdds_localhost.xml is chosen so that it does not
+        # (tests/test_mpc_node.py's failsafe test; scripts/repeat_test.py repeats it).
         self._cmd_pub = self.create_lifecycle_publisher(MotorCommand, topics.MOTOR_COMMAND, topics.PUBLISH_QOS)
         self._status_pub = self.create_lifecycle_publisher(ControllerStatus, topics.CONTROLLER_STATUS,
                                                            topics.PUBLISH_QOS)
@@ -161,7 +171,20 @@ class ControllerNodeBase(LifecycleNode):
         for state, ref in self.pairing.add_state(topics.stamp_nanoseconds(msg.header.stamp), msg):
             self.answer(state, ref)
 
+    def _readers_matched(self) -> bool:
+        if self.wait_for_readers is not None:
+            commands, statuses = self._cmd_pub.get_subscription_count(), self._status_pub.get_subscription_count()
+            if commands < self.wait_for_readers[0] or statuses < self.wait_for_readers[1]:
+                self.get_logger().info(f"waiting to answer: {commands}/{self.wait_for_readers[0]} command readers, "
+                                       f"{statuses}/{self.wait_for_readers[1]} status readers matched",
+                                       throttle_duration_sec=2.0)
+                return False
+            self.wait_for_readers = None   # matched once: from now on, answer
+        return True
+
     def answer(self, msg: VehicleState, reference) -> None:
+        if not self._readers_matched():
+            return
         if self.pairing.is_resend(msg.sequence) and not self._status.failsafe_active:
             # a re-sent state (lockstep): the same answer again, the law does not step twice
             self._cmd_pub.publish(self._command)
@@ -173,6 +196,10 @@ class ControllerNodeBase(LifecycleNode):
         elif reference is None:
             result = self.law.failsafe("no reference received yet")
         else:
+            if msg.command_source and msg.command_source != self.get_name():
+                # the step applied another controller's command (this one is a hot standby): the
+                # law tracks it, so that nothing of it winds up against commands that never acted
+                self.law.track(msg.command_mv)
             result = self.law.step(topics.state_vector(msg), reference, battery_voltage_v=msg.battery_voltage)
         self.publish(msg, result)
 

@@ -49,15 +49,14 @@ class SolverSettings:
     eps: float = 1e-3               # eps_g = eps_v (GPAD), eps_abs = eps_rel (OSQP)
     max_iter: int = 2000
     warm_start: bool = True
-    # Off for the MPC (the C core's defaults keep them on), measured by scripts/bench_solvers.py on
-    # 3000 closed-loop QPs, warm: with rows scaled and merged, variable scaling too takes the
-    # 8 x 343 QPs from p99 / max 43 / 78 to 53 / 141 iterations (8 x 87: 43 / 78 either way; the
-    # decision variables are already normalised MVs, formulation.py).
+    # Off in the paper profile (the C core's defaults keep them on): the decision variables are
+    # already normalised MVs (formulation.py), and with rows scaled and merged variable scaling
+    # only adds iterations on the paper's QPs (scripts/bench_solvers.py measures each switch).
     scale_variables: bool = False
     scale_rows: bool = True
     remove_duplicates: bool = True
-    # Off for the MPC too: with duplicate rows merged, they raised GPAD's warm-started p99 from 66
-    # to 181 iterations (8 x 87) and from 66 to 277 (8 x 343).
+    # Off for the MPC too: with duplicate rows merged, they raise GPAD's warm-started p99 on the
+    # closed-loop QPs (scripts/bench_solvers.py).
     jacobi: bool = False
     adaptive_restart: bool = False
 
@@ -97,12 +96,12 @@ FLIGHT_SETTINGS = MpcSettings(
     # priorities under saturation: yaw and climb may take only part of the rotors' range, the rest
     # stays for roll and pitch (a climb or a yaw turn with every rotor at a limit cannot tilt)
     acceleration_limits=(0.0, 0.0, 1.75, 3.5),
-    # target calculation: the altitude aimed at is at most 5 m away (a 20 m climb at 0.6 rad of
-    # tilt otherwise held the collective at its limit until the vehicle rolled over)
+    # target calculation: the altitude aimed at is at most 5 m away (a long climb while tilted
+    # otherwise holds the collective at its limit until the vehicle rolls over: the envelope_climb
+    # scenario, scripts/bench_flight.py)
     altitude_error_limit_m=5.0,
-    # the heading followed within what the drag torques can brake inside the horizon (0.8 rad/s,
-    # 1.2 rad/s^2: with the heading held on the gear the turn starts after lift-off, and 0.9 / 1.5
-    # overshot 5.9 %; scripts/bench_flight.py)
+    # the heading followed within what the drag torques can brake inside the horizon [rad/s,
+    # rad/s^2]; faster limits overshoot the yaw target (scripts/bench_flight.py's yaw figures)
     yaw_reference_limits=(0.8, 1.2),
     # weights found by scripts/bench_flight.py's targets (the altitude error otherwise dominates
     # the cost at take-off; pitch moves the heavier arm B)
@@ -110,31 +109,33 @@ FLIGHT_SETTINGS = MpcSettings(
     input_rate_weight=0.2,
     # landed phase: below 0.12 m (2 cm above the ground's reading) level tilt references, the
     # observer held and the heading held where the vehicle points (the gear's friction holds it;
-    # a yaw demand there took the lift: a vehicle 20 % heavier than the model never lifted off,
-    # scripts/bench_campaign.py); after lift-off the tilt references return at 3 rad/s (10 rad/s
-    # took the reference rates out of the certified operating envelope, certification.py)
+    # a yaw demand there takes the lift: heavier vehicles of the robustness campaign never lifted
+    # off, scripts/bench_campaign.py); after lift-off the tilt references return at 3 rad/s (a
+    # faster return takes the reference rates out of the certified operating envelope,
+    # certification.py; tests/test_scenarios.py checks every step is inside it)
     takeoff_altitude_m=0.12,
     takeoff_hold_heading=True,
     takeoff_tilt_rate_radps=3.0,
     soft_stages="spread",             # the soft rows see the whole horizon, not its first 50 ms
     # the feasible target holds the soft limits in steady state, so the slacks need neither an
-    # exact penalty nor the paper's rho = 1e4: with them GPAD's p99 on the stress scenarios was
-    # 650-1350 iterations, with rho = 1e3 and no linear term 50-90 (scripts/bench_flight.py)
+    # exact penalty nor the paper's rho = 1e4, which multiply GPAD's p99 on the stress scenarios
+    # (scripts/bench_flight.py's iteration columns)
     rho_stage=1e3,
     min_altitude_m=0.1,               # the ground, in the altitude sensor's convention
     # keep tilting within what the rotors still lift with 15 % to spare on an 11.0 V battery (the
-    # envelope sweep's lowest; at 11.9 V a 0.6 rad tilt on 11 V sank to the ground)
+    # envelope sweep's lowest: certified at a higher voltage, a large tilt on 11 V sank to the
+    # ground; scripts/bench_envelope.py)
     thrust_margin=0.15,
     design_voltage_v=11.0,
     feasible_target=True,             # and aim at that tilt, not beyond it
     descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
 )
 # the observer's vertical disturbance random walk 32x the paper profile's: the wind gust's
-# altitude error back to the paper profile's 1.2 mm (scripts/bench_flight.py)
+# altitude error back to the paper profile's (scripts/bench_flight.py, disturbance window)
 FLIGHT_OBSERVER = ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 16.0))
 PROFILES = {"paper": (MpcSettings(), SolverSettings(), ObserverSettings()),
-            # variable scaling on: with the flight profile's rows it halves GPAD's p99 on the stress
-            # scenarios (scripts/bench_flight.py)
+            # variable scaling on: with the flight profile's rows it lowers GPAD's p99 on the stress
+            # scenarios (scripts/bench_flight.py's iteration columns)
             "flight": (FLIGHT_SETTINGS, SolverSettings(scale_variables=True), FLIGHT_OBSERVER)}
 
 
@@ -333,6 +334,14 @@ class MpcController:
         return r
 
     # --- one step ---------------------------------------------------------------------------
+    def track(self, mv) -> None:
+        """The command the plant got in the last step was another controller's (hot standby):
+        the disturbance observer predicts with it, and the input-rate term starts from it, so a
+        standby's estimate does not wind up against commands that never acted (bumpless
+        transfer). ``mv`` [(RPS)^2], clipped to the hard limits as the simulator applies it."""
+        mv = np.clip(np.asarray(mv, dtype=float), self.model.mv_min, self.model.mv_max)
+        self.u_prev = self.model.normalised_from_mv(mv)
+
     def failsafe(self, reason: str) -> ControlResult:
         """The documented safe command: all rotors at 97 % of their 14 V hover trim (a slow, level
         descent: the trims balance roll, pitch and yaw), the observer and warm start reset."""

@@ -4,6 +4,7 @@ std_msgs/Header header
 
 uint64 state_sequence          # sequence of the VehicleState this step answered [-]
 string controller              # "mpc" or "pid" [-]
+string source                  # the controller node's name (a hot standby publishes too) [-]
 string solver                  # "gpad", "gpad_float", "osqp", or "" for the PID [-]
 
 # Solver outcome (for the PID: always SOLVER_NONE)

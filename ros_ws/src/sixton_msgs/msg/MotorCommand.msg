@@ -6,6 +6,10 @@ std_msgs/Header header
 # sequence of the VehicleState this command answers (lockstep pairs state and command on it) [-]
 uint64 state_sequence
 
+# the controller node that computed it (its node name): with a hot standby both controllers
+# publish here and the simulator applies one source at a time (VehicleState.command_source) [-]
+string source
+
 # Commanded MV per rotor [(RPS)^2], index i = rotor i+1 in the order of the paper's eq. 3;
 # positions in body FLU [m] (x forward, y left), as sixton_sim/vehicle.py places them:
 #   rotor 1 (upper) and 2 (lower): arm A, at x = -l_f (rear), y = -l_s (right);

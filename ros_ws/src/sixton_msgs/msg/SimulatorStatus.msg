@@ -4,7 +4,7 @@ std_msgs/Header header
 
 string mode                        # "realtime" or "lockstep" [-]
 uint64 steps                       # 10 ms steps integrated since start [-]
-uint64 commands_accepted           # motor commands applied [-]
+uint64 commands_accepted           # valid motor commands received, a hot standby's included [-]
 uint64 commands_rejected           # motor commands ignored (NaN/inf, wrong length, out of range) [-]
 string last_rejection_reason       # why the last command was ignored; "" if none [-]
 bool command_timeout_active        # true while no fresh command arrived and the safe behaviour applies [-]

@@ -26,3 +26,11 @@ float64[6] rotor_speed_rpm               # actual rotor speeds, rotors 1..6 in e
 float64 battery_voltage                  # battery voltage driving the motors [V]
 geometry_msgs/Vector3 wind_velocity      # air velocity at the vehicle in world ENU (simulator truth, unknown to controllers) [m/s]
 bool on_ground                           # true while the landing gear carries weight [-]
+
+# the command the step that ended in this state applied: its controller node ("" before the
+# first command and while the ESC fallback runs) [-], the state it answered (with sequence, its
+# age in periods: the gap a controller loss leaves) [-], and its MV per rotor [(RPS)^2] (what a
+# hot standby tracks: sixton_mpc's MpcController.track)
+string command_source
+uint64 command_sequence
+float64[6] command_mv

@@ -30,6 +30,14 @@ SIM_PARAMETERS = (
           "(the orchestrator sets it so that no recorder or controller misses the start) [-]", (0, 1000)),
     Param("wait_for_commanders", 0, "and until this many writers matched the motor command subscription (over a "
           "lossy link endpoint discovery can complete one way long before the other) [-]", (0, 1000)),
+    Param("primary_controller", "", "hot standby: the controller node whose commands are applied while it answers "
+          "(MotorCommand.source); empty: the first that commands [-]"),
+    Param("standby_takeover_s", 0.025, "hot standby, real time: another controller's commands are applied once "
+          "the active one's newest is this old [s, sim time]", (1e-3, 10.0)),
+    Param("standby_takeover_lockstep_s", 1.0, "hot standby, lockstep: another controller's answer is applied once "
+          "the active one has not answered the state for this long [s, wall time]", (1e-3, 60.0)),
+    Param("standby_wait_s", 0.05, "hot standby, lockstep: how long a step waits for a standby that answered the "
+          "previous state (one that misses it drops out of the step) [s, wall time]", (1e-3, 10.0)),
     Param("timing_log_file", "", "CSV of per-step wall timings, written as the run goes (benchmarks); empty: none"),
     Param("duration_s", 0.0, "stop (exit 0) after this much sim time; 0: run until shut down [s]", (0.0, 1e6),
           read_only=False),

@@ -9,13 +9,14 @@ Modes
 Safe behaviour when commands stop (realtime): after command_timeout_s of sim time without a
 valid command the simulated ESCs fall back to timeout_mv_scale x the 14 V hover trim, a slow
 descent; SimulatorStatus.command_timeout_active reports it.
+Hot standby: with several controllers commanding, one source's commands are applied at a time
+(command_arbiter.py); every state says whose command its step applied (command_source).
 """
 from __future__ import annotations
 
 import sys
 import time
 
-import numpy as np
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -24,6 +25,7 @@ from sixton_core.node_runner import run_node
 from sixton_core.schema import declare, guard_changes, refuse_unknown_overrides
 from sixton_msgs.msg import MotorCommand, SimulatorStatus, VehicleState
 
+from .command_arbiter import Command, CommandArbiter
 from .settings import PERTURBATIONS, SIM_PARAMETERS
 from .simulator import CommandError, Disturbances, Profile, ProfileError, SixtonSimulator
 from .vehicle import VehicleConfigError, VehicleParams, default_params_path
@@ -71,6 +73,10 @@ class SimNode(Node):
         self.command_sub = self.create_subscription(MotorCommand, topics.MOTOR_COMMAND, self.on_command,
                                                     topics.STREAM_QOS)
 
+        self.arbiter = CommandArbiter(gp("primary_controller").value, gp("standby_takeover_s").value,
+                                      gp("standby_takeover_lockstep_s").value, gp("standby_wait_s").value)
+        self.applied_source, self.applied_sequence = "", 0   # whose command this step applies
+        self._takeovers_logged = 0
         self.mv = self.sim.mv_min.copy()  # idle until commanded
         self.last_command_time_s = 0.0
         self.accepted = 0
@@ -142,6 +148,9 @@ class SimNode(Node):
                                        f"{writers}/{self.wait_for_commanders} motor command writers matched")
             return False
         self._connected = True
+        # the flight starts now: a controller's wait for state 0 counts from here (the hot
+        # standby's takeover grace), not from the first sending seconds before
+        self.state_sent_wall = time.perf_counter()
         if self.wait_for_subscribers:
             self.publish_state()
             return False
@@ -155,21 +164,32 @@ class SimNode(Node):
         except CommandError as exc:
             self.reject(str(exc))
             return
-        if msg.state_sequence == self.sequence and self.answered_sequence != self.sequence:
+        self.accepted += 1
+        self.arbiter.receive(Command(msg.source, msg.state_sequence, mv, self.sim.time_s))
+        if self.mode == "lockstep":
+            self.lockstep_choose()
+        else:
+            chosen = self.arbiter.latest.get(self.arbiter.active)
+            if chosen is not None and chosen.source == msg.source:
+                self.apply(chosen)  # the active controller's newest command acts at once
+
+    def lockstep_choose(self) -> None:
+        """Apply and step if a command answers the current state (the arbiter says whose)."""
+        chosen = self.arbiter.choose_lockstep(self.sequence, time.perf_counter() - self.state_sent_wall)
+        if chosen is not None:
+            self.apply(chosen)
+            self.advance()
+
+    def apply(self, command: Command) -> None:
+        if command.state_sequence == self.sequence and self.answered_sequence != self.sequence:
             self.answered_sequence = self.sequence
             self.fresh_latency_s = self.last_latency_s = time.perf_counter() - self.state_sent_wall
             self.max_latency_s = max(self.max_latency_s, self.last_latency_s)
-        if self.mode == "lockstep":
-            if msg.state_sequence != self.sequence:
-                return  # an answer to an older state (a re-send crossed it): not this step's
-            self.apply(mv)
-            self.advance()
-        else:
-            self.apply(mv)
-
-    def apply(self, mv: np.ndarray) -> None:
-        self.mv = mv
-        self.accepted += 1
+        for old, new in self.arbiter.takeovers[self._takeovers_logged:]:
+            self.get_logger().warning(f"controller '{new}' took over from '{old}' at sim time {self.sim.time_s:.2f} s")
+        self._takeovers_logged = len(self.arbiter.takeovers)
+        self.applied_source, self.applied_sequence = command.source, command.state_sequence
+        self.mv = command.mv
         self.last_command_time_s = self.sim.time_s
         if self.timeout_active:
             self.timeout_active = False
@@ -187,17 +207,23 @@ class SimNode(Node):
         if not self.connected():
             self.last_command_time_s = self.sim.time_s
             return
+        chosen = self.arbiter.choose_realtime(self.sequence, self.sim.period_s)
+        applied = (self.applied_source, self.applied_sequence)
+        if chosen is not None and (chosen.source, chosen.state_sequence) != applied:
+            self.apply(chosen)
         if self.sim.time_s - self.last_command_time_s > self.command_timeout_s:
             if not self.timeout_active:
                 self.timeout_active = True
                 self.get_logger().warning("no motor command: ESC fallback to a slow descent")
                 self.publish_status()
             self.mv = self.timeout_mv
+            self.applied_source = ""
         if self.accepted and self.answered_sequence != self.sequence:
             self.deadline_misses += 1  # stepping on with an older command (or the fallback)
         self.advance()
 
     def lockstep_watchdog(self) -> None:
+        self.lockstep_choose()  # a standby's answer, once the active controller is late
         if time.monotonic() - self.last_publish_wall > self.resend_s:
             self.publish_state()  # lost, or nobody listened yet: ask again
 
@@ -241,6 +267,8 @@ class SimNode(Node):
         msg.battery_voltage = m.battery_voltage_v
         msg.wind_velocity.z = float(m.wind_mps[2])
         msg.on_ground = m.on_ground
+        msg.command_source, msg.command_sequence = self.applied_source, self.applied_sequence
+        msg.command_mv = self.mv.tolist()
         # the state first: it is the loop's critical path, /clock wakes every node
         self.state_pub.publish(msg)
         if self.sent_sequence != self.sequence:  # a re-send keeps the first sending time

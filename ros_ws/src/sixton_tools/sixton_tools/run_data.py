@@ -73,12 +73,14 @@ def load_run(bag: str | Path, recover: bool = False) -> RunData:
         raise BagError(f"{bag}: corrupt content ({type(exc).__name__}: {exc})") from None
 
 
-def _load_run(bag: Path, recover: bool) -> RunData:
+def decoded_messages(bag: str | Path, topics, recover: bool = False) -> tuple[dict[str, list], dict[str, int]]:
+    """The messages of ``topics`` decoded, in the bag's order (a run directory or its bag/), and
+    the message count of every topic in the bag."""
+    bag = Path(bag)
     if (bag / "bag").is_dir():
         bag = bag / "bag"
     decode = _decoders()
-    rows: dict[str, list] = {"/sixton/state": [], "/sixton/reference": [], "/sixton/setpoint": [],
-                             "/sixton/motor_command": [], "/sixton/controller_status": []}
+    rows: dict[str, list] = {t: [] for t in topics}
     counts: dict[str, int] = {}
     for m in read_bag(bag, recover=recover):
         counts[m.topic] = counts.get(m.topic, 0) + 1
@@ -87,6 +89,14 @@ def _load_run(bag: Path, recover: bool) -> RunData:
                 rows[m.topic].append(decode(m))
             except Exception as exc:
                 raise BagError(f"{bag}: cannot decode a {m.type_name} on {m.topic}: {exc}") from None
+    return rows, counts
+
+
+def _load_run(bag: Path, recover: bool) -> RunData:
+    if (bag / "bag").is_dir():
+        bag = bag / "bag"
+    rows, counts = decoded_messages(bag, ("/sixton/state", "/sixton/reference", "/sixton/setpoint",
+                                          "/sixton/motor_command", "/sixton/controller_status"), recover)
     st = rows["/sixton/state"]
     if not st:
         raise BagError(f"{bag}: no /sixton/state messages")
@@ -107,11 +117,16 @@ def _load_run(bag: Path, recover: bool) -> RunData:
     reference = refs(rows["/sixton/reference"], ("roll", "pitch", "yaw", "altitude", "roll_rate", "pitch_rate",
                                                  "yaw_rate", "climb_rate"))
     setpoint = refs(rows["/sixton/setpoint"], ("roll", "pitch", "yaw", "altitude"))
-    cmds = rows["/sixton/motor_command"]
+    cmds, sts = rows["/sixton/motor_command"], rows["/sixton/controller_status"]
+    if len({getattr(c, "source", "") for c in cmds}) > 1:
+        # a hot standby commanded too: keep what the simulator applied (each state says whose
+        # command its step applied), so that a step's command and status are the flown ones
+        applied = {(s.command_source, s.command_sequence) for s in st}
+        cmds = [c for c in cmds if (c.source, c.state_sequence) in applied]
+        sts = [s for s in sts if (s.source, s.state_sequence) in applied]
     command = Series(np.array([_stamp(c) for c in cmds]), {"mv": np.array([list(c.mv) for c in cmds]).reshape(-1, 6),
                                                            "state_sequence": np.array([c.state_sequence for c in cmds],
                                                                                       dtype=np.int64)})
-    sts = rows["/sixton/controller_status"]
     status = Series(np.array([_stamp(s) for s in sts]), {
         k: np.array([getattr(s, k, math.nan) for s in sts], dtype=float)  # nan: a field older bags lack
         for k in ("iterations", "solve_time", "compute_time", "solver_status", "cost", "constraint_violation",
