@@ -142,7 +142,8 @@ def cmd_campaign(args) -> int:
 def cmd_replay(args) -> int:
     from sixton_tools import replay_node
 
-    argv = [str(args.bag), "--rate", args.rate] + (["--topics", *args.topics] if args.topics else [])
+    argv = ([str(args.bag), "--rate", args.rate] + (["--topics", *args.topics] if args.topics else [])
+            + (["--recover"] if args.recover else []) + (["--until", str(args.until)] if args.until else []))
     return replay_node.main(argv)
 
 
@@ -201,6 +202,8 @@ def main(argv=None) -> int:
     rp.add_argument("bag")
     rp.add_argument("--rate", choices=["realtime", "max"], default="realtime")
     rp.add_argument("--topics", nargs="*")
+    rp.add_argument("--recover", action="store_true", help="read a bag whose recorder was killed")
+    rp.add_argument("--until", type=float, help="stop after this much recorded time [s]")
     rp.set_defaults(func=cmd_replay)
     args = parser.parse_args(argv)
     try:

@@ -129,3 +129,72 @@ def test_live_bridge_sends_every_state_it_heard_in_order(ros_domain, tmp_path):
     assert list(sequences) == list(range(sequences[0], sequences[0] + len(sequences)))  # all, once, in order
     assert np.allclose(times, sequences * 0.01)
     assert poses == len(sequences)
+
+
+def _replay_through_the_cli(bag, extra, topics, ros_domain, timeout_s=120.0):
+    """Run `sixton_orchestrator.py replay BAG --rate max ...` and return, per topic, the CDR bytes
+    a reliable reader with a queue deep enough for the whole bag received, in order."""
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from sixton_msgs.msg import FlightReference, VehicleState
+
+    kinds = {"/sixton/state": VehicleState, "/sixton/reference": FlightReference}
+    rclpy.init()
+    got = {t: [] for t in topics}
+    try:
+        node = rclpy.create_node("replay_fidelity")
+        qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE)
+        for t in topics:
+            node.create_subscription(kinds[t], t, lambda m, t=t: got[t].append(bytes(m)), qos, raw=True)
+        replay = subprocess.Popen([sys.executable, str(REPO / "scripts" / "sixton_orchestrator.py"), "replay",
+                                   str(bag), "--rate", "max", "--topics", *topics, *extra],
+                                  env=child_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        deadline = time.monotonic() + timeout_s
+        while replay.poll() is None and time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        settle = time.monotonic() + 2.0
+        while time.monotonic() < settle:
+            rclpy.spin_once(node, timeout_sec=0.05)
+        out = replay.communicate(timeout=10)[0]
+    finally:
+        rclpy.try_shutdown()
+    assert replay.returncode == 0, out
+    return got, out
+
+
+def _recorded(bag, topics):
+    from rosbags.rosbag2 import Reader
+
+    rows = {t: [] for t in topics}
+    with Reader(bag) as reader:
+        for connection, _, raw in reader.messages(connections=[c for c in reader.connections if c.topic in topics]):
+            rows[connection.topic].append(bytes(raw))
+    return rows
+
+
+def test_replay_at_max_rate_publishes_what_was_recorded_message_by_message(flown, ros_domain):
+    topics = ("/sixton/state", "/sixton/reference")
+    bag = flown("nominal_mpc") / "bag"
+    recorded = _recorded(bag, topics)
+    got, out = _replay_through_the_cli(bag, [], topics, ros_domain)
+    for t in topics:
+        assert len(recorded[t]) > 3000
+        assert got[t] == recorded[t], (t, len(got[t]), len(recorded[t]), out[-500:])
+
+
+def test_replay_recovers_a_truncated_bag_and_publishes_its_complete_prefix(flown, ros_domain, tmp_path):
+    import shutil
+
+    topics = ("/sixton/state",)
+    source = flown("nominal_mpc") / "bag"
+    recorded = _recorded(source, topics)["/sixton/state"]
+    mcap = next(source.glob("*.mcap"))
+    broken = tmp_path / "bag"
+    broken.mkdir()
+    shutil.copy(source / "metadata.yaml", broken / "metadata.yaml")
+    data = mcap.read_bytes()
+    (broken / mcap.name).write_bytes(data[: len(data) * 6 // 10])   # a recorder killed mid-write
+    got, out = _replay_through_the_cli(broken, ["--recover"], topics, ros_domain)
+    states = got["/sixton/state"]
+    # what could be read back is a prefix of the flight, every message as recorded
+    assert 0.3 * len(recorded) < len(states) < 0.7 * len(recorded), (len(states), out[-500:])
+    assert states == recorded[: len(states)]

@@ -1,5 +1,6 @@
 """A controller killed with SIGKILL mid-flight is respawned by the orchestrator and the flight
-goes on; the test reports the altitude lost and the time to recover."""
+goes on. What the loss costs (commands missing, altitude lost) is a figure of this VM's start-up
+time: scripts/bench_standby.py measures it, beside the hot standby that avoids it."""
 import subprocess
 import sys
 import time
@@ -45,13 +46,9 @@ def test_killed_controller_is_respawned_and_the_flight_continues(tmp_path):
     answered = np.array(sorted(seq_t))
     assert answered[-1] >= 2990  # it answered to the end of the 30 s flight
     gaps = np.diff(answered)
-    dead_from = float(seq_t[answered[np.argmax(gaps)]])  # last answer before the longest silence
-    dead_for = float(gaps.max()) * 0.01
     assert gaps.max() > 10  # it really was dead for a while
     final = st["altitude"][st["t"] >= st["t"][-1] - 2.0]
     assert np.max(np.abs(final - 5.0)) < 0.05  # and flies its setpoint again
-    after = st["t"] >= dead_from
-    lost = float(max(0.0, 5.0 - np.min(st["altitude"][after])))
-    back = st["t"][after & (st["t"] > dead_from + dead_for) & (np.abs(st["altitude"] - 5.0) < 0.05)]
-    print(f"controller SIGKILL at t = {dead_from:.2f} s: no commands for {dead_for:.2f} s, altitude lost "
-          f"{lost:.3f} m, back within 5 cm at t = {back[0]:.2f} s")
+    # once back, the respawned controller answered every state to the end
+    back = answered[np.argmax(gaps) + 1:]
+    assert back.size > 100 and np.all(np.diff(back) == 1)

@@ -44,18 +44,24 @@ def test_paper_scenarios_track_eq_7(flown, name):
     assert np.max(np.abs(st["roll"])) <= math.pi / 4 and np.max(np.abs(st["pitch"])) <= math.pi / 4
     assert np.min(st["altitude"]) >= 0.1 - 1e-6
     if name.endswith("_mpc"):
-        check_certified_statuses(run_dir)
+        check_certified_statuses(run_dir, name)
 
 
-def check_certified_statuses(run_dir):
-    """Every MPC step reports GPAD's certified iteration bound beside its cap, and lies inside the
-    operating envelope that bound covers (the flight never left it)."""
+def check_certified_statuses(run_dir, name: str):
+    """Every MPC step reports GPAD's certified iteration bound beside its cap (the one the same
+    law certifies when built in this process from the scenario: the node's parameters reached
+    the law), and lies inside the operating envelope that bound covers (the flight never left it)."""
+    from orchestration import inprocess
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
     statuses = read_topics(run_dir / "bag", {"/sixton/controller_status"})["/sixton/controller_status"]
     assert len(statuses) >= 3000
-    bounds = {s.iteration_bound for s in statuses}
-    assert len(bounds) == 1 and bounds.pop() > statuses[0].iteration_limit > 0
+    law = inprocess.build_law(scenarios.load(name), VehicleParams.from_yaml(default_params_path()))
+    assert {s.iteration_bound for s in statuses} == {law.iteration_bound}
+    assert {s.iteration_limit for s in statuses} == {law.iteration_limit}
+    assert law.iteration_bound > law.iteration_limit > 0
     assert all(s.within_certified_envelope for s in statuses)
-    assert all(s.iterations <= s.iteration_bound for s in statuses)
+    assert max(s.iterations for s in statuses) < law.iteration_limit   # no step stopped at the cap
     from sixton_msgs.msg import ControllerStatus
 
     solved = [s for s in statuses if s.solver_status == ControllerStatus.SOLVER_SOLVED]
@@ -67,16 +73,17 @@ def check_certified_statuses(run_dir):
 def test_aggressive_cases_mpc_tracks_and_the_baseline_is_reported(flown, case):
     mpc_errors, _, mv = final_errors(flown(f"{case}_mpc"), f"{case}_mpc")
     assert tracks(mpc_errors), mpc_errors
-    check_certified_statuses(flown(f"{case}_mpc"))
+    check_certified_statuses(flown(f"{case}_mpc"), f"{case}_mpc")
     lo, hi = mv_limits()
     assert np.all(mv >= lo - 1e-9) and np.all(mv <= hi + 1e-9)
     pid_errors, _, mv_pid = final_errors(flown(f"{case}_pid"), f"{case}_pid")
     assert np.all(mv_pid >= lo - 1e-9) and np.all(mv_pid <= hi + 1e-9)
-    # The paper reports the baseline failing here. Our honest PID may not: record, don't force.
+    # The paper reports the baseline failing here; ours does not (scripts/bench_flight.py's
+    # aggressive rows): it tracks too, and a change that breaks it shows here
     RESULTS.mkdir(parents=True, exist_ok=True)
     (RESULTS / f"{case}.json").write_text(json.dumps({"mpc": mpc_errors, "pid": pid_errors,
                                                       "pid_tracks": tracks(pid_errors)}, indent=2))
-    print(f"{case}: MPC errors {mpc_errors}; PID errors {pid_errors} (PID tracks: {tracks(pid_errors)})")
+    assert tracks(pid_errors), pid_errors
 
 
 def test_rrd_of_a_run_holds_the_expected_entities(flown):
@@ -93,6 +100,52 @@ def test_rrd_of_a_run_holds_the_expected_entities(flown):
     assert rows["/world/vehicle"] >= 700  # 25 Hz pose
     for part in ("body", "arms", "rotors"):
         assert rows[f"/world/vehicle/{part}"] == 1
+
+
+def _rrd_scalars(reader, entity: str) -> dict[int, float]:
+    """sim time [ms, rounded: the .rrd's nanoseconds come from float seconds] -> the scalar an
+    entity of the .rrd holds there (the first of a time)."""
+    out: dict[int, float] = {}
+    for chunk in reader.stream().to_chunks():
+        batch = chunk.to_record_batch() if str(chunk.entity_path) == entity else None
+        if batch is not None and "Scalars:scalars" in batch.schema.names:   # not the static line style
+            times = batch.column("sim_time").cast("int64").to_pylist()
+            for t, v in zip(times, batch.column("Scalars:scalars").to_pylist(), strict=True):
+                out.setdefault(round(t / 1e6), v[0])
+    return out
+
+
+def test_rrd_channels_hold_the_bags_values_and_the_file_its_blueprint(flown):
+    """What the viewer shows is what was flown: each state channel of the .rrd equals the bag's
+    value at the same sim time (the bag read with rosbags), and the blueprint read back from the
+    file lays out the views a user expects."""
+    from rerun.chunk import RrdReader
+
+    run_dir = flown("nominal_mpc")
+    reader = RrdReader(run_dir / "run.rrd")
+    states = read_topics(run_dir / "bag", {"/sixton/state"})["/sixton/state"]
+    bag = {}
+    for s in states:
+        bag.setdefault(round(s.header.stamp.sec * 1e3 + s.header.stamp.nanosec / 1e6), s)
+    for channel in ("roll", "pitch", "yaw", "altitude"):
+        shown = _rrd_scalars(reader, f"/states/{channel}/actual")
+        assert len(shown) >= 3000 and set(shown) <= set(bag)
+        wrong = [t for t, v in shown.items() if v != pytest.approx(getattr(bag[t], channel), abs=1e-12)]
+        assert wrong == [], f"{channel}: {len(wrong)} values differ from the bag, first at {wrong[:3]} ms"
+    blueprint = reader.blueprints()
+    assert len(blueprint) == 1
+    views = set()
+    for chunk in reader.stream(store=blueprint[0]).to_chunks():
+        batch = chunk.to_record_batch()
+        if "ViewBlueprint:class_identifier" in batch.schema.names:
+            views.add((batch.column("ViewBlueprint:class_identifier").to_pylist()[0][0],
+                       batch.column("ViewBlueprint:space_origin").to_pylist()[0][0],
+                       batch.column("ViewBlueprint:display_name").to_pylist()[0][0]))
+    assert views == {("TimeSeries", "/states/roll", "roll [rad]"), ("TimeSeries", "/states/pitch", "pitch [rad]"),
+                     ("TimeSeries", "/states/yaw", "yaw [rad]"), ("TimeSeries", "/states/altitude", "altitude [m]"),
+                     ("TimeSeries", "/mv", "MV [(RPS)^2] and hard limits"),
+                     ("TimeSeries", "/solver/iterations", "solver iterations"),
+                     ("TimeSeries", "/solver/solve_time_ms", "solve time [ms]"), ("3D", "/world", "vehicle")}
 
 
 def test_report_holds_figures_and_metrics(flown):

@@ -59,7 +59,19 @@ def test_pid_rejects_bad_gains():
         CascadedPid(VehicleParams.from_yaml(default_params_path()), PidGains(rate_kp=(1.0, 2.0)))
 
 
-def test_mixing_then_allocating_is_the_identity_on_feasible_commands(vehicle):
+def physical_accelerations(vehicle, mv) -> np.ndarray:
+    """[phi_dd, theta_dd, psi_dd, h_dd] the simulator's physics gives an MV command at level
+    hover, at rest, 14 V: the ESC map to rotor speeds, rotor_forces' geometry, J and m; an
+    independent path from the mixer's allocation matrix (eq. 3's linear model)."""
+    from sixton_sim.vehicle import rotor_forces
+
+    speeds = SixtonSimulator(vehicle).speed_command_rps(np.asarray(mv), vehicle.nominal_voltage_v)
+    thrust, torque = rotor_forces(vehicle, speeds)
+    return np.concatenate([torque / np.asarray(vehicle.inertia_kgm2),
+                           [thrust / vehicle.mass_kg - vehicle.gravity_mps2]])
+
+
+def test_the_mixer_commands_the_accelerations_the_physics_gives(vehicle):
     mixer = Mixer(vehicle)
     rng = np.random.default_rng(0)
     for _ in range(200):
@@ -67,6 +79,7 @@ def test_mixing_then_allocating_is_the_identity_on_feasible_commands(vehicle):
         mv, saturated = mixer.mix(acc)
         assert not saturated
         assert np.allclose(mixer.allocate(mv), acc, rtol=1e-9, atol=1e-9)
+        assert np.allclose(physical_accelerations(vehicle, mv), acc, rtol=1e-6, atol=1e-6)
 
 
 def test_saturation_keeps_attitude_and_gives_up_collective_first(vehicle):
@@ -75,13 +88,13 @@ def test_saturation_keeps_attitude_and_gives_up_collective_first(vehicle):
     mv, saturated = mixer.mix(acc)
     assert saturated
     assert np.all(mv >= mixer.mv_min - 1e-9) and np.all(mv <= mixer.mv_max + 1e-9)
-    got = mixer.allocate(mv)
+    got = physical_accelerations(vehicle, mv)
     assert got[0] == pytest.approx(30.0, rel=1e-6)   # roll kept
     assert 0 < got[3] < 8.0                           # collective reduced
     huge = np.array([500.0, 500.0, 100.0, 0.0])
     mv, saturated = mixer.mix(huge)
     assert saturated and np.all(mv >= mixer.mv_min - 1e-9) and np.all(mv <= mixer.mv_max + 1e-9)
-    got = mixer.allocate(mv)
+    got = physical_accelerations(vehicle, mv)
     assert abs(got[2]) < 1e-6                        # yaw given up before roll/pitch
     assert got[0] > 0 and got[1] > 0
 

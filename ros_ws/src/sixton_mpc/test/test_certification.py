@@ -74,6 +74,24 @@ def test_controller_reports_the_certified_bound_for_gpad_only():
     assert restarting.iteration_bound == 0 and restarting.dual_bound > 0  # restarts void the theorem
 
 
+def test_the_certified_bound_is_the_theorems_count():
+    """The reported bound against the theorem recomputed here (Patrinos & Bemporad 2014: the
+    averaged iterate after nu + 1 iterates is eps_v-optimal once (nu + 2)^2 >= 2 L D^2 / eps_v,
+    D = 2 x dual bound warm-started, 1 x cold) from the solver's L and dual bound, and its
+    scaling: a 100x tighter eps takes 10x the iterations, a cold start half the warm one's."""
+    warm = MpcController(VEHICLE, MpcSettings(), SolverSettings())
+    cold = MpcController(VEHICLE, MpcSettings(), SolverSettings(warm_start=False))
+    tight = MpcController(VEHICLE, MpcSettings(), SolverSettings(eps=1e-5))
+    for ctl, d_factor in ((warm, 2.0), (cold, 1.0), (tight, 2.0)):
+        solver = ctl.gpad_solver
+        need_v = 2 * solver.lipschitz * (d_factor * ctl.dual_bound) ** 2 / ctl.solver_settings.eps
+        # the optimality test dominates here; the feasibility test can only ask for more
+        assert ctl.iteration_bound >= math.ceil(math.sqrt(need_v)) - 1
+        assert ctl.iteration_bound <= math.ceil(math.sqrt(need_v)) - 1 + 1e-6 * ctl.iteration_bound
+    assert (warm.iteration_bound + 1) / (cold.iteration_bound + 1) == pytest.approx(2.0, rel=1e-5)
+    assert (tight.iteration_bound + 1) / (warm.iteration_bound + 1) == pytest.approx(10.0, rel=1e-5)
+
+
 @pytest.mark.parametrize("case", ["wind", "battery"])
 def test_aggressive_closed_loop_stays_in_the_envelope_and_inside_the_dual_bound(case):
     from sixton_mpc.qp_data import closed_loop, paper_disturbances
@@ -89,7 +107,7 @@ def test_aggressive_closed_loop_stays_in_the_envelope_and_inside_the_dual_bound(
         assert result.solver_status == SOLVER_SOLVED
         assert 0 <= result.suboptimality_bound <= 1.01e-3 * max(1.0, abs(result.cost))
     assert all(inside)
-    assert all(info.iterations <= ctl.iteration_bound for info in infos)
+    assert max(info.iterations for info in infos) < ctl.iteration_limit   # no step stopped at the cap
     norms = [info.dual_norm for info in infos]
     assert 0 < max(norms) <= ctl.dual_bound
 

@@ -51,6 +51,20 @@ def test_full_thrust_climbs_at_the_papers_maximum(params):
     assert sim.measurement().climb_rate == pytest.approx(10.0, rel=0.01)
 
 
+def test_the_hover_trim_holds_the_nonlinear_vehicle_still(params):
+    # the trim through the whole simulator (ESC map, motor lag, RK4 on the 6-DOF body): 2 s at
+    # the 14 V trims from rest at 5 m move it by less than a millimetre and a milliradian; a
+    # trim 0.5 % off would sink or climb it ~10 cm in that time
+    sim = SixtonSimulator(params)
+    sim.place_hovering(5.0)
+    start = sim.measurement(noisy=False)
+    for _ in range(200):
+        sim.step(params.hover_mv(params.nominal_voltage_v))
+    end = sim.measurement(noisy=False)
+    assert abs(end.altitude - start.altitude) < 1e-3
+    assert max(abs(end.roll), abs(end.pitch), abs(end.yaw)) < 1e-3
+
+
 def test_alpha_balances_pitch_at_equal_trims(params):
     _, torque = __import__("sixton_sim.vehicle", fromlist=["rotor_forces"]).rotor_forces(
         params, params.hover_speed_rps)

@@ -90,3 +90,30 @@ def test_run_data_decodes_the_bag_and_keeps_one_sample_per_step(tmp_path):
     assert list(one.command["state_sequence"]) == [0, 1, 2, 3]
     assert np.array_equal(one.command["mv"][:, 0], [1500.0, 1501.0, 1502.0, 1503.0])
     assert list(one.status["iterations"]) == [10, 11, 12, 13]
+
+
+def test_run_data_keeps_the_commands_the_simulator_applied_when_a_standby_commanded_too(tmp_path):
+    # two controllers answer every state; the primary's commands act until state 3, the
+    # standby's after (each state names the source and state of the command its step applied)
+    states, commands, statuses = [], [], []
+    for k in range(6):
+        s = _state(k, 1.0)
+        s.command_source = "" if k == 0 else ("primary" if k <= 3 else "standby")
+        s.command_sequence = max(k - 1, 0)
+        states.append(s)
+        for source, offset in (("primary", 0.0), ("standby", 100.0)):
+            c, st = MotorCommand(), ControllerStatus()
+            c.source = st.source = source
+            c.state_sequence = st.state_sequence = k
+            c.mv = [1500.0 + offset + k] * 6
+            st.iterations = int(offset) + k
+            c.header.stamp = st.header.stamp = s.header.stamp
+            commands.append(c)
+            statuses.append(st)
+    _write(tmp_path / "bag", states, commands, statuses)
+    run = load_run(tmp_path / "bag")
+    # states 0..4's commands were applied (the step from state 5 did not happen): 0-2 the
+    # primary's, 3-4 the standby's
+    assert list(run.command["state_sequence"]) == [0, 1, 2, 3, 4]
+    assert list(run.command["mv"][:, 0]) == [1500.0, 1501.0, 1502.0, 1603.0, 1604.0]
+    assert list(run.status["iterations"]) == [0, 1, 2, 103, 104]

@@ -1,0 +1,54 @@
+"""The orchestrator's sub-commands as a user types them: list, run --controller, convert and
+report over several runs (run, replay and campaign have their own tests)."""
+import json
+import subprocess
+import sys
+
+from testenv import REPO, child_env
+
+CLI = [sys.executable, str(REPO / "scripts" / "sixton_orchestrator.py")]
+
+
+def cli(*args, timeout_s: float = 600.0) -> subprocess.CompletedProcess:
+    return subprocess.run([*CLI, *args], env=child_env(), capture_output=True, text=True, timeout=timeout_s)
+
+
+def test_list_names_every_shipped_scenario_with_its_description():
+    sys.path.insert(0, str(REPO / "scripts"))
+    from orchestration import scenario as scenarios
+
+    out = cli("list")
+    assert out.returncode == 0, out.stderr
+    listed = {line.split()[0]: line.split(None, 1)[1] for line in out.stdout.splitlines() if line.strip()}
+    assert set(listed) == set(scenarios.available())
+    assert listed["nominal_mpc"].strip() == scenarios.load("nominal_mpc").description
+
+
+def test_controller_override_convert_and_a_report_of_two_runs(flown, tmp_path):
+    from rerun.chunk import RrdReader
+
+    # --controller flies the other law on the same scenario, and says so in the run's name
+    run = cli("run", "nominal_mpc", "--controller", "pid", "--duration", "8", "--out", str(tmp_path / "flight"),
+              "--rerun", "none", "--no-report")
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    pid_run = tmp_path / "flight_pid"
+    params = (pid_run / "params" / "controller.yaml").read_text()
+    assert params.startswith("sixton_pid:")
+    # convert: the bag to a Rerun recording holding the flight's states
+    rrd = tmp_path / "pid.rrd"
+    conv = cli("convert", str(pid_run), "--rrd", str(rrd))
+    assert conv.returncode == 0 and conv.stdout.strip() == str(rrd), conv.stderr
+    entities = {str(c.entity_path) for c in RrdReader(rrd).stream().to_chunks()}
+    assert {"/states/roll/actual", "/mv/mv1", "/world/vehicle"} <= entities
+    # report: one table and one figure over both runs, each run's metrics from its own bag
+    out = tmp_path / "report"
+    rep = cli("report", str(flown("nominal_mpc")), str(pid_run), "--out", str(out))
+    assert rep.returncode == 0, rep.stderr
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert [m["controller"] for m in metrics] == ["mpc", "pid"]
+    assert metrics[0]["duration_s"] > 29 and 7.5 < metrics[1]["duration_s"] < 8.5
+    assert (out / "states_and_mvs.png").stat().st_size > 10_000
+    first_table = (out / "metrics.md").read_text().split("\n\n")[0].splitlines()[2:]   # below its header
+    rows = [line.split("|")[1:3] for line in first_table]
+    # four channels per run in the first table
+    assert [(run.strip(), law.strip()) for run, law in rows] == [("run", "mpc")] * 4 + [("flight_pid", "pid")] * 4
