@@ -10,6 +10,7 @@ targets (issue "An MPC that flies better than the PID") and says which hold.
 
   scripts/bench_flight.py [--scenarios nominal wind ...] [--out bench_out]
   scripts/bench_flight.py --ablation      # the causes, one flight-profile change off at a time
+  scripts/bench_flight.py --anatomy       # the 0.5 rad cases' roll/pitch gap taken apart
 
 Writes bench_out/flight.json (read by scripts/results.py) and prints tables.
 """
@@ -48,6 +49,22 @@ ABLATION = {
     "paper weights": {"state_weights": [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5], "input_rate_weight": 1.0},
     "paper profile": {"profile": "paper"},
 }
+
+
+# The aggressive cases' roll and pitch settling gap taken apart (--anatomy): the same 0.5 rad
+# set-points with the yaw turn left out, with a 1 m climb instead of 5 m, and both, for both laws
+ANATOMY = {"as shipped (0.785 rad yaw turn, 5 m climb)": {}, "without the yaw turn": {"yaw": 0.0},
+           "1 m climb": {"altitude": 1.0}, "neither": {"yaw": 0.0, "altitude": 1.0}}
+
+
+def fly_changed(case: str, controller: str, change: dict, vehicle=None) -> dict:
+    """``case`` with its (single) set-point changed by ``change`` (yaw [rad], altitude [m])."""
+    import dataclasses
+
+    name = f"{case}_{controller}"
+    sc = scenarios.load(name)
+    sc = dataclasses.replace(sc, setpoints=[dict(sc.setpoints[0], **change)])
+    return metrics_of(inprocess.fly(sc, vehicle=vehicle), name)
 
 
 def metrics_of(data, name: str) -> dict:
@@ -135,6 +152,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--scenarios", nargs="*", help="case names (default: the paper cases and every envelope_*)")
     parser.add_argument("--ablation", action="store_true", help="also fly each cause's ablation (nominal)")
+    parser.add_argument("--anatomy", action="store_true", help="also take the aggressive roll/pitch gap apart")
     parser.add_argument("--out", default="bench_out")
     args = parser.parse_args()
     from sixton_sim.vehicle import VehicleParams, default_params_path
@@ -166,9 +184,18 @@ def main() -> int:
                 m["run"] = label
                 ablation.setdefault(case, {})[label] = m
                 print(row(m), flush=True)
+    anatomy = {}
+    if args.anatomy:
+        print("\nThe aggressive_wind roll/pitch gap taken apart (set-point changed as labelled)")
+        print(HEADER)
+        for label, change in ANATOMY.items():
+            anatomy[label] = {c: fly_changed("aggressive_wind", c, change, vehicle) for c in ("mpc", "pid")}
+            for c, m in anatomy[label].items():
+                m["run"] = f"{label[:20]} {c}"
+                print(row(m), flush=True)
     out = Path(args.out)
     out.mkdir(exist_ok=True)
-    payload = {"cases": results, "targets_missed": verdicts, "ablation": ablation,
+    payload = {"cases": results, "targets_missed": verdicts, "ablation": ablation, "gap_anatomy": anatomy,
                "overshoot_target_pct": OVERSHOOT_TARGET_PCT, "tolerance": TOLERANCE}
     (out / "flight.json").write_text(json.dumps(payload, indent=1, default=float))
     print(f"\nwrote {out / 'flight.json'}")

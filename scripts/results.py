@@ -94,6 +94,16 @@ def flight_section(flight) -> list[str]:
         lines += ["### Causes: one flight-profile change taken back at a time", ""]
         for case, rows in flight["ablation"].items():
             lines += [f"{case}:", "", *channel_table(list(rows.items())), ""]
+    if flight.get("gap_anatomy"):
+        lines += ["### The 0.5 rad cases' roll and pitch gap taken apart (`--anatomy`)", "",
+                  "aggressive_wind's set-point with the yaw turn left out and/or a 1 m climb instead of 5 m; "
+                  "2 % settling [s] / IAE of roll and pitch, both laws.", "",
+                  "| set-point | MPC roll | PID roll | MPC pitch | PID pitch |", "|---|---|---|---|---|"]
+        for label, laws in flight["gap_anatomy"].items():
+            cells = [f"{laws[c]['channels'][ch]['settling_time_s']:.2f} / {laws[c]['channels'][ch]['iae']:.3f}"
+                     for ch in ("roll", "pitch") for c in ("mpc", "pid")]
+            lines.append(f"| {label} | " + " | ".join(cells) + " |")
+        lines.append("")
     return lines
 
 

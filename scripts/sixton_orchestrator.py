@@ -196,7 +196,7 @@ def main(argv=None) -> int:
     camp.add_argument("--run-timeout", type=float, default=300.0,
                       help="wall time after which a run is recorded as failed and the campaign goes on [s]")
     camp.add_argument("--record", type=int, nargs="*", default=[], metavar="RUN_INDEX",
-                      help="keep these runs' bags in <out>/bags (mode dds)")
+                      help="write these runs' bags to <out>/bags/<index>_<controller> (either mode)")
     camp.set_defaults(func=cmd_campaign)
     rp = sub.add_parser("replay", help="publish a recorded run back onto its topics")
     rp.add_argument("bag")

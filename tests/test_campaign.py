@@ -116,7 +116,7 @@ def test_dds_mode_rows_and_states_equal_the_in_process_ones(tmp_path):
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
     path = _campaign_file(tmp_path, count=2, duration_s=3.0)
-    ours = campaigns.run_campaign(path, tmp_path / "inprocess", workers=2, progress=lambda _: None)
+    ours = campaigns.run_campaign(path, tmp_path / "inprocess", workers=2, record=(1,), progress=lambda _: None)
     dds = campaigns.run_campaign(path, tmp_path / "dds", workers=2, mode="dds", record=(1,), progress=lambda _: None)
     assert campaigns.table_bytes(ours) == campaigns.table_bytes(dds)
     camp = campaigns.load(path)
@@ -134,6 +134,33 @@ def test_dds_mode_rows_and_states_equal_the_in_process_ones(tmp_path):
         assert np.array_equal([getattr(states[q], key) for q in sorted(states)], data.state[key]), key
     nominal_flight = inprocess.fly(sc, vehicle=nominal)     # and the perturbation did act in the node
     assert not np.array_equal(nominal_flight.state["altitude"], data.state["altitude"])
+    # --record in process writes the bag the stack's recorder wrote: every topic, and each step's
+    # state, reference, command and status the same message (first copy of a lockstep re-send)
+    topics = ("/sixton/state", "/sixton/reference", "/sixton/motor_command", "/sixton/controller_status",
+              "/sixton/setpoint", "/clock", "/sixton/sim_status")
+    bags = [read_topics(tmp_path / d / "bags" / "00001_mpc" / "bag", set(topics)) for d in ("inprocess", "dds")]
+    assert all(bag[t] for bag in bags for t in topics), {t: [len(b[t]) for b in bags] for t in topics}
+
+    def per_step(messages, key):
+        out = {}
+        for msg in messages:
+            out.setdefault(key(msg), msg)
+        return out
+
+    ignore = {"compute_time", "solve_time"}   # wall-clock figures of the step
+    for topic, key in (("/sixton/state", lambda m: m.sequence),
+                       ("/sixton/reference", lambda m: (m.header.stamp.sec, m.header.stamp.nanosec)),
+                       ("/sixton/motor_command", lambda m: m.state_sequence),
+                       ("/sixton/controller_status", lambda m: m.state_sequence)):
+        mine, theirs = (per_step(bag[topic], key) for bag in bags)
+        if topic == "/sixton/reference":   # the shaper node also sends one for the state after the last
+            theirs = {k: v for k, v in theirs.items() if k in mine or k <= max(mine)}
+        assert sorted(mine) == sorted(theirs), topic
+        fields = [f for f in mine[next(iter(mine))].__dataclass_fields__ if f not in ignore]
+        for k in mine:
+            for f in fields:
+                a, b = getattr(mine[k], f), getattr(theirs[k], f)
+                assert np.array_equal(a, b) if isinstance(a, np.ndarray) else a == b, (topic, k, f, a, b)
 
 
 def test_a_run_over_its_time_budget_is_a_row_with_its_reason(tmp_path):
@@ -147,7 +174,6 @@ def test_a_run_over_its_time_budget_is_a_row_with_its_reason(tmp_path):
 
 @pytest.mark.parametrize(("kwargs", "message"), [({"engine": "spark"}, "engine: expected one of local, ray"),
                                                  ({"mode": "ros"}, "mode: expected one of inprocess, dds"),
-                                                 ({"record": (0,)}, "mode dds only"),
                                                  ({"record": (5,), "mode": "dds"}, r"record: run indices")])
 def test_bad_engine_mode_or_record_is_an_error_naming_it(tmp_path, kwargs, message):
     with pytest.raises(campaigns.CampaignError, match=message):

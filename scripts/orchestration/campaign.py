@@ -281,7 +281,8 @@ def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None, mode:
             nominal = vehicle or VehicleParams.from_yaml(default_params_path())
             law = inprocess.build_law(sc, nominal)
             data = inprocess.fly(sc, vehicle=perturbed_vehicle(nominal, params), law=law,
-                                 deadline_s=time.monotonic() + run_timeout_s)
+                                 deadline_s=time.monotonic() + run_timeout_s,
+                                 bag_dir=record_dir / "bag" if record_dir else None)
         m = asdict(run_metrics(data, f"{campaign.name}_{index}_{controller}"))
         row.update(verdict(data))
         for ch, c in m["channels"].items():
@@ -390,9 +391,6 @@ def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool =
     n_runs = count or campaign.count
     if any(not 0 <= k < n_runs for k in record):
         raise CampaignError(f"record: run indices must lie in 0..{n_runs - 1}, got {list(record)}")
-    if record and mode != "dds":
-        # not built yet: the in-process loop writing the recorder's bag (issue 15)
-        raise CampaignError("record: bags are written in mode dds only so far (--mode dds)")
 
     def record_dir(k, c):
         return str(out / "bags" / f"{k:05d}_{c}") if k in record else ""

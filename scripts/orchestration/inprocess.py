@@ -7,6 +7,9 @@ state k (it starts from the first state's attitude and altitude and steps once p
 controller's command answering (state k, reference k); the simulator advances with it.
 
 The result is a sixton_tools RunData, so the report's metrics and figures work on it unchanged.
+With ``bag_dir`` the flight is also written as the recorder writes a run through the stack
+(sixton_tools.recording: the same topics, types and QoS metadata; each message filled by the
+nodes' own functions, sixton_core.messages and sixton_sim.messages; stamped with sim time).
 """
 from __future__ import annotations
 
@@ -73,11 +76,12 @@ class FlightTimeoutError(RuntimeError):
 
 
 def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None = None,
-        deadline_s: float | None = None, timings: dict | None = None):
+        deadline_s: float | None = None, timings: dict | None = None, bag_dir: Path | None = None):
     """Fly ``scenario`` in process; returns a sixton_tools.run_data.RunData (bag: None).
     ``deadline_s``: a time.monotonic() past which the flight stops with FlightTimeoutError.
     ``timings``: filled with the wall time [s] spent in each phase (simulator, shaper,
-    controller, solve: the part of controller spent in the solver, loop: the rest) and steps."""
+    controller, solve: the part of controller spent in the solver, loop: the rest) and steps.
+    ``bag_dir``: write the flight there as a rosbag2 MCAP directory (module docstring)."""
     from sixton_core.reference_shaper import as_state_reference
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
@@ -89,40 +93,106 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
     schedule = [(sp["time_s"], np.array([sp["roll"], sp["pitch"], sp["yaw"], sp["altitude"]]))
                 for sp in scenario.setpoints]
     rec = _Recorder(steps + 1)
+    bag = _BagRecorder(bag_dir, scenario, law, sim) if bag_dir is not None else None
     first = sim.measurement()
     shaper.reset([first.roll, first.pitch, first.yaw, first.altitude])
     target = None
     clock = time.perf_counter
     spent = dict.fromkeys(("simulator", "shaper", "controller", "solve"), 0.0)
     started = clock()
-    for k in range(steps + 1):
-        if deadline_s is not None and k % 100 == 0 and time.monotonic() > deadline_s:
-            raise FlightTimeoutError(f"flight stopped at {k * sim.period_s:.2f} s of {scenario.duration_s} s: "
-                                     "its wall-time budget ran out")
-        t0 = clock()
-        m = sim.measurement()
-        t1 = clock()
-        active = [v for t, v in schedule if t <= m.time_s + 1e-9]
-        target = active[-1] if active else (target if target is not None else shaper.value)
-        value, rate = shaper.step(target, sim.period_s)
-        reference = as_state_reference(value, rate)
-        t2 = clock()
-        result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v)
-        t3 = clock()
-        rec.add(k, m, reference, target, result)
-        t4 = clock()
-        if k < steps:
-            sim.step(result.mv)
-        t5 = clock()
-        spent["simulator"] += (t1 - t0) + (t5 - t4)
-        spent["shaper"] += t2 - t1
-        spent["controller"] += t3 - t2
-        spent["solve"] += result.solve_time_s
+    try:
+        for k in range(steps + 1):
+            if deadline_s is not None and k % 100 == 0 and time.monotonic() > deadline_s:
+                raise FlightTimeoutError(f"flight stopped at {k * sim.period_s:.2f} s of {scenario.duration_s} s: "
+                                         "its wall-time budget ran out")
+            t0 = clock()
+            m = sim.measurement()
+            t1 = clock()
+            active = [v for t, v in schedule if t <= m.time_s + 1e-9]
+            target = active[-1] if active else (target if target is not None else shaper.value)
+            value, rate = shaper.step(target, sim.period_s)
+            reference = as_state_reference(value, rate)
+            t2 = clock()
+            result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v)
+            t3 = clock()
+            rec.add(k, m, reference, target, result)
+            if bag is not None:
+                bag.add(k, m, value, rate, target, result, t3 - t2)
+            t4 = clock()
+            if k < steps:
+                sim.step(result.mv)
+            t5 = clock()
+            spent["simulator"] += (t1 - t0) + (t5 - t4)
+            spent["shaper"] += t2 - t1
+            spent["controller"] += t3 - t2
+            spent["solve"] += result.solve_time_s
+    finally:
+        if bag is not None:   # a flight stopped early: its bag is still closed and readable
+            bag.close(k + 1)
     if timings is not None:
         total = clock() - started
         timings.update(spent, steps=steps + 1, total=total,
                        loop=total - spent["simulator"] - spent["shaper"] - spent["controller"])
     return rec.run_data(scenario, law)
+
+
+class _BagRecorder:
+    """The flight as the recorder's bag: per step the state (saying which command its step
+    applied), the clock, the reference stamped for it, the command and the status answering it;
+    the set-point when it changes; the simulator's status at the end."""
+
+    def __init__(self, bag_dir: Path, scenario: Scenario, law, sim):
+        from sixton_tools.recording import open_run_bag
+
+        from .runner import CONTROLLER_NODES
+
+        self.bag = open_run_bag(Path(bag_dir))
+        self.source = CONTROLLER_NODES[scenario.controller][2]
+        self.controller, self.law = scenario.controller, law
+        self.applied = ("", 0, sim.mv_min.copy())   # before the first command: idle
+        self.target = None
+        self._last_stamp = None
+
+    def _write(self, topic: str, msg, stamp_ns: int) -> None:
+        from rclpy.serialization import serialize_message
+
+        self.bag.write(topic, serialize_message(msg), stamp_ns)
+
+    def add(self, k: int, m, value, rate, target, result, compute_time_s: float) -> None:
+        from rosgraph_msgs.msg import Clock
+        from sixton_core import topics
+        from sixton_core.messages import fill_command, fill_reference, fill_setpoint, fill_status
+        from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
+        from sixton_sim.messages import fill_vehicle_state
+
+        state = fill_vehicle_state(VehicleState(), m, k, *self.applied)
+        stamp = topics.stamp_nanoseconds(state.header.stamp)
+        self._write(topics.STATE, state, stamp)
+        clock = Clock()
+        clock.clock = state.header.stamp
+        self._write(topics.CLOCK, clock, stamp)
+        if self.target is None or not np.array_equal(target, self.target):
+            self.target = np.array(target, dtype=float)
+            self._write(topics.SETPOINT, fill_setpoint(FlightReference(), stamp, target), stamp)
+        self._write(topics.REFERENCE, fill_reference(FlightReference(), stamp, value, rate), stamp)
+        self._write(topics.MOTOR_COMMAND, fill_command(MotorCommand(), state, self.source, result), stamp)
+        status = ControllerStatus()
+        status.controller, status.solver = self.controller, self.law.solver_name
+        status.iteration_limit, status.iteration_bound = int(self.law.iteration_limit), int(self.law.iteration_bound)
+        self._write(topics.CONTROLLER_STATUS, fill_status(status, state, self.source, result, compute_time_s), stamp)
+        self.applied = (self.source, k, np.array(result.mv, dtype=float))
+        self._last_stamp = state.header.stamp
+
+    def close(self, steps: int) -> None:
+        from sixton_core import topics
+        from sixton_msgs.msg import SimulatorStatus
+
+        if self._last_stamp is not None:
+            status = SimulatorStatus()
+            status.header.stamp = self._last_stamp
+            status.mode, status.steps, status.commands_accepted = "lockstep", steps - 1, steps - 1
+            self._write(topics.SIM_STATUS, status, topics.stamp_nanoseconds(self._last_stamp))
+        self.bag.close()
 
 
 class _Recorder:

@@ -16,6 +16,7 @@ import numpy as np
 from rclpy.node import Node
 from sixton_core import topics
 from sixton_core.controller_node_base import describe
+from sixton_core.messages import fill_reference, fill_setpoint
 from sixton_core.node_runner import run_node
 from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
 from sixton_core.schema import refuse_unknown_overrides
@@ -99,10 +100,7 @@ class ShaperNode(Node):
             self.follow_schedule(stamp_ns)
         target = self.target if self.target is not None else self.shaper.value
         value, rate = self.shaper.step(target, self.dt)
-        topics.set_stamp_nanoseconds(out.header.stamp, stamp_ns)
-        out.roll, out.pitch, out.yaw, out.altitude = (float(v) for v in value)
-        out.roll_rate, out.pitch_rate, out.yaw_rate, out.climb_rate = (float(v) for v in rate)
-        return out
+        return fill_reference(out, stamp_ns, value, rate)
 
     def follow_schedule(self, stamp_ns: int) -> None:
         t = stamp_ns * 1e-9
@@ -110,11 +108,7 @@ class ShaperNode(Node):
         if index != self.schedule_index and index >= 0:
             self.schedule_index = index
             self.target = self.schedule[index][1]
-            sp = FlightReference()
-            topics.set_stamp_nanoseconds(sp.header.stamp, stamp_ns)
-            sp.header.frame_id = "world"
-            sp.roll, sp.pitch, sp.yaw, sp.altitude = (float(v) for v in self.target)
-            self.setpoint_pub.publish(sp)
+            self.setpoint_pub.publish(fill_setpoint(FlightReference(), stamp_ns, self.target))
 
 
 def parse_schedule(flat: list[float]) -> list[tuple[float, np.ndarray]]:

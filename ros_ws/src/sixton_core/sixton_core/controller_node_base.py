@@ -22,6 +22,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
 
 from . import topics
+from .messages import fill_command, fill_status
 from .node_runner import run_node
 from .pairing import StateReferencePairing
 from .schema import refuse_unknown_overrides
@@ -80,7 +81,7 @@ class ControllerNodeBase(LifecycleNode):
         self._status = ControllerStatus()
         self._status.controller = self.controller_name
         # the source the simulator's arbiter tells a hot standby's commands from the primary's by
-        self._command.source = self._status.source = self.get_name()
+        self._source = self.get_name()
 
     # --- subclass interface -----------------------------------------------------------------
     def declare_law_parameters(self) -> None:
@@ -222,25 +223,8 @@ class ControllerNodeBase(LifecycleNode):
                 self.publish(VehicleState(), result)
 
     def publish(self, state: VehicleState, result) -> None:
-        cmd, st = self._command, self._status
-        cmd.header.stamp = state.header.stamp
-        cmd.state_sequence = state.sequence
-        cmd.mv = result.mv.tolist()
-        st.header.stamp = state.header.stamp
-        st.state_sequence = state.sequence
-        st.solver_status = result.solver_status
-        st.iterations = result.iterations
-        st.solve_time = result.solve_time_s
-        st.cost = result.cost
-        st.constraint_violation = result.violation
-        st.slack_attitude = result.slack_stage
-        st.slack_terminal = result.slack_terminal
-        st.saturated = result.saturated
-        st.within_certified_envelope = result.within_envelope
-        st.suboptimality_bound = result.suboptimality_bound
-        st.failsafe_active = bool(result.failsafe_reason)
-        st.failsafe_reason = result.failsafe_reason
-        st.compute_time = time.perf_counter() - self._arrival_wall
+        cmd = fill_command(self._command, state, self._source, result)
+        st = fill_status(self._status, state, self._source, result, time.perf_counter() - self._arrival_wall)
         if result.failsafe_reason:
             self.get_logger().warning(f"failsafe: {result.failsafe_reason}", throttle_duration_sec=1.0)
         elif self.law.iteration_bound and not result.within_envelope:

@@ -26,6 +26,7 @@ from sixton_core.schema import declare, guard_changes, refuse_unknown_overrides
 from sixton_msgs.msg import MotorCommand, SimulatorStatus, VehicleState
 
 from .command_arbiter import Command, CommandArbiter
+from .messages import fill_vehicle_state
 from .settings import PERTURBATIONS, SIM_PARAMETERS
 from .simulator import CommandError, Disturbances, Profile, ProfileError, SixtonSimulator
 from .vehicle import VehicleConfigError, VehicleParams, default_params_path
@@ -249,26 +250,8 @@ class SimNode(Node):
                                    f"{self.deadline_misses} deadline misses")
 
     def publish_state(self) -> None:
-        m = self.sim.measurement()
-        msg = self.state_msg
-        topics.set_stamp(msg.header.stamp, m.time_s)
-        msg.header.frame_id = "world"
-        msg.sequence = self.sequence
-        msg.roll, msg.pitch, msg.yaw = m.roll, m.pitch, m.yaw
-        msg.roll_rate, msg.pitch_rate, msg.yaw_rate = m.roll_rate, m.pitch_rate, m.yaw_rate
-        msg.altitude, msg.climb_rate = m.altitude, m.climb_rate
-        msg.position.x, msg.position.y, msg.position.z = (float(v) for v in m.position_m)
-        msg.velocity.x, msg.velocity.y, msg.velocity.z = (float(v) for v in m.velocity_mps)
-        q = m.orientation_wxyz
-        msg.orientation.w, msg.orientation.x, msg.orientation.y, msg.orientation.z = (float(v) for v in q)
-        w = m.body_rates_radps
-        msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = (float(v) for v in w)
-        msg.rotor_speed_rpm = m.rotor_speed_rpm.tolist()
-        msg.battery_voltage = m.battery_voltage_v
-        msg.wind_velocity.z = float(m.wind_mps[2])
-        msg.on_ground = m.on_ground
-        msg.command_source, msg.command_sequence = self.applied_source, self.applied_sequence
-        msg.command_mv = self.mv.tolist()
+        msg = fill_vehicle_state(self.state_msg, self.sim.measurement(), self.sequence, self.applied_source,
+                                 self.applied_sequence, self.mv)
         # the state first: it is the loop's critical path, /clock wakes every node
         self.state_pub.publish(msg)
         if self.sent_sequence != self.sequence:  # a re-send keeps the first sending time

@@ -22,30 +22,9 @@ from sixton_core import topics
 from sixton_core.node_runner import run_node
 from sixton_core.schema import refuse_unknown_overrides
 
-from .bag import BagError, BagWriter
+from .bag import BagError
 from .msgdefs import message_class
-
-# topic: (type, QoS profile of the subscription, QoS as rosbag2 writes it into metadata.yaml)
-RECORDED = {
-    topics.STATE: ("sixton_msgs/msg/VehicleState", topics.RECORD_QOS),
-    topics.MOTOR_COMMAND: ("sixton_msgs/msg/MotorCommand", topics.RECORD_QOS),
-    topics.SETPOINT: ("sixton_msgs/msg/FlightReference", topics.LATCHED_QOS),
-    topics.REFERENCE: ("sixton_msgs/msg/FlightReference", topics.RECORD_QOS),
-    topics.CONTROLLER_STATUS: ("sixton_msgs/msg/ControllerStatus", topics.RECORD_QOS),
-    topics.SIM_STATUS: ("sixton_msgs/msg/SimulatorStatus", topics.LATCHED_QOS),
-    topics.CLOCK: ("rosgraph_msgs/msg/Clock", topics.CLOCK_QOS),
-}
-
-
-def qos_yaml(profile) -> str:
-    """offered_qos_profiles text as rosbag2 stores it (history, depth, reliability, durability)."""
-    return (f"- history: {int(profile.history)}\n  depth: {profile.depth}\n"
-            f"  reliability: {int(profile.reliability)}\n  durability: {int(profile.durability)}\n"
-            "  deadline:\n    sec: 2147483647\n    nsec: 4294967295\n"
-            "  lifespan:\n    sec: 2147483647\n    nsec: 4294967295\n"
-            "  liveliness: 1\n  liveliness_lease_duration:\n    sec: 2147483647\n    nsec: 4294967295\n"
-            "  avoid_ros_namespace_conventions: false\n")
-
+from .recording import RECORDED, open_run_bag
 
 LOST_MESSAGES_EXIT_CODE = 3
 
@@ -59,10 +38,9 @@ class RecorderNode(Node):
         out = self.get_parameter("output").value
         if not out:
             raise ValueError("parameter 'output' (the bag directory) is required")
-        self.bag = BagWriter(Path(out))
+        self.bag = open_run_bag(Path(out))
         self.lost: dict[str, int] = {}
         for topic, (type_name, qos) in RECORDED.items():
-            self.bag.add_topic(topic, type_name, qos_yaml(qos))
             # Losses count on the lossless streams only: /clock and the latched topics keep one
             # sample by design (the newest value is all they promise).
             events = (SubscriptionEventCallbacks(message_lost=lambda info, topic=topic: self.on_lost(topic, info))
