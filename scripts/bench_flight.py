@@ -85,11 +85,12 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 # Where the flight profile does not (yet) meet a target, measured and stated rather than hidden:
 # (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept.
 # Yaw (nominal, wind, battery): both laws hold the heading on the gear and turn after lift-off;
-# the MPC's heading follows a 0.8 rad/s, 1.2 rad/s^2 limiter (what the drag torques brake within
+# the MPC's heading follows a rate and acceleration limiter (what the drag torques brake within
 # its 0.2 s horizon), the PID's rate loop turns a little faster. Roll and pitch in the 0.5 rad
-# cases: the yaw turn's deceleration at 0.5 rad of tilt moves the Euler roll and pitch by up to
-# 0.014 rad (W(eta) couples the body yaw rate into them) and the body kinematics hold that drift
-# constant over the horizon, so the 2 % band (0.01 rad) is left once more (docs/guide.md "MPC profiles").
+# cases: three causes that add (--anatomy flies the set-point without the yaw turn and with a
+# 1 m climb): a slower tilt rise from the ground, the rotors saturated while climbing tilted (the
+# QP trades a little tilt for climb and yaw), and the yaw turn moving the Euler roll and pitch
+# through W(eta), which the constant-drift prediction does not see (docs/guide.md "MPC profiles").
 KNOWN_GAPS = {
     ("nominal", "yaw", "iae"): 1.06, ("wind", "yaw", "iae"): 1.06, ("battery", "yaw", "iae"): 1.06,
     ("nominal", "yaw", "settling_time_s"): 1.25, ("wind", "yaw", "settling_time_s"): 1.25,

@@ -9,6 +9,11 @@ Lockstep (30 s nominal, MPC and PID): wall time, the loop's speed, and where a s
 (simulator step + publish, controller callback, solve, the rest: DDS and scheduling).
 Soak (--soak: 10 min real time, MPC): RSS growth per node against --rss-bound-mb, and misses
 against the real-time benchmark's rate (its realtime.json, if it ran before).
+Failsafe (--failsafe: MPC): how soon a controller fails safe once its states stop. The simulator
+(real time) is stopped (SIGSTOP) --failsafe-stops times per pair of processes, --failsafe-rounds
+pairs: the wall time from the stop to the first failsafe status heard, and the state gap the
+failsafe reports (the node's stale_timeout_s is 30 ms: 3 periods; tests/test_mpc_node.py asserts
+it never comes before that, this says how soon after it does).
 Machine floor (before the real-time runs and the soak, --floor-duration s): a bare 100 Hz loop
 sleeping to absolute deadlines, nothing of ours running: how late this machine wakes a process.
 On a VM the host's preemption shows here; the stack's misses cannot go below it.
@@ -19,6 +24,7 @@ compute and solve times come from the recorded ControllerStatus; CPU/RSS from ps
   scripts/bench_realtime.py                      # real time 60 s x 2 + lockstep 30 s x 2 (~4 min)
   scripts/bench_realtime.py --only lockstep
   scripts/bench_realtime.py --soak               # 10 min, MPC
+  scripts/bench_realtime.py --failsafe           # ~2 min, MPC
 Run in the environment of scripts/env.sh. Output: bench_out/realtime/.
 """
 from __future__ import annotations
@@ -312,6 +318,96 @@ def bench_soak(args, out_dir: Path) -> int:
     return 1 if failed else 0
 
 
+def bench_failsafe(args, out_dir: Path) -> int:
+    import re
+    import signal
+    import subprocess
+
+    import rclpy
+    from ament_index_python.packages import get_package_prefix, get_package_share_directory
+    from sixton_core import topics
+    from sixton_core.paper import EQ7_REFERENCE
+    from sixton_msgs.msg import ControllerStatus, FlightReference
+
+    floor = probe_floor(args.floor_duration)
+    sim_exe = f"{get_package_prefix('sixton_sim')}/lib/sixton_sim/sim_node"
+    mpc_exe = f"{get_package_prefix('sixton_mpc')}/lib/sixton_mpc/mpc_node"
+    mpc_yaml = f"{get_package_share_directory('sixton_mpc')}/config/mpc.yaml"
+    statuses: list[tuple[float, ControllerStatus]] = []
+
+    def harness():
+        """A fresh node per pair of processes (a reader matched to an earlier pair's writers
+        heard the new controller's first failsafe ~0.7 s late, while it reported 30 ms)."""
+        node = rclpy.create_node("failsafe_bench")
+        ref_pub = node.create_publisher(FlightReference, topics.REFERENCE, topics.STREAM_QOS)
+        node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS,
+                                 lambda m: statuses.append((time.monotonic(), m)), topics.STREAM_QOS)
+
+        def send_reference():
+            msg = FlightReference()
+            topics.fill_reference(msg, EQ7_REFERENCE)
+            ref_pub.publish(msg)
+
+        node.create_timer(0.1, send_reference)
+        return node
+
+    def spin(seconds: float, until=lambda: False) -> None:
+        end = time.monotonic() + seconds
+        while time.monotonic() < end and not until():
+            rclpy.spin_once(node, timeout_sec=0.002)
+
+    rows = []
+    rclpy.init()
+    try:
+        for round_ in range(args.failsafe_rounds):
+            node = harness()
+            statuses.clear()
+            sim = subprocess.Popen([sim_exe, "--ros-args", "-p", "mode:=realtime"], stdout=subprocess.DEVNULL,
+                                   stderr=subprocess.STDOUT)
+            mpc = subprocess.Popen([mpc_exe, "--ros-args", "--params-file", mpc_yaml, "-p", "autostart:=true"],
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+            try:
+                for stop in range(args.failsafe_stops):
+                    # flying normally for half a second first
+                    spin(30.0, until=lambda: len(statuses) > 50 and not any(
+                        m.failsafe_active for t, m in statuses if t > time.monotonic() - 0.5))
+                    statuses.clear()
+                    sim.send_signal(signal.SIGSTOP)
+                    stopped = time.monotonic()
+                    spin(2.0, until=lambda: any(m.failsafe_active for _, m in statuses))
+                    first = next(((t, m) for t, m in statuses if m.failsafe_active), None)
+                    sim.send_signal(signal.SIGCONT)
+                    row = {"round": round_, "stop": stop, "delay_ms": float("nan"), "reported_gap_ms": float("nan")}
+                    if first is not None:
+                        found = re.search(r"(\d+\.\d+) s", first[1].failsafe_reason)
+                        row.update(delay_ms=(first[0] - stopped) * 1e3, reason=first[1].failsafe_reason,
+                                   reported_gap_ms=float(found.group(1)) * 1e3 if found else float("nan"))
+                    rows.append(row)
+                    print(f"  round {round_} stop {stop}: failsafe heard {row['delay_ms']:.1f} ms after the stop, "
+                          f"reporting {row['reported_gap_ms']:.0f} ms", flush=True)
+                    spin(1.0)
+            finally:
+                for proc in (mpc, sim):
+                    proc.send_signal(signal.SIGCONT)
+                    proc.terminate()
+                    proc.wait(timeout=10)
+                node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    delays = [r["delay_ms"] for r in rows]
+    gaps = [r["reported_gap_ms"] for r in rows]
+    summary = {"stops": len(rows), "heard": int(np.sum(np.isfinite(delays))),
+               "delay_p50_ms": pct(delays, 50), "delay_p90_ms": pct(delays, 90),
+               "delay_max_ms": float(np.nanmax(delays)) if np.isfinite(delays).any() else float("nan"),
+               "reported_gap_p50_ms": pct(gaps, 50), "reported_gap_max_ms": float(np.nanmax(gaps)),
+               "within_40_ms": int(np.sum(np.asarray(delays) <= 40.0)), "stale_timeout_ms": 30.0}
+    (out_dir / "failsafe.json").write_text(json.dumps({"floor": floor, "summary": summary, "rows": rows}, indent=1))
+    print(f"failsafe: {summary['heard']} of {summary['stops']} stops answered with a failsafe; heard after "
+          f"p50 {summary['delay_p50_ms']:.1f} / p90 {summary['delay_p90_ms']:.1f} / max {summary['delay_max_ms']:.1f} "
+          f"ms, {summary['within_40_ms']} within 40 ms; wrote {out_dir / 'failsafe.json'}")
+    return 0 if summary["heard"] == summary["stops"] else 1
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
@@ -320,6 +416,9 @@ def main() -> int:
     parser.add_argument("--controllers", nargs="+", default=["mpc", "pid"], choices=["mpc", "pid"])
     parser.add_argument("--soak", action="store_true", help="the 10-minute soak instead")
     parser.add_argument("--soak-duration", type=float, default=600.0, help="soak flight [s]")
+    parser.add_argument("--failsafe", action="store_true", help="the failsafe latency instead")
+    parser.add_argument("--failsafe-rounds", type=int, default=4, help="simulator/controller pairs started")
+    parser.add_argument("--failsafe-stops", type=int, default=5, help="simulator stops per pair")
     parser.add_argument("--floor-duration", type=float, default=30.0, help="the bare-loop probe [s]")
     parser.add_argument("--rss-bound-mb", type=float, default=20.0, help="allowed RSS growth per node [MB]")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent.parent / "bench_out" / "realtime")
@@ -330,6 +429,8 @@ def main() -> int:
     try:
         if args.soak:
             return bench_soak(args, args.out)
+        if args.failsafe:
+            return bench_failsafe(args, args.out)
         if args.only in (None, "realtime"):
             bench_realtime(args, args.out)
         if args.only in (None, "lockstep"):

@@ -285,6 +285,21 @@ def campaigns_section(camp) -> list[str]:
     return lines
 
 
+def failsafe_section(fs) -> list[str]:
+    """How soon the controller fails safe (scripts/bench_realtime.py --failsafe)."""
+    lines = ["## Failsafe latency (scripts/bench_realtime.py --failsafe)", ""]
+    if fs is None:
+        return [*lines, "(no bench_out/realtime/failsafe.json: run scripts/bench_realtime.py --failsafe)", ""]
+    s, fl = fs["summary"], fs["floor"]
+    return [*lines, f"MPC node and simulator in real time, the simulator stopped (SIGSTOP) {s['stops']} times: "
+            f"a failsafe status was heard after {s['heard']} of them, p50 / p90 / max "
+            f"{s['delay_p50_ms']:.1f} / {s['delay_p90_ms']:.1f} / {s['delay_max_ms']:.1f} ms after the stop "
+            f"({s['within_40_ms']} within 40 ms: 3 periods of stale_timeout_s plus a 10 ms watchdog tick), "
+            f"reporting a state gap of {s['reported_gap_p50_ms']:.0f} ms at the median, at most "
+            f"{s['reported_gap_max_ms']:.0f} ms. The machine's floor in the same run: a bare 100 Hz loop woke "
+            f"a period or more late at {fl['miss_rate_pct']:.2f} % of its ticks.", ""]
+
+
 def standby_section(sb) -> list[str]:
     """A controller lost mid-flight, with and without a hot standby (scripts/bench_standby.py)."""
     lines = ["## Controller loss and the hot standby (scripts/bench_standby.py)", ""]
@@ -394,6 +409,7 @@ def main() -> int:
     repeat = _load(bench, "failsafe_repeat.json")
     lines += (flight_section(flight) + envelope_section(env) + margins_section(mar) + solver_section(sol)
               + shaping_section(sh) + campaigns_section(camp) + realtime_section(*realtime)
+              + failsafe_section(_load(bench / "realtime", "failsafe.json"))
               + transport_section(transport, repeat) + standby_section(_load(bench, "standby.json")))
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -161,7 +161,7 @@ class _BagRecorder:
     def add(self, k: int, m, value, rate, target, result, compute_time_s: float) -> None:
         from rosgraph_msgs.msg import Clock
         from sixton_core import topics
-        from sixton_core.messages import fill_command, fill_reference, fill_setpoint, fill_status
+        from sixton_core.messages import fill_command, fill_flight_reference, fill_setpoint, fill_status
         from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
         from sixton_sim.messages import fill_vehicle_state
 
@@ -174,7 +174,7 @@ class _BagRecorder:
         if self.target is None or not np.array_equal(target, self.target):
             self.target = np.array(target, dtype=float)
             self._write(topics.SETPOINT, fill_setpoint(FlightReference(), stamp, target), stamp)
-        self._write(topics.REFERENCE, fill_reference(FlightReference(), stamp, value, rate), stamp)
+        self._write(topics.REFERENCE, fill_flight_reference(FlightReference(), stamp, value, rate), stamp)
         self._write(topics.MOTOR_COMMAND, fill_command(MotorCommand(), state, self.source, result), stamp)
         status = ControllerStatus()
         status.controller, status.solver = self.controller, self.law.solver_name

@@ -16,7 +16,7 @@ import numpy as np
 from rclpy.node import Node
 from sixton_core import topics
 from sixton_core.controller_node_base import describe
-from sixton_core.messages import fill_reference, fill_setpoint
+from sixton_core.messages import fill_flight_reference, fill_setpoint
 from sixton_core.node_runner import run_node
 from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
 from sixton_core.schema import refuse_unknown_overrides
@@ -100,7 +100,7 @@ class ShaperNode(Node):
             self.follow_schedule(stamp_ns)
         target = self.target if self.target is not None else self.shaper.value
         value, rate = self.shaper.step(target, self.dt)
-        return fill_reference(out, stamp_ns, value, rate)
+        return fill_flight_reference(out, stamp_ns, value, rate)
 
     def follow_schedule(self, stamp_ns: int) -> None:
         t = stamp_ns * 1e-9

@@ -6,7 +6,7 @@ from __future__ import annotations
 from . import topics
 
 
-def fill_reference(out, stamp_ns: int, value, rate):
+def fill_flight_reference(out, stamp_ns: int, value, rate):
     """FlightReference ``out`` stamped ``stamp_ns`` [ns] with shaped values [rad, rad, rad, m]
     and rates [rad/s, rad/s, rad/s, m/s] (roll, pitch, yaw, altitude); returns it."""
     topics.set_stamp_nanoseconds(out.header.stamp, stamp_ns)
@@ -18,7 +18,7 @@ def fill_reference(out, stamp_ns: int, value, rate):
 
 def fill_setpoint(out, stamp_ns: int, target):
     """FlightReference ``out`` as a raw set-point [rad, rad, rad, m], rates zero; returns it."""
-    return fill_reference(out, stamp_ns, target, (0.0, 0.0, 0.0, 0.0))
+    return fill_flight_reference(out, stamp_ns, target, (0.0, 0.0, 0.0, 0.0))
 
 
 def fill_command(cmd, state, source: str, result):
