@@ -83,15 +83,17 @@ def loss_figures(bag: Path, fault_at_s: float) -> dict:
         if src and src != last:
             takeovers.append((float(a["t"][i]), last, src))
             last = src
+    period = float(np.median(np.diff(a["t"])))
     # the loss: the first takeover, else the start of the longest gap, else (a lockstep flight
-    # whose hung controller stopped sim time: no gap shows in it) when the fault was sent
+    # whose hung controller stopped sim time: no gap shows in it) when the fault was sent; a
+    # state whose command answered ``lag`` states back was last served fresh lag - 1 periods before
     if takeovers:
-        lost_at = takeovers[0][0] - (lag[np.searchsorted(a["t"][start:], takeovers[0][0])] - 1) * 0.01
+        first = start + int(np.searchsorted(a["t"][start:], takeovers[0][0]))
     elif lag.max() > 1:
-        worst = start + int(np.argmax(lag))
-        lost_at = float(a["t"][worst]) - (int(lag[worst - start]) - 1) * 0.01
+        first = start + int(np.argmax(lag))
     else:
-        lost_at = fault_at_s
+        first = None
+    lost_at = fault_at_s if first is None else float(a["t"][first]) - (int(lag[first - start]) - 1) * period
     window = (a["t"] >= lost_at) & (a["t"] <= lost_at + WINDOW_S)
     at = int(np.searchsorted(a["t"], lost_at))
     return {"gap_periods": int(lag.max()), "lost_at_s": float(lost_at),

@@ -142,56 +142,56 @@ class _BagRecorder:
     the set-point when it changes; the simulator's status at the end."""
 
     def __init__(self, bag_dir: Path, scenario: Scenario, law, sim):
+        # imported once per flight, not per step (the loop's cost is the campaigns' throughput)
+        from rclpy.serialization import serialize_message
+        from rosgraph_msgs.msg import Clock
+        from sixton_core import messages, topics
+        from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, SimulatorStatus, VehicleState
+        from sixton_sim.messages import fill_vehicle_state
         from sixton_tools.recording import open_run_bag
 
-        from .runner import CONTROLLER_NODES
+        from .runner import controller_node_names
 
         self.bag = open_run_bag(Path(bag_dir))
-        self.source = CONTROLLER_NODES[scenario.controller][2]
-        self.controller, self.law = scenario.controller, law
+        self._serialize, self._topics, self._messages = serialize_message, topics, messages
+        self._fill_state = fill_vehicle_state
+        self.source = controller_node_names(scenario, standby=False)["controller"]
+        # one message of each kind, refilled every step (as the nodes do)
+        self._state, self._clock, self._setpoint = VehicleState(), Clock(), FlightReference()
+        self._reference, self._command = FlightReference(), MotorCommand()
+        self._status, self._sim_status = ControllerStatus(), SimulatorStatus()
+        self._status.controller, self._status.solver = scenario.controller, law.solver_name
+        self._status.iteration_limit, self._status.iteration_bound = int(law.iteration_limit), int(law.iteration_bound)
         self.applied = ("", 0, sim.mv_min.copy())   # before the first command: idle
         self.target = None
         self._last_stamp = None
 
     def _write(self, topic: str, msg, stamp_ns: int) -> None:
-        from rclpy.serialization import serialize_message
-
-        self.bag.write(topic, serialize_message(msg), stamp_ns)
+        self.bag.write(topic, self._serialize(msg), stamp_ns)
 
     def add(self, k: int, m, value, rate, target, result, compute_time_s: float) -> None:
-        from rosgraph_msgs.msg import Clock
-        from sixton_core import topics
-        from sixton_core.messages import fill_command, fill_flight_reference, fill_setpoint, fill_status
-        from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
-        from sixton_sim.messages import fill_vehicle_state
-
-        state = fill_vehicle_state(VehicleState(), m, k, *self.applied)
+        topics, messages = self._topics, self._messages
+        state = self._fill_state(self._state, m, k, *self.applied)
         stamp = topics.stamp_nanoseconds(state.header.stamp)
         self._write(topics.STATE, state, stamp)
-        clock = Clock()
-        clock.clock = state.header.stamp
-        self._write(topics.CLOCK, clock, stamp)
+        self._clock.clock = state.header.stamp
+        self._write(topics.CLOCK, self._clock, stamp)
         if self.target is None or not np.array_equal(target, self.target):
             self.target = np.array(target, dtype=float)
-            self._write(topics.SETPOINT, fill_setpoint(FlightReference(), stamp, target), stamp)
-        self._write(topics.REFERENCE, fill_flight_reference(FlightReference(), stamp, value, rate), stamp)
-        self._write(topics.MOTOR_COMMAND, fill_command(MotorCommand(), state, self.source, result), stamp)
-        status = ControllerStatus()
-        status.controller, status.solver = self.controller, self.law.solver_name
-        status.iteration_limit, status.iteration_bound = int(self.law.iteration_limit), int(self.law.iteration_bound)
-        self._write(topics.CONTROLLER_STATUS, fill_status(status, state, self.source, result, compute_time_s), stamp)
+            self._write(topics.SETPOINT, messages.fill_setpoint(self._setpoint, stamp, target), stamp)
+        self._write(topics.REFERENCE, messages.fill_flight_reference(self._reference, stamp, value, rate), stamp)
+        self._write(topics.MOTOR_COMMAND, messages.fill_command(self._command, state, self.source, result), stamp)
+        self._write(topics.CONTROLLER_STATUS,
+                    messages.fill_status(self._status, state, self.source, result, compute_time_s), stamp)
         self.applied = (self.source, k, np.array(result.mv, dtype=float))
-        self._last_stamp = state.header.stamp
+        self._last_stamp = stamp
 
     def close(self, steps: int) -> None:
-        from sixton_core import topics
-        from sixton_msgs.msg import SimulatorStatus
-
         if self._last_stamp is not None:
-            status = SimulatorStatus()
-            status.header.stamp = self._last_stamp
+            status = self._sim_status
+            self._topics.set_stamp_nanoseconds(status.header.stamp, self._last_stamp)
             status.mode, status.steps, status.commands_accepted = "lockstep", steps - 1, steps - 1
-            self._write(topics.SIM_STATUS, status, topics.stamp_nanoseconds(self._last_stamp))
+            self._write(self._topics.SIM_STATUS, status, self._last_stamp)
         self.bag.close()
 
 

@@ -93,6 +93,7 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     params = run_dir / "params"
     params.mkdir(parents=True, exist_ok=True)
     lockstep = scenario.mode == "lockstep"
+    names = controller_node_names(scenario, standby)
     flat = [v for point in scenario.wind_up for v in point]
     battery = [v for point in scenario.battery for v in point]
     from sixton_core.schema import check
@@ -103,11 +104,11 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         "battery_profile": battery, "altitude_noise_m": scenario.altitude_noise_m,
         "attitude_noise_rad": scenario.attitude_noise_rad, "noise_seed": scenario.noise_seed,
         "command_delay_steps": scenario.command_delay_steps,
-        # recorder, shaper, controller (and standby): nobody misses the start
-        "wait_for_subscribers": 4 if standby else 3,
+        # recorder, shaper and the controllers: nobody misses the start
+        "wait_for_subscribers": 2 + len(names),
         # and the controllers' commands reach the simulator from the start
-        "wait_for_commanders": 2 if standby else 1,
-        **({"primary_controller": CONTROLLER_NODES[scenario.controller][2]} if standby else {}),
+        "wait_for_commanders": len(names),
+        **({"primary_controller": names["controller"]} if standby else {}),
         **(sim_params or {})}, SIM_PARAMETERS, "simulator")
     sim = _params_file(params / "sim.yaml", "sixton_sim", sim_values)
     shaper = _params_file(params / "shaper.yaml", "sixton_reference_shaper",
@@ -122,10 +123,9 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     # the simulator and the recorder read every command and status from the first
     overrides.setdefault("wait_for_command_readers", 2)
     overrides.setdefault("wait_for_status_readers", 1)
-    if standby:
-        # lockstep: a standby that fell behind catches up on every state it missed
-        if lockstep:
-            overrides.setdefault("queue_depth", 100)
+    if standby and lockstep:
+        # a standby that fell behind catches up on every state it missed
+        overrides.setdefault("queue_depth", 100)
     controller = _params_file(params / "controller.yaml", node_name, overrides)
     package_yaml = _share(package, yaml_name)
     controllers = [NodeSpec("controller", package, exe, [package_yaml, controller], respawn=respawn_controller,
@@ -133,7 +133,7 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     if standby:
         # the same files under the standby's node name (a parameter file is keyed by node name)
         shipped = yaml.safe_load(package_yaml.read_text())[node_name]["ros__parameters"]
-        name = node_name + STANDBY_SUFFIX
+        name = names["standby"]
         controllers.append(NodeSpec("standby", package, exe,
                                     [_params_file(params / "standby_package.yaml", name, shipped),
                                      _params_file(params / "standby.yaml", name, overrides),

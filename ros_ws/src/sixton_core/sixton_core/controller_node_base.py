@@ -197,7 +197,7 @@ class ControllerNodeBase(LifecycleNode):
         elif reference is None:
             result = self.law.failsafe("no reference received yet")
         else:
-            if msg.command_source and msg.command_source != self.get_name():
+            if msg.command_source and msg.command_source != self._source:
                 # the step applied another controller's command (this one is a hot standby): the
                 # law tracks it, so that nothing of it winds up against commands that never acted
                 self.law.track(msg.command_mv)

@@ -63,6 +63,10 @@ class CommandArbiter:
         if self.active is None and (not self.primary or command.source == self.primary):
             self.active = command.source
 
+    def active_command(self) -> Command | None:
+        """The active source's newest command (None before it first answers)."""
+        return self.latest.get(self.active) if self.active is not None else None
+
     def _take_over(self, source: str) -> None:
         self.takeovers.append((self.active or "", source))
         self.active = source
@@ -76,7 +80,7 @@ class CommandArbiter:
 
     def choose_lockstep(self, sequence: int, waited_s: float) -> Command | None:
         """The command to apply to state ``sequence``, sent ``waited_s`` [s, wall] ago; None: wait."""
-        active = self.latest.get(self.active) if self.active is not None else None
+        active = self.active_command()
         if active is not None and active.state_sequence == sequence:
             behind = [s for s in self.in_step if s != self.active and self.latest[s].state_sequence != sequence]
             if behind and waited_s < self.standby_wait_s:
@@ -100,7 +104,7 @@ class CommandArbiter:
         def fresh(c: Command) -> bool:
             return (sequence - c.state_sequence) * period_s <= self.takeover_s + 1e-12
 
-        active = self.latest.get(self.active) if self.active is not None else None
+        active = self.active_command()
         if active is not None and fresh(active):
             return active
         if active is None and (self._first_s is None or sequence * period_s - self._first_s < self.takeover_s):

@@ -170,7 +170,7 @@ class SimNode(Node):
         if self.mode == "lockstep":
             self.lockstep_choose()
         else:
-            chosen = self.arbiter.latest.get(self.arbiter.active)
+            chosen = self.arbiter.active_command()
             if chosen is not None and chosen.source == msg.source:
                 self.apply(chosen)  # the active controller's newest command acts at once
 

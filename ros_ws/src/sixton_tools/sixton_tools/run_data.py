@@ -74,11 +74,8 @@ def load_run(bag: str | Path, recover: bool = False) -> RunData:
 
 
 def decoded_messages(bag: str | Path, topics, recover: bool = False) -> tuple[dict[str, list], dict[str, int]]:
-    """The messages of ``topics`` decoded, in the bag's order (a run directory or its bag/), and
-    the message count of every topic in the bag."""
-    bag = Path(bag)
-    if (bag / "bag").is_dir():
-        bag = bag / "bag"
+    """The messages of ``topics`` decoded, in the bag's order (a bag directory or its .mcap, as
+    read_bag takes it), and the message count of every topic in the bag."""
     decode = _decoders()
     rows: dict[str, list] = {t: [] for t in topics}
     counts: dict[str, int] = {}
