@@ -14,7 +14,10 @@ In lockstep the simulator also waits, up to ``standby_wait_s`` of wall time, for
 that answered the previous state: a standby in step is fed exactly the primary's states, so its
 commands are the primary's bit for bit (same law, same inputs), the proof that it is warm. One
 that misses the wait drops out of the step (the loop does not wait for it again) and rejoins
-when it answers a state before it is stepped. A hung controller (SIGSTOP) is
+when it answers a state before it is stepped. Until ``expected_sources`` controllers have
+answered once, lockstep waits for them too (up to ``lockstep_takeover_s``): a standby whose
+first answers come a few states late would start from another warm start and observer. A hung
+controller (SIGSTOP) is
 treated like a dead one: it stops answering. The role never goes back by itself: a controller
 that resumes, or is respawned, is the standby from then on.
 """
@@ -39,7 +42,7 @@ class CommandArbiter:
     """``receive`` every valid command; ``choose_lockstep`` / ``choose_realtime`` say which to apply."""
 
     def __init__(self, primary: str = "", takeover_s: float = 0.025, lockstep_takeover_s: float = 1.0,
-                 standby_wait_s: float = 0.05):
+                 standby_wait_s: float = 0.05, expected_sources: int = 1):
         for name, value in (("takeover_s", takeover_s), ("lockstep_takeover_s", lockstep_takeover_s),
                             ("standby_wait_s", standby_wait_s)):
             if not value > 0:
@@ -48,6 +51,7 @@ class CommandArbiter:
         self.takeover_s = takeover_s
         self.lockstep_takeover_s = lockstep_takeover_s
         self.standby_wait_s = standby_wait_s
+        self.expected_sources = expected_sources
         self.in_step: set[str] = set()   # lockstep: the sources that answered the last state stepped
         self.active: str | None = None
         self.latest: dict[str, Command] = {}   # the newest command of each source
@@ -80,6 +84,8 @@ class CommandArbiter:
 
     def choose_lockstep(self, sequence: int, waited_s: float) -> Command | None:
         """The command to apply to state ``sequence``, sent ``waited_s`` [s, wall] ago; None: wait."""
+        if len(self.latest) < self.expected_sources and waited_s < self.lockstep_takeover_s:
+            return None   # not every controller has answered yet: the flight starts with all of them
         active = self.active_command()
         if active is not None and active.state_sequence == sequence:
             behind = [s for s in self.in_step if s != self.active and self.latest[s].state_sequence != sequence]

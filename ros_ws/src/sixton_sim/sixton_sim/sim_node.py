@@ -75,7 +75,8 @@ class SimNode(Node):
                                                     topics.STREAM_QOS)
 
         self.arbiter = CommandArbiter(gp("primary_controller").value, gp("standby_takeover_s").value,
-                                      gp("standby_takeover_lockstep_s").value, gp("standby_wait_s").value)
+                                      gp("standby_takeover_lockstep_s").value, gp("standby_wait_s").value,
+                                      max(1, gp("wait_for_commanders").value))
         self.applied_source, self.applied_sequence = "", 0   # whose command this step applies
         self._takeovers_logged = 0
         self.mv = self.sim.mv_min.copy()  # idle until commanded

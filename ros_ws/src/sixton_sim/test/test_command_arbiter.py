@@ -150,3 +150,16 @@ def test_lockstep_waits_for_a_standby_in_step_and_drops_one_that_misses_the_wait
     assert arbiter.choose_lockstep(4, 0.0).source == "primary"
     assert arbiter.in_step == {"primary", "standby"}        # and is in step again
     assert arbiter.takeovers == []
+
+
+def test_lockstep_starts_only_when_every_expected_controller_answered():
+    arbiter = CommandArbiter("primary", lockstep_takeover_s=1.0, standby_wait_s=0.05, expected_sources=2)
+    arbiter.receive(cmd("primary", 0))
+    assert arbiter.choose_lockstep(0, 0.5) is None          # the standby has not answered yet
+    arbiter.receive(cmd("standby", 0))
+    assert arbiter.choose_lockstep(0, 0.5).source == "primary"
+    assert arbiter.in_step == {"primary", "standby"}
+    # a standby that never answers costs the start one takeover grace, no more
+    late = CommandArbiter("primary", lockstep_takeover_s=1.0, expected_sources=2)
+    late.receive(cmd("primary", 0))
+    assert late.choose_lockstep(0, 1.0).source == "primary"
