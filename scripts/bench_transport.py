@@ -9,7 +9,7 @@ one after the other (nothing else should run meanwhile):
   real time  scripts/bench_realtime.py, MPC, --duration s: state -> command latency, deadline
              misses against the machine's floor measured in the same run;
   lockstep   the same script: a 30 s nominal flight's wall time and its round trip;
-  recorder   tests/test_faults.py's "recorder stalled for a second loses nothing", --stall-runs
+  recorder   tests/test_faults.py's "recorder stalled for half the writers' history loses nothing", --stall-runs
              times (scripts/repeat_test.py);
   failsafe   tests/test_mpc_node.py's failsafe test (MPC), --failsafe-runs times.
 
@@ -33,7 +33,7 @@ REPO = Path(__file__).resolve().parents[1]
 PROFILE = REPO / "scripts" / "fastdds_localhost.xml"
 SHM = "<transport_id>sixton_shm</transport_id>"
 UDP = "<transport_id>sixton_loopback_udp</transport_id>"
-STALL_TEST = "tests/test_faults.py::test_a_recorder_stalled_for_a_second_loses_nothing"
+STALL_TEST = "tests/test_faults.py::test_a_recorder_stalled_for_half_the_writers_history_loses_nothing"
 FAILSAFE_TEST = "tests/test_mpc_node.py::test_flies_with_the_simulator_and_fails_safe_within_three_periods[mpc]"
 
 
@@ -83,7 +83,7 @@ def measure(name: str, profile: Path, args, scratch: Path) -> dict:
         path = scratch / f"{name}_{key}.json"
         run([py, "scripts/repeat_test.py", test, "--count", str(count), "--json", str(path)], env, 7200)
         rep = json.loads(path.read_text())
-        out[key] = {"runs": rep["count"], "passed": rep["passed"],
+        out[key] = {"test": test, "runs": rep["count"], "passed": rep["passed"],
                     "failures": [x["reason"] for x in rep["runs"] if not x["passed"]]}
     return out
 

@@ -337,7 +337,7 @@ def transport_section(tr, repeat=None) -> list[str]:
               "measured in turn on this machine; hold-up = a publish() blocked >= 0.5 s by a stopped or killed "
               "reader; misses against the floor of a bare 100 Hz loop measured in the same run.", "",
               "| variant | hold-ups | worst publish() [ms] | latency p50 / p99 [ms] | deadline misses [%] (floor) | "
-              "lockstep 30 s wall [s] / round trip [ms] | recorder stalled 1 s: lossless | failsafe test |",
+              "lockstep 30 s wall [s] / round trip [ms] | recorder stall test: lossless | failsafe test |",
               "|---|---|---|---|---|---|---|---|"]
     for r in tr["variants"]:
         h, rt, ls = r["holdup"], r.get("realtime"), r.get("lockstep")
@@ -346,7 +346,10 @@ def transport_section(tr, repeat=None) -> list[str]:
                      + (f"{rt['latency_p50_ms']:.2f} / {rt['latency_p99_ms']:.2f} | {rt['miss_rate_pct']:.2f} "
                         f"({rt['floor_miss_rate_pct']:.2f}) | {ls['total_s']:.1f} / {ls['round_trip_ms']:.2f}"
                         if rt and ls else "- | - | -") + f" | {rep[0]} | {rep[1]} |")
-    return [*lines, ""]
+    stall_tests = {f"`{r['recorder_stall']['test']}`" if "test" in r["recorder_stall"]
+                   else "a recorder stopped for 1 s of wall time (the test before 2026-12-15)"
+                   for r in tr["variants"] if "recorder_stall" in r}
+    return [*lines, "", *(f"Recorder stall test: {t}." for t in sorted(stall_tests)), ""]
 
 
 def readme_block(flight) -> str:

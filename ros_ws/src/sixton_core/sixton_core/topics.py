@@ -18,7 +18,7 @@ CLOCK = "/clock"
 # Reliable streams: lockstep pairs every state with its command, so none may be dropped.
 STREAM_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 # Publishers keep a deep history, so that a reader that falls behind (the recorder on a busy
-# machine) still gets every sample re-sent: 1000 samples = 10 s of flight, about 2 s of wall time
+# machine) still gets every sample re-sent: 1000 samples = 10 s of flight, 1-2 s of wall time
 # in lockstep (docs/guide.md, "Topics").
 PUBLISH_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
 # The recorder's readers: ten times the writers' history. A reader's own keep-last queue that
