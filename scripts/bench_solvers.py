@@ -13,8 +13,12 @@ settings (sixton_mpc.controller.SolverSettings), with every speed-up switch (sca
 Jacobi, restart) and with none; then GPAD's iterations with each switch off alone and on alone
 (which ones pay off on these QPs); and GPAD's certified iteration bound over the MPC's operating
 envelope beside the measured worst case. GPAD's C-level numbers come from the pure C
-loop (gpad/tests/gpad_bench.c), the others from their Python bindings (their own overhead
-included, as a user would meet it). The C loop replays each sequence 5 times: the first pass is
+loop (gpad/tests/gpad_bench.c), the others' from their Python bindings (their own overhead
+included, as a user would meet it: labelled so). The fair comparison is C against C: DAQP's C
+core (its pinned source distribution, fetched and built by scripts/c_peers.py) runs in the same
+C program as GPAD on the same sequences, warm-started through its C API, double and float,
+each step's solution checked against DAQP's in double ("C level" in the output and in
+solvers.json). The C loop replays each sequence 5 times: the first pass is
 what a flight would see, a step's fastest pass is its cost without the host's interruptions.
 
 Writes bench_out/fig2_solver_times.png, bench_out/mpc_qp_times.png and bench_out/solvers.json.
@@ -34,6 +38,7 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_mpc" / "gpad"
+from c_peers import DAQP_VERSION, PeerError, build_peers  # noqa: E402  (scripts/c_peers.py)
 from sixton_mpc.controller import MpcController, SolverSettings  # noqa: E402
 from sixton_mpc.formulation import MpcSettings  # noqa: E402
 from sixton_mpc.qp_data import mpc_closed_loop_qps, paper_random_qp  # noqa: E402
@@ -44,7 +49,7 @@ EPS = 1e-3
 PASSES = 5
 # GPAD's speed-up switches and their letters in gpad_bench.c's switch string
 SWITCHES = {"scale_variables": "v", "scale_rows": "r", "remove_duplicates": "d", "jacobi": "j",
-            "adaptive_restart": "a"}
+            "adaptive_restart": "a", "polish": "p"}
 
 
 # --- peers ------------------------------------------------------------------------------------
@@ -195,19 +200,72 @@ def c_set_times(bench: Path, qps, repeats: int) -> list[float]:
     return [float(line.split()[9]) for line in out.splitlines() if line.startswith("qp ")]
 
 
-def c_seq(bench: Path, H, G, steps, precision: str, warm: bool, switches: str, passes: int = 1):
-    """GPAD's C loop over a closed loop's QPs: per step (first-pass seconds, iterations, status,
-    fastest of ``passes`` replays [s])."""
+def c_seq(bench: Path, H, G, steps, precision: str, warm: bool, switches: str, passes: int = 1,
+          solver: str = "gpad", program: str = "gpad_bench", solutions: bool = False):
+    """A solver's C loop over a closed loop's QPs: per step (first-pass seconds, iterations, status,
+    fastest of ``passes`` replays [s]), and with ``solutions`` the first pass's w per step."""
     with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as f:
         f.write(f"{len(H)} {len(G)}\n" + " ".join(f"{v:.17g}" for v in np.concatenate([H.ravel(), G.ravel()])) + "\n")
         f.write(f"{len(steps)}\n")
         for c, b in steps:
             f.write(" ".join(f"{v:.17g}" for v in np.concatenate([c, b])) + "\n")
-    out = subprocess.run([str(bench / f"gpad_bench_{precision}"), "seq", f.name, str(EPS), str(int(warm)),
-                          switches, str(passes)], capture_output=True, text=True, check=True).stdout
+    out = subprocess.run([str(bench / f"{program}_{precision}"), "seq", f.name, str(EPS), str(int(warm)),
+                          switches, str(passes), solver], capture_output=True, text=True, check=True).stdout
     rows = [line.split() for line in out.splitlines() if line.startswith("step ")]
-    return np.array([float(r[5]) for r in rows]), np.array([int(r[3]) for r in rows]), \
-        np.array([int(r[7]) for r in rows]), np.array([float(r[9]) for r in rows])
+    result = (np.array([float(r[5]) for r in rows]), np.array([int(r[3]) for r in rows]),
+              np.array([int(r[7]) for r in rows]), np.array([float(r[9]) for r in rows]))
+    return (*result, np.array([[float(v) for v in r[11:]] for r in rows])) if solutions else result
+
+
+# --- C against C: GPAD and DAQP's C core in one timing program ---------------------------------
+def accuracy_against(H, G, steps, w, w_ref) -> tuple[float, float]:
+    """Worst row violation max_i (G w - b)_i / max(1, |b_i|) and worst suboptimality
+    (V(w) - V(w_ref)) / max(1, |V(w_ref)|) over the steps; w_ref: DAQP's exact solutions in double."""
+    violation, suboptimality = 0.0, -np.inf
+    for (c, b), wk, rk in zip(steps, w, w_ref, strict=True):
+        violation = max(violation, float(np.max((G @ wk - b) / np.maximum(1.0, np.abs(b)))))
+        v, v_ref = 0.5 * wk @ H @ wk + c @ wk, 0.5 * rk @ H @ rk + c @ rk
+        suboptimality = max(suboptimality, float((v - v_ref) / max(1.0, abs(v_ref))))
+    return violation, suboptimality
+
+
+def part_c_level(peers: Path, H, G, steps) -> dict:
+    """GPAD (the MPC's settings, and without its exact finish) and DAQP 0.11.0 (warm-started through
+    its C API as daqp.Model does) in the same C loop, on the same sequence, double and float; every
+    step's solution checked against DAQP's in double. Times: each step's fastest of PASSES replays."""
+    mpc = switch_letters(SolverSettings())
+    variants = [("daqp", "-", "DAQP"), ("gpad", mpc, "GPAD"),
+                ("gpad", mpc.replace("p", "") or "-", "GPAD without polish")]
+    rows, ref = {}, None
+    for precision in ("double", "float"):
+        for solver, switches, label in variants:
+            t, it, st, best, w = c_seq(peers, H, G, steps, precision, True, switches, PASSES, solver=solver,
+                                       program="peer_bench", solutions=True)
+            ref = w if ref is None else ref
+            violation, suboptimality = accuracy_against(H, G, steps, w, ref)
+            rows[f"{label} {precision}"] = {
+                "solver": solver, "precision": precision, "switches": switches, "passes": PASSES,
+                **summarize(best, it), "first_pass": summarize(t, it), "not_solved": int(np.sum(st != 1)),
+                "max_violation_rel": violation, "max_suboptimality_rel": suboptimality,
+                "within_tolerance": bool(violation <= EPS and suboptimality <= EPS)}
+    ratios = {}
+    for precision in ("double", "float"):
+        g, d = rows[f"GPAD {precision}"], rows[f"DAQP {precision}"]
+        ratios[precision] = {"median": g["median_us"] / d["median_us"], "p99": g["p99_us"] / d["p99_us"]}
+        ratios[precision]["met"] = bool(ratios[precision]["median"] <= 1.0 and ratios[precision]["p99"] <= 2.0
+                                        and g["within_tolerance"] and g["not_solved"] == 0)
+    print(f"  C level (one program, same {len(steps)} QPs, warm, fastest of {PASSES} replays per step):")
+    print(f"{'solver':>28} | {'median us':>9} {'p99 us':>8} {'max us':>8} | {'med it':>6} {'p99 it':>6} "
+          f"{'max it':>6} | {'viol':>8} {'subopt':>8}")
+    for name, r in rows.items():
+        unsolved = f"  ({r['not_solved']} not solved)" if r["not_solved"] else ""
+        print(f"{name:>28} | {r['median_us']:9.2f} {r['p99_us']:8.2f} {r['max_us']:8.2f} | {r['median_it']:6.0f} "
+              f"{r['p99_it']:6.0f} {r['max_it']:6.0f} | {r['max_violation_rel']:8.1e} "
+              f"{r['max_suboptimality_rel']:8.1e}{unsolved}", flush=True)
+    for precision, q in ratios.items():
+        print(f"  GPAD/DAQP {precision}: median {q['median']:.2f} (target <= 1), p99 {q['p99']:.2f} (target <= 2): "
+              f"{'met' if q['met'] else 'NOT MET'}")
+    return {"rows": rows, "ratios": ratios, "daqp_version": DAQP_VERSION}
 
 
 # --- the two parts ----------------------------------------------------------------------------
@@ -260,8 +318,8 @@ def certified_bound(ncy: int, measured_max_iterations: int) -> dict:
     return row
 
 
-def part_mpc(bench: Path, seconds: float) -> tuple[dict, dict, dict]:
-    out, switch_rows, certified = {}, {}, {}
+def part_mpc(bench: Path, peers: Path, seconds: float) -> tuple[dict, dict, dict, dict]:
+    out, switch_rows, certified, c_level = {}, {}, {}, {}
     for ncy in (5, 20):
         H, G, steps = None, None, []
         for case in ("nominal", "wind", "battery"):
@@ -298,9 +356,10 @@ def part_mpc(bench: Path, seconds: float) -> tuple[dict, dict, dict]:
                 q = r["best_of_passes"]
                 print(f"{name:>28} | {q['median_us']:9.1f} {q['p99_us']:8.1f} {q['max_us']:8.1f} |", flush=True)
         out[f"{H.shape[0]}x{G.shape[0]}"] = rows
+        c_level[f"{H.shape[0]}x{G.shape[0]}"] = part_c_level(peers, H, G, steps)
         certified[f"{H.shape[0]}x{G.shape[0]}"] = certified_bound(ncy, int(rows["gpad C double warm"]["max_it"]))
         switch_rows[f"{H.shape[0]}x{G.shape[0]}"] = part_switches(H, G, steps)
-    return out, switch_rows, certified
+    return out, switch_rows, certified, c_level
 
 
 def switch_letters(settings) -> str:
@@ -379,9 +438,14 @@ def main() -> int:
     out.mkdir(exist_ok=True)
     bench = build_c_bench(out / "c_build")
     fig2 = part_fig2(args.sizes, bench)
-    mpc, switches, certified = part_mpc(bench, args.seconds)
+    try:
+        peers = build_peers(out / "c_build", out / "c_peers")
+    except PeerError as exc:
+        print(f"bench_solvers: {exc}")
+        return 1
+    mpc, switches, certified, c_level = part_mpc(bench, peers, args.seconds)
     (out / "solvers.json").write_text(json.dumps({"fig2": fig2, "mpc": mpc, "mpc_switches": switches,
-                                                  "mpc_certified": certified}, indent=2))
+                                                  "mpc_certified": certified, "c_level": c_level}, indent=2))
     plots(fig2, mpc, out)
     print(f"\nwrote {out / 'fig2_solver_times.png'}, {out / 'mpc_qp_times.png'}, {out / 'solvers.json'}")
     return 0

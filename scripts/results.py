@@ -163,13 +163,46 @@ def margins_section(mar) -> list[str]:
     return lines
 
 
+def c_level_section(sol) -> list[str]:
+    """GPAD against DAQP's C core in one C program (bench_solvers.py, "C level")."""
+    c_level = (sol or {}).get("c_level")
+    if not c_level:
+        return ["## GPAD against DAQP in C", "", "(no C-level figures in bench_out/solvers.json: run "
+                "scripts/bench_solvers.py)", ""]
+    first = next(iter(c_level.values()))
+    lines = ["## GPAD against DAQP in C (scripts/bench_solvers.py, C level)", "",
+             f"GPAD and DAQP {first['daqp_version']}'s C core (its source distribution, pinned, fetched and built "
+             "by scripts/c_peers.py) in one C program, on the same 3000 closed-loop QPs, warm-started (DAQP through "
+             "its C API as daqp.Model does it: daqp_update_ldp, then daqp_solve), each step timed as the fastest of "
+             f"{first['rows']['GPAD double']['passes']} replays; double and float (DAQP built with "
+             "DAQP_SINGLE_PRECISION). GPAD with the flags of its own builds (-O3), DAQP with its Python binding's. "
+             "Accuracy: every step's solution against DAQP's in double (row violation relative to max(1, |b_i|), "
+             "suboptimality relative to max(1, |V*|)). Targets: GPAD's median <= DAQP's and p99 <= 2x DAQP's, "
+             "within 1e-3 on every step. OSQP's C core: not measured (its source distribution builds through "
+             "CMake with a code generator; not attempted).", "",
+             "| size | solver | median [us] | p99 [us] | max [us] | iterations median / p99 / max | "
+             "worst violation / suboptimality | not solved |", "|---|---|---|---|---|---|---|---|"]
+    for size, block in c_level.items():
+        for name, r in block["rows"].items():
+            lines.append(f"| {size} | {name} | {r['median_us']:.2f} | {r['p99_us']:.2f} | {r['max_us']:.1f} | "
+                         f"{r['median_it']:.0f} / {r['p99_it']:.0f} / {r['max_it']:.0f} | "
+                         f"{r['max_violation_rel']:.1e} / {r['max_suboptimality_rel']:.1e} | {r['not_solved']} |")
+    lines += ["", "| size | precision | GPAD / DAQP median (target <= 1) | GPAD / DAQP p99 (target <= 2) | met |",
+              "|---|---|---|---|---|"]
+    for size, block in c_level.items():
+        for precision, q in block["ratios"].items():
+            lines.append(f"| {size} | {precision} | {q['median']:.2f} | {q['p99']:.2f} | "
+                         f"{'yes' if q['met'] else '**no**'} |")
+    return [*lines, ""]
+
+
 def solver_section(sol) -> list[str]:
     if sol is None:
         return ["## Solver", "", "(no bench_out/solvers.json: run scripts/bench_solvers.py)", ""]
     lines = ["## Solver on the MPC's QPs (scripts/bench_solvers.py)", "",
              "3000 closed-loop QPs of the paper profile (nominal, wind, battery), eps 1e-3. GPAD in its C "
-             "timing loop; the peers through their Python bindings (call overhead included: not the same level, "
-             "the fair C-level comparison is issue #18's). Best of 5 replays removes the host's interruptions.", "",
+             "timing loop; the peers through their Python bindings (call overhead included: not the same level; "
+             "the fair comparison is the C-level one above). Best of 5 replays removes the host's interruptions.", "",
              "| size | solver | median [us] | p99 [us] | max [us] | best-of-5 median / max [us] | iterations "
              "median / p99 / max |", "|---|---|---|---|---|---|---|"]
     for size, rows in sol["mpc"].items():
@@ -410,8 +443,8 @@ def main() -> int:
     camp = _load(bench, "campaigns.json")
     transport = _load(bench, "transport.json")
     repeat = _load(bench, "failsafe_repeat.json")
-    lines += (flight_section(flight) + envelope_section(env) + margins_section(mar) + solver_section(sol)
-              + shaping_section(sh) + campaigns_section(camp) + realtime_section(*realtime)
+    lines += (flight_section(flight) + envelope_section(env) + margins_section(mar) + c_level_section(sol)
+              + solver_section(sol) + shaping_section(sh) + campaigns_section(camp) + realtime_section(*realtime)
               + failsafe_section(_load(bench / "realtime", "failsafe.json"))
               + transport_section(transport, repeat) + standby_section(_load(bench, "standby.json")))
     out = Path(args.out)

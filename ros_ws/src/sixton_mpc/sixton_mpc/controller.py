@@ -59,6 +59,10 @@ class SolverSettings:
     # closed-loop QPs (scripts/bench_solvers.py).
     jacobi: bool = False
     adaptive_restart: bool = False
+    # GPAD's exact finish: the QP on the rows the duals hold active, solved directly and kept
+    # only if the exact certificate holds; GPAD's median and p99 solve times fall below 2x
+    # DAQP's in C with it (scripts/bench_solvers.py, "GPAD against DAQP in C").
+    polish: bool = True
 
     def validate(self) -> None:
         if self.solver not in ("gpad", "osqp"):
@@ -214,7 +218,7 @@ class MpcController:
                                      eps_v=solver.eps, max_iter=solver.max_iter, warm_start=solver.warm_start,
                                      scale_variables=solver.scale_variables, scale_rows=solver.scale_rows,
                                      remove_duplicates=solver.remove_duplicates, jacobi=solver.jacobi,
-                                     adaptive_restart=solver.adaptive_restart)
+                                     adaptive_restart=solver.adaptive_restart, polish=solver.polish)
             self._dtype = self._gpad.dtype
             # GPAD's complexity estimate over the operating envelope (see certification.py)
             lowest = None if self._cos_min is None else float(

@@ -73,6 +73,7 @@ SOLVER_FIELDS = {
     "remove_duplicates": ("GPAD merges duplicate rows", None, False),
     "jacobi": ("GPAD Jacobi dual preconditioning", None, False),
     "adaptive_restart": ("GPAD adaptive restart", None, False),
+    "polish": ("GPAD exact finish on the active rows, kept only when certified", None, False),
 }
 OBSERVER_FIELDS = {
     "observer_enabled": ("disturbance observer for offset-free tracking", None, False),

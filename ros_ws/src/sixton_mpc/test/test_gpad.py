@@ -229,7 +229,7 @@ def test_every_setting_gets_its_c_default():
     assert gpad.Solver(np.eye(2), np.eye(2)).settings == defaults
     assert set(defaults) == {"max_iter", "eps_g", "eps_v", "warm_start", "scale_variables", "scale_rows",
                              "remove_duplicates", "jacobi", "adaptive_restart", "infeasibility_check_every",
-                             "eps_infeasible", "dual_bound"}
+                             "eps_infeasible", "dual_bound", "polish"}
     assert defaults["eps_g"] == 1e-3 and defaults["max_iter"] == 2000
 
 
@@ -357,6 +357,52 @@ def test_mpc_qps_of_a_closed_loop_meet_tolerance(ncy, precision, eps):
         if info.status != gpad.SOLVED or violation > eps or suboptimality > eps:
             failures.append((k, info.status, info.iterations, violation, suboptimality))
     assert len(steps) >= 100 and failures == []
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_the_exact_finish_ends_steady_steps_without_iterating_and_never_changes_the_answer(precision):
+    """Warm-started on a closed loop's QPs, the exact finish (polish) solves most steps from the
+    previous step's active rows with no GPAD iteration at all; off, GPAD iterates on them. Both
+    ways every step is SOLVED within both tolerances of the reference, and the certified
+    iteration bound is the same (the finish never changes the iteration)."""
+    H, G, steps = mpc_closed_loop_qps(constraint_horizon=5, seconds=4.0, case="wind", every=2)
+    iterations, bounds = {}, {}
+    for polish in (True, False):
+        solver = gpad.Solver(H, G, precision=precision, polish=polish, adaptive_restart=False)
+        solver.certify(np.full(len(G), 0.05), 10.0)  # a bound for the comparison (margins assumed)
+        bounds[polish] = solver.iteration_bound
+        its, wrong = [], []
+        for k, (c, b) in enumerate(steps):
+            _, f_star = reference_solution(H, c, G, b)
+            w, info = solver.solve(c.astype(solver.dtype), b.astype(solver.dtype))
+            violation, suboptimality = accuracy(H, c, G, b, w, f_star)
+            if info.status != gpad.SOLVED or violation > 1e-3 or suboptimality > 1e-3:
+                wrong.append((k, info.status, violation, suboptimality))
+            assert polish or info.polish_steps == 0
+            its.append(info.iterations)
+        assert wrong == [], (polish, wrong)
+        iterations[polish] = np.array(its)
+    assert np.median(iterations[True]) == 0 and np.mean(iterations[True] == 0) > 0.8, iterations[True]
+    assert np.median(iterations[False]) >= 1
+    assert bounds[True] == bounds[False] > 0
+
+
+def test_a_wrong_warm_start_is_refused_by_the_certificate_not_returned():
+    """Duals that hold the wrong rows active (every row, none, four at random) seed the exact finish with a
+    wrong working set: the result is still the QP's solution (the finish repairs the set or the
+    iteration takes over; nothing uncertified comes back)."""
+    rng = np.random.default_rng(5)
+    for _ in range(40):
+        H, c, G, b = paper_random_qp(8, rng)
+        _, f_star = reference_solution(H, c, G, b)
+        subset = np.zeros(len(G))
+        subset[rng.choice(len(G), 4, replace=False)] = 1.0  # 4 rows, most of them wrong
+        for seed in (np.full(len(G), 1.0), np.zeros(len(G)), subset):
+            solver = gpad.Solver(H, G, max_iter=200_000)
+            solver.set_duals(seed)
+            w, info = solver.solve(c, b)
+            violation, suboptimality = accuracy(H, c, G, b, w, f_star)
+            assert info.status == gpad.SOLVED and violation <= 1e-3 and suboptimality <= 1e-3, (info, violation)
 
 
 def _float_rounded(*arrays):

@@ -36,6 +36,13 @@ typedef double gpad_cert_real;
 #define GPAD_CERT_EPS_MACHINE 2.220446049250313e-16
 #define GPAD_UNCERTIFIED_PATIENCE 25
 
+/* The exact finish (settings.polish): working-row changes per try, tries per solve after the
+ * first, and the iterations the active rows must hold before a try. Worst-case cost of a solve:
+ * the certified iterations plus (1 + GPAD_POLISH_TRIES) x GPAD_POLISH_STEPS x O(m n + n^3). */
+#define GPAD_POLISH_STEPS 4
+#define GPAD_POLISH_TRIES 3
+#define GPAD_POLISH_SETTLED 3
+
 /* Index type: QPs of a flight controller are small; int is wide enough and cheap on ARM. */
 typedef int gpad_int;
 

@@ -29,7 +29,7 @@ static PyTypeObject InfoType;
 
 /* SolveInfo's fields, by name: the index of each is its enum entry (one table, one order) */
 enum info_field {
-    INFO_STATUS, INFO_STATUS_TEXT, INFO_ITERATIONS, INFO_RESTARTS, INFO_OBJECTIVE, INFO_MAX_VIOLATION, INFO_GAP,
+    INFO_STATUS, INFO_STATUS_TEXT, INFO_ITERATIONS, INFO_RESTARTS, INFO_POLISH_STEPS, INFO_OBJECTIVE, INFO_MAX_VIOLATION, INFO_GAP,
     INFO_SOLVE_TIME, INFO_DUAL_NORM, INFO_FIELD_COUNT
 };
 static PyStructSequence_Field info_fields[INFO_FIELD_COUNT + 1] = {
@@ -37,6 +37,7 @@ static PyStructSequence_Field info_fields[INFO_FIELD_COUNT + 1] = {
     [INFO_STATUS_TEXT] = {"status_text", "the status in words"},
     [INFO_ITERATIONS] = {"iterations", "iterations taken"},
     [INFO_RESTARTS] = {"restarts", "momentum restarts taken"},
+    [INFO_POLISH_STEPS] = {"polish_steps", "working-row changes of the exact finish (setting polish)"},
     [INFO_OBJECTIVE] = {"objective", "1/2 w'Hw + c'w at the returned w"},
     [INFO_MAX_VIOLATION] = {"max_violation", "max_i (G w - b)_i >= 0, original units"},
     [INFO_GAP] = {"gap", "certified V(w) - V* upper bound, -1 if not certified"},
@@ -75,6 +76,7 @@ static const field_spec setting_fields[] = {
     {"infeasibility_check_every", F_INT, offsetof(gpad_settings, infeasibility_check_every)},
     {"eps_infeasible", F_REAL, offsetof(gpad_settings, eps_infeasible)},
     {"dual_bound", F_REAL, offsetof(gpad_settings, dual_bound)},
+    {"polish", F_FLAG, offsetof(gpad_settings, polish)},
 };
 #define N_SETTINGS (sizeof setting_fields / sizeof setting_fields[0])
 
@@ -294,6 +296,7 @@ static PyObject *Solver_solve(SolverObject *self, PyObject *args) {
     PyStructSequence_SET_ITEM(info_obj, INFO_STATUS_TEXT, PyUnicode_FromString(gpad_status_message(info.status)));
     PyStructSequence_SET_ITEM(info_obj, INFO_ITERATIONS, PyLong_FromLong(info.iterations));
     PyStructSequence_SET_ITEM(info_obj, INFO_RESTARTS, PyLong_FromLong(info.restarts));
+    PyStructSequence_SET_ITEM(info_obj, INFO_POLISH_STEPS, PyLong_FromLong(info.polish_steps));
     PyStructSequence_SET_ITEM(info_obj, INFO_OBJECTIVE, PyFloat_FromDouble(info.objective));
     PyStructSequence_SET_ITEM(info_obj, INFO_MAX_VIOLATION, PyFloat_FromDouble(info.max_violation));
     PyStructSequence_SET_ITEM(info_obj, INFO_GAP, PyFloat_FromDouble(info.gap));

@@ -38,6 +38,8 @@ struct gpad_solver {
     gpad_real *row_alpha;       /* ||G_i||_2 */
     /* reduced rows */
     gpad_real *g_red;           /* G~ (mr x n) */
+    gpad_real *g_red_t;         /* G~' (n x mr): the residual passes run down its columns, one
+                                   independent sum per row, which the compiler vectorises */
     gpad_real *p_t;             /* P' = -(H~^-1 G~')' (mr x n): row r is column r of P */
     gpad_real *row_scale;       /* s_r */
     gpad_real *b_red, *tol_red;
@@ -45,7 +47,17 @@ struct gpad_solver {
     /* the exact certificate (gpad_cert_real, double in both builds): the caller's H (symmetrised)
      * and G, H's Cholesky factor, a bound on its condition number, scratch */
     gpad_cert_real *cert_h, *cert_l, *cert_g, *cert_q, *cert_y;
+    gpad_cert_real *cert_g_l1;  /* ||G_i||_1: bounds each row's rounding without a second sum */
+    gpad_cert_real *cert_gt;    /* G' (n x m), for the certificate's row pass (as g_red_t) */
+    gpad_cert_real *cert_res;   /* its residuals (m) */
     gpad_real *w_cert;          /* a candidate in original variables (n) */
+    /* the exact finish (settings.polish): the working rows, their dual Hessian and duals */
+    gpad_int *act;              /* reduced rows held as equalities (n at most) */
+    gpad_real *kkt;             /* M_AA = G~_A H~^-1 G~_A' (n x n), factored in place */
+    gpad_real *kkt_y;           /* duals of the working rows (n) */
+    gpad_real *lam_polish;      /* the duals of a polished point in all reduced rows (m) */
+    gpad_int *kkt_rows;         /* the rows kkt holds the factor of (n), kkt_count of them; -1: none */
+    gpad_int kkt_count;
 };
 
 /* ---------------------------------------------------------------------------------------- */
@@ -73,10 +85,12 @@ static size_t layout_bytes(gpad_int n, gpad_int m) {
     size_t total = align_up(sizeof(struct gpad_solver)) + ALIGN_BYTES; /* + alignment slack */
     total += align_up(nn * r) * 6u + align_up(nn * nn * r) * 4u;      /* n arrays, H~, H~^-1, 2 scratch */
     total += align_up(mm * sizeof(gpad_int)) * 2u + align_up(mm * r);  /* row_group, row_tight, row_alpha */
-    total += align_up(mm * nn * r) * 2u;                             /* G~, P' */
+    total += align_up(mm * nn * r) * 3u;                             /* G~, G~', P' */
     total += align_up(mm * r) * 11u;                                 /* per reduced row */
     total += align_up(nn * nn * sizeof(gpad_cert_real)) * 2u + align_up(mm * nn * sizeof(gpad_cert_real)) +
-             align_up(nn * sizeof(gpad_cert_real)) * 3u + align_up(nn * r); /* the exact certificate */
+             align_up(nn * sizeof(gpad_cert_real)) * 3u + align_up(nn * r) +
+             align_up(mm * sizeof(gpad_cert_real)) * 2u + align_up(mm * nn * sizeof(gpad_cert_real)); /* the exact certificate */
+    total += align_up(nn * sizeof(gpad_int)) * 2u + align_up(nn * nn * r) + align_up(nn * r) + align_up(mm * r); /* polish */
     return total;
 }
 
@@ -102,6 +116,7 @@ void gpad_default_settings(gpad_settings *s) {
     s->infeasibility_check_every = GPAD_DEFAULT_INFEASIBILITY_CHECK_EVERY;
     s->eps_infeasible = GPAD_DEFAULT_EPS_INFEASIBLE;
     s->dual_bound = GPAD_DEFAULT_DUAL_BOUND;
+    s->polish = GPAD_DEFAULT_POLISH;
 }
 
 static int is_flag(int v) { return v == 0 || v == 1; }
@@ -133,6 +148,7 @@ int gpad_validate_settings(const gpad_settings *s, const char **bad_field) {
     else if (s->infeasibility_check_every < 1) bad = "infeasibility_check_every";
     else if (!(s->eps_infeasible > 0) || !is_finite(s->eps_infeasible)) bad = "eps_infeasible";
     else if (!is_finite(s->dual_bound)) bad = "dual_bound";
+    else if (!is_flag(s->polish)) bad = "polish";
     if (bad_field) *bad_field = bad;
     return bad ? GPAD_ERR_BAD_SETTINGS : GPAD_OK;
 }
@@ -163,7 +179,7 @@ static int is_finite_cert(gpad_cert_real v) {
 }
 
 /* In-place Cholesky A = L L' (lower triangle of a; 0 if not positive definite) and
- * x <- L^-1 x (forward), x <- L'^-1 x (backward), for one real type: defined once for the
+ * x <- L^-1 x (forward), x <- L'^-1 x (backward), L's diagonal stored as its reciprocal, for one real type: defined once for the
  * iteration's gpad_real and once for the certificate's gpad_cert_real. */
 #define GPAD_DEFINE_CHOLESKY(suffix, real, root, finite)                                             \
     static int cholesky##suffix(real *a, gpad_int n) {                                               \
@@ -172,12 +188,12 @@ static int is_finite_cert(gpad_cert_real v) {
             real diag = a[(size_t)j * n + j];                                                        \
             for (k = 0; k < j; ++k) diag -= a[(size_t)j * n + k] * a[(size_t)j * n + k];             \
             if (!(diag > 0) || !finite(diag)) return 0;                                              \
-            diag = root(diag);                                                                       \
-            a[(size_t)j * n + j] = diag;                                                             \
+            diag = 1 / root(diag);                                                                   \
+            a[(size_t)j * n + j] = diag; /* the diagonal holds 1 / L_jj: no division per solve */   \
             for (i = j + 1; i < n; ++i) {                                                            \
                 real t = a[(size_t)i * n + j];                                                       \
                 for (k = 0; k < j; ++k) t -= a[(size_t)i * n + k] * a[(size_t)j * n + k];            \
-                a[(size_t)i * n + j] = t / diag;                                                     \
+                a[(size_t)i * n + j] = t * diag;                                                     \
             }                                                                                        \
         }                                                                                            \
         return 1;                                                                                    \
@@ -187,7 +203,7 @@ static int is_finite_cert(gpad_cert_real v) {
         for (i = 0; i < n; ++i) {                                                                    \
             real t = x[i];                                                                           \
             for (k = 0; k < i; ++k) t -= l[(size_t)i * n + k] * x[k];                                \
-            x[i] = t / l[(size_t)i * n + i];                                                         \
+            x[i] = t * l[(size_t)i * n + i];                                                         \
         }                                                                                            \
     }                                                                                                \
     static void backward##suffix(const real *l, real *x, gpad_int n) {                               \
@@ -195,7 +211,7 @@ static int is_finite_cert(gpad_cert_real v) {
         for (i = n - 1; i >= 0; --i) {                                                               \
             real t = x[i];                                                                           \
             for (k = i + 1; k < n; ++k) t -= l[(size_t)k * n + i] * x[k];                            \
-            x[i] = t / l[(size_t)i * n + i];                                                         \
+            x[i] = t * l[(size_t)i * n + i];                                                         \
         }                                                                                            \
     }
 
@@ -267,6 +283,7 @@ static int carve_all(gpad_solver *s, carver *cv) {
     if (!(s->row_tight = (gpad_int *)carve(cv, m * sizeof(gpad_int)))) return 0;
     if (!(s->row_alpha = (gpad_real *)carve(cv, m * r))) return 0;
     if (!(s->g_red = (gpad_real *)carve(cv, m * n * r))) return 0;
+    if (!(s->g_red_t = (gpad_real *)carve(cv, m * n * r))) return 0;
     if (!(s->p_t = (gpad_real *)carve(cv, m * n * r))) return 0;
     for (i = 0; i < sizeof mvec / sizeof mvec[0]; ++i)
         if (!(*mvec[i] = (gpad_real *)carve(cv, m * r))) return 0;
@@ -274,8 +291,17 @@ static int carve_all(gpad_solver *s, carver *cv) {
     if (!(s->cert_l = (gpad_cert_real *)carve(cv, n * n * sizeof(gpad_cert_real)))) return 0;
     if (!(s->cert_g = (gpad_cert_real *)carve(cv, m * n * sizeof(gpad_cert_real)))) return 0;
     if (!(s->cert_q = (gpad_cert_real *)carve(cv, n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_g_l1 = (gpad_cert_real *)carve(cv, m * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_gt = (gpad_cert_real *)carve(cv, m * n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_res = (gpad_cert_real *)carve(cv, m * sizeof(gpad_cert_real)))) return 0;
     if (!(s->cert_y = (gpad_cert_real *)carve(cv, 2 * n * sizeof(gpad_cert_real)))) return 0;
     if (!(s->w_cert = (gpad_real *)carve(cv, n * r))) return 0;
+    if (!(s->act = (gpad_int *)carve(cv, n * sizeof(gpad_int)))) return 0;
+    if (!(s->kkt_rows = (gpad_int *)carve(cv, n * sizeof(gpad_int)))) return 0;
+    s->kkt_count = -1;
+    if (!(s->kkt = (gpad_real *)carve(cv, n * n * r))) return 0;
+    if (!(s->kkt_y = (gpad_real *)carve(cv, n * r))) return 0;
+    if (!(s->lam_polish = (gpad_real *)carve(cv, m * r))) return 0;
     return 1;
 }
 
@@ -423,6 +449,8 @@ static void setup_rows(gpad_solver *s, const gpad_real *G) {
             s->row_scale[r] *= f;
         }
     }
+    for (r = 0; r < s->mr; ++r)
+        for (j = 0; j < n; ++j) s->g_red_t[(size_t)j * s->mr + r] = s->g_red[(size_t)r * n + j];
 }
 
 /* Phase 5: L = ||G~ H~^-1 G~'||_2 = lambda_max(L^-1 G~'G~ L^-T), an n x n eigenproblem, taken a
@@ -481,6 +509,11 @@ static int setup_certificate(gpad_solver *s, const gpad_real *H, const gpad_real
         for (j = 0; j < n; ++j)
             s->cert_h[(size_t)i * n + j] = 0.5 * ((gpad_cert_real)H[(size_t)i * n + j] + (gpad_cert_real)H[(size_t)j * n + i]);
     for (i = 0; i < s->m * n; ++i) s->cert_g[i] = (gpad_cert_real)G[i];
+    for (i = 0; i < s->m; ++i) {
+        s->cert_g_l1[i] = 0;
+        for (j = 0; j < n; ++j) s->cert_g_l1[i] += fabs(s->cert_g[(size_t)i * n + j]);
+        for (j = 0; j < n; ++j) s->cert_gt[(size_t)j * s->m + i] = s->cert_g[(size_t)i * n + j];
+    }
     memcpy(a, s->cert_h, (size_t)n * n * sizeof(gpad_cert_real));
     if (!cholesky_cert(a, n)) return GPAD_ERR_NOT_POSITIVE_DEFINITE;
     return GPAD_OK;
@@ -551,6 +584,17 @@ void gpad_reset_duals(gpad_solver *s) {
     s->has_duals = 0;
 }
 
+/* res <- G~ w - b~, column by column of G~' (mr independent sums: vectorised) */
+static void row_residuals(const gpad_solver *s, const gpad_real *w, gpad_real *res) {
+    gpad_int mr = s->mr, r, j;
+    for (r = 0; r < mr; ++r) res[r] = -s->b_red[r];
+    for (j = 0; j < s->n; ++j) {
+        const gpad_real *gt = s->g_red_t + (size_t)j * mr;
+        gpad_real wj = w[j];
+        for (r = 0; r < mr; ++r) res[r] += gt[r] * wj;
+    }
+}
+
 /* w_out <- w0 + P y ; res <- G~ w_out - b~ */
 static void primal_from_duals(const gpad_solver *s, const gpad_real *y, gpad_real *w_out, gpad_real *res) {
     gpad_int n = s->n, r, j;
@@ -561,7 +605,7 @@ static void primal_from_duals(const gpad_solver *s, const gpad_real *y, gpad_rea
         if (yr == 0) continue;
         for (j = 0; j < n; ++j) w_out[j] += p[j] * yr;
     }
-    for (r = 0; r < s->mr; ++r) res[r] = dot(s->g_red + (size_t)r * n, w_out, n) - s->b_red[r];
+    row_residuals(s, w_out, res);
 }
 
 /* max_r (res_r - tol_r): <= 0 means every row is within tolerance */
@@ -619,19 +663,26 @@ static void cert_solve(const gpad_cert_real *l, gpad_cert_real *x, gpad_int n) {
 static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_real *c, const gpad_real *b,
                          const gpad_real *lam, gpad_cert_real *gap, gpad_cert_real *violation) {
     gpad_int n = s->n, i, j, r;
-    gpad_cert_real *q = s->cert_q, *y = s->cert_y, *res = s->cert_y + n;
+    gpad_cert_real *q = s->cert_q, *y = s->cert_y, *res = s->cert_y + n, *rows = s->cert_res;
     gpad_cert_real eps_g = s->settings.eps_g, eps_v = s->settings.eps_v, worst = 0, v = 0, v_mag = 0;
     gpad_cert_real lb = 0, lb_mag = 0, q_err = 0, yhy = 0, yhy_mag = 0, yr = 0, yr_mag = 0, corr = 0, lower, margin;
     gpad_cert_real gamma = 2.0 * (gpad_cert_real)(n + s->m + 4) * GPAD_CERT_EPS_MACHINE, smallest = 0;
     int rows_ok = 1;
+    gpad_cert_real w_max = 0;
+    for (j = 0; j < n; ++j) {
+        q[j] = w[j]; /* w in the certificate's type, once */
+        if (fabs(q[j]) > w_max) w_max = fabs(q[j]);
+    }
+    for (i = 0; i < s->m; ++i) rows[i] = -(gpad_cert_real)b[i];
+    for (j = 0; j < n; ++j) { /* G w - b down the columns of G' (vectorised, as row_residuals) */
+        const gpad_cert_real *gt = s->cert_gt + (size_t)j * s->m;
+        gpad_cert_real wj = q[j];
+        for (i = 0; i < s->m; ++i) rows[i] += gt[i] * wj;
+    }
     for (i = 0; i < s->m; ++i) {
-        const gpad_cert_real *g = s->cert_g + (size_t)i * n;
-        gpad_cert_real t = -(gpad_cert_real)b[i], mag = GPAD_FABS(b[i]), bi = b[i];
-        for (j = 0; j < n; ++j) {
-            gpad_cert_real gw = g[j] * (gpad_cert_real)w[j];
-            t += gw;
-            mag += fabs(gw);
-        }
+        gpad_cert_real t = rows[i], bi = b[i];
+        /* the sum's magnitudes, bounded without a second sum: |b_i| + ||G_i||_1 ||w||_inf */
+        gpad_cert_real mag = fabs(bi) + s->cert_g_l1[i] * w_max;
         if (t > worst) worst = t;
         /* the row within its tolerance after its own rounding */
         if (t + gamma * mag > eps_g * (fabs(bi) > 1 ? fabs(bi) : 1)) rows_ok = 0;
@@ -704,15 +755,17 @@ static int solve_prepare(gpad_solver *s, const gpad_real *c, const gpad_real *b,
     for (i = 0; i < n; ++i) s->w0[i] = -dot(s->h_inv + (size_t)i * n, s->c_scaled, n);
     for (r = 0; r < mr; ++r) s->b_red[r] = s->tol_red[r] = -1;
     for (i = 0; i < s->m; ++i) {
-        gpad_real alpha = s->row_alpha[i], bound, tol;
+        gpad_real bound, tol;
         gpad_real mag = GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1;
         r = s->row_group[i];
         if (r < 0) { /* 0 <= b_i: nothing to iterate on, but it may be violated */
             if (b[i] < -eps_g * mag) return 1;
             continue;
         }
-        bound = b[i] / alpha;
-        tol = mag / alpha;
+        /* division, not a stored reciprocal: in float the 1-ulp difference flipped one of
+         * test_gpad.py's mixed-scale QPs from solved to the 200000-iteration cap */
+        bound = b[i] / s->row_alpha[i];
+        tol = mag / s->row_alpha[i];
         if (s->tol_red[r] < 0 || bound < s->b_red[r]) {
             s->b_red[r] = bound;
             s->row_tight[r] = i;
@@ -882,8 +935,104 @@ static int solve_infeasible(gpad_solver *s, const gpad_real *b) {
     return found;
 }
 
+/* Phase 8 (the exact finish, settings.polish): the rows that `seed` holds active (duals > 0)
+ * taken as equalities: the equality-constrained QP's duals solve M_AA y = G~_A w0 - b~_A
+ * (M = G~ H~^-1 G~', Cholesky of at most n x n), w = w0 + P_A y. A negative dual leaves the
+ * working rows, else the most violated row joins them (one change per step, at most
+ * GPAD_POLISH_STEPS steps, each O(mr n)); a point with every dual >= 0 and every row within
+ * tolerance goes to the exact certificate (certify_exact, with y as its witness) and is returned
+ * only if that holds. Returns 1 then (w, info set, y kept as the next warm start), else 0 and
+ * leaves the iteration's state untouched (scratch: w_z, res_z, the polish arrays). */
+/* The exact finish's candidate w_z with the working rows' duals kkt_y: returned (1) only if the
+ * exact certificate holds, y then kept as the next warm start. */
+static int polish_accept(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real *w, gpad_info *info) {
+    gpad_int n = s->n, mr = s->mr, i;
+    gpad_cert_real gap = 0, violation = 0;
+    memset(s->lam_polish, 0, (size_t)mr * sizeof(gpad_real));
+    for (i = 0; i < s->kkt_count; ++i) s->lam_polish[s->kkt_rows[i]] = s->kkt_y[i];
+    for (i = 0; i < n; ++i) s->w_cert[i] = s->d[i] * s->w_z[i];
+    if (!certify_exact(s, s->w_cert, c, b, s->lam_polish, &gap, &violation)) return 0;
+    memcpy(w, s->w_cert, (size_t)n * sizeof(gpad_real));
+    memcpy(s->lam, s->lam_polish, (size_t)mr * sizeof(gpad_real));
+    s->has_duals = 1;
+    info->status = GPAD_SOLVED;
+    info->objective = objective(s->h_scaled, s->c_scaled, s->w_z, n);
+    info->gap = (gpad_real)gap;
+    info->max_violation = (gpad_real)(violation > 0 ? violation : 0);
+    info->dual_norm = GPAD_SQRT(dot(s->lam, s->lam, mr));
+    return 1;
+}
+
+static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *c, const gpad_real *b,
+                        gpad_real *w, gpad_info *info) {
+    gpad_int n = s->n, mr = s->mr, na = 0, r, i, k, j, step;
+    for (r = 0; r < mr; ++r)
+        if (seed[r] > 0) {
+            if (na == n) return 0; /* more than n rows active: degenerate, leave it to the iteration */
+            s->act[na++] = r;
+        }
+    for (step = 0; step < GPAD_POLISH_STEPS; ++step) {
+        gpad_real worst = 0, dual_min = 0;
+        gpad_int worst_row = -1, dual_min_at = -1;
+        int kept = 1; /* the factor of these rows was kept: they are likely the optimal ones */
+        ++info->polish_steps;
+        /* M_AA's factor: kept from the last step or solve while the working rows are the same
+         * (in a steady flight they are: the factor is then no work at all) */
+        if (na != s->kkt_count || memcmp(s->act, s->kkt_rows, (size_t)na * sizeof(gpad_int)) != 0) {
+            s->kkt_count = -1;
+            kept = 0;
+            for (i = 0; i < na; ++i) {
+                const gpad_real *gi = s->g_red + (size_t)s->act[i] * n;
+                for (k = 0; k <= i; ++k)
+                    s->kkt[(size_t)i * na + k] = s->kkt[(size_t)k * na + i] = -dot(gi, s->p_t + (size_t)s->act[k] * n, n);
+            }
+            if (na > 0 && !cholesky(s->kkt, na)) return 0; /* dependent working rows */
+            memcpy(s->kkt_rows, s->act, (size_t)na * sizeof(gpad_int));
+            s->kkt_count = na;
+        }
+        for (i = 0; i < na; ++i) s->kkt_y[i] = dot(s->g_red + (size_t)s->act[i] * n, s->w0, n) - s->b_red[s->act[i]];
+        if (na > 0) {
+            forward(s->kkt, s->kkt_y, na);
+            backward(s->kkt, s->kkt_y, na);
+        }
+        for (i = 0; i < na; ++i)
+            if (s->kkt_y[i] < dual_min) dual_min = s->kkt_y[i], dual_min_at = i;
+        if (dual_min_at >= 0) { /* the most negative dual's row leaves */
+            for (i = dual_min_at; i + 1 < na; ++i) s->act[i] = s->act[i + 1];
+            --na;
+            continue;
+        }
+        memcpy(s->w_z, s->w0, (size_t)n * sizeof(gpad_real));
+        for (i = 0; i < na; ++i) {
+            const gpad_real *p = s->p_t + (size_t)s->act[i] * n;
+            for (j = 0; j < n; ++j) s->w_z[j] += p[j] * s->kkt_y[i];
+        }
+        /* rows that held before go straight to the exact certificate (it checks every row);
+         * new ones, or a refusal, first look for the most violated reduced row */
+        if (!kept || !polish_accept(s, c, b, w, info)) {
+            row_residuals(s, s->w_z, s->res_z);
+            for (r = 0; r < mr; ++r)
+                if (s->res_z[r] - s->tol_red[r] > worst) worst = s->res_z[r] - s->tol_red[r], worst_row = r;
+            if (worst_row < 0) return kept ? 0 : polish_accept(s, c, b, w, info);
+            if (na == n) return 0; /* no room for another row */
+        } else
+            return 1;
+        s->act[na++] = worst_row; /* the most violated row joins */
+    }
+    return 0;
+}
+
+/* Do a and b hold the same rows active (> 0)? */
+static int same_active_rows(const gpad_real *a, const gpad_real *b, gpad_int mr) {
+    gpad_int r;
+    for (r = 0; r < mr; ++r)
+        if ((a[r] > 0) != (b[r] > 0)) return 0;
+    return 1;
+}
+
 int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real *w, gpad_info *info) {
     gpad_int it, uncertified = 0; /* passes of the working-precision tests the exact certificate refused */
+    gpad_int stable = 0, polish_tries = 0; /* iterations the active rows held; exact finishes tried */
     gpad_real theta = 1, theta_prev = 1, eps_v;
     gpad_info local;
     if (!info) info = &local;
@@ -899,6 +1048,8 @@ int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real
     }
     eps_v = solve_aim_inside(s, s->settings.eps_g, s->settings.eps_v);
     solve_start_duals(s);
+    /* the exact finish first from the warm start's rows (zero iterations when they still hold) */
+    if (s->settings.polish && solve_polish(s, s->lam, c, b, w, info)) return GPAD_OK;
     for (it = 0; it < s->settings.max_iter; ++it) {
         int outcome;
         solve_dual_step(s, theta, theta_prev);
@@ -906,6 +1057,13 @@ int gpad_solve(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real
         outcome = solve_certify(s, eps_v, c, b, w, info, uncertified + 1 >= GPAD_UNCERTIFIED_PATIENCE);
         if (outcome == 1) return GPAD_OK;
         uncertified += outcome == 2;
+        /* and again once the iteration's active rows have settled */
+        stable = same_active_rows(s->lam_next, s->lam, s->mr) ? stable + 1 : 0;
+        if (s->settings.polish && stable >= GPAD_POLISH_SETTLED && polish_tries < GPAD_POLISH_TRIES) {
+            ++polish_tries;
+            stable = 0;
+            if (solve_polish(s, s->lam_next, c, b, w, info)) return GPAD_OK;
+        }
         solve_advance(s, &theta, &theta_prev, info);
         if ((it + 1) % s->settings.infeasibility_check_every == 0 && s->mr > 0 && solve_infeasible(s, b)) {
             info->status = GPAD_PRIMAL_INFEASIBLE;
