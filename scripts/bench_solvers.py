@@ -232,15 +232,26 @@ def accuracy_against(H, G, steps, w, w_ref) -> tuple[float, float]:
 def part_c_level(peers: Path, H, G, steps) -> dict:
     """GPAD (the MPC's settings, and without its exact finish) and DAQP 0.11.0 (warm-started through
     its C API as daqp.Model does) in the same C loop, on the same sequence, double and float; every
-    step's solution checked against DAQP's in double. Times: each step's fastest of PASSES replays."""
+    step's solution checked against DAQP's in double. Times: each step's fastest of PASSES replays,
+    the solvers' replays interleaved."""
     mpc = switch_letters(SolverSettings())
     variants = [("daqp", "-", "DAQP"), ("gpad", mpc, "GPAD"),
                 ("gpad", mpc.replace("p", "") or "-", "GPAD without polish")]
     rows, ref = {}, None
     for precision in ("double", "float"):
+        # the replays interleaved, solver by solver (DAQP, GPAD, ... then again): a slow spell of
+        # the host lands on every solver alike instead of on whichever ran during it. Each run
+        # replays the sequence twice and keeps a step's faster pass, so no step is timed cold.
+        runs = {label: [] for _, _, label in variants}
+        for _ in range(PASSES):
+            for solver, switches, label in variants:
+                runs[label].append(c_seq(peers, H, G, steps, precision, True, switches, 2, solver=solver,
+                                         program="peer_bench", solutions=True))
         for solver, switches, label in variants:
-            t, it, st, best, w = c_seq(peers, H, G, steps, precision, True, switches, PASSES, solver=solver,
-                                       program="peer_bench", solutions=True)
+            t, it, st, _, w = runs[label][0]
+            if any(not np.array_equal(r[1], it) for r in runs[label]):
+                raise RuntimeError(f"{label} {precision}: a replay took other iterations than the first")
+            best = np.min([r[3] for r in runs[label]], axis=0)
             ref = w if ref is None else ref
             violation, suboptimality = accuracy_against(H, G, steps, w, ref)
             rows[f"{label} {precision}"] = {
@@ -254,7 +265,7 @@ def part_c_level(peers: Path, H, G, steps) -> dict:
         ratios[precision] = {"median": g["median_us"] / d["median_us"], "p99": g["p99_us"] / d["p99_us"]}
         ratios[precision]["met"] = bool(ratios[precision]["median"] <= 1.0 and ratios[precision]["p99"] <= 2.0
                                         and g["within_tolerance"] and g["not_solved"] == 0)
-    print(f"  C level (one program, same {len(steps)} QPs, warm, fastest of {PASSES} replays per step):")
+    print(f"  C level (one program, same {len(steps)} QPs, warm, fastest of {PASSES} interleaved replays per step):")
     print(f"{'solver':>28} | {'median us':>9} {'p99 us':>8} {'max us':>8} | {'med it':>6} {'p99 it':>6} "
           f"{'max it':>6} | {'viol':>8} {'subopt':>8}")
     for name, r in rows.items():

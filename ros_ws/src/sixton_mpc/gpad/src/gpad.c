@@ -35,6 +35,8 @@ struct gpad_solver {
     /* original rows */
     gpad_int *row_group;        /* reduced row of original row i, -1 for a zero row */
     gpad_int *row_tight;        /* per reduced row: the original row whose bound is tightest */
+    gpad_int *members;          /* original rows grouped by reduced row (m), zero rows last */
+    gpad_int *member_start;     /* reduced row r's members: members[member_start[r] .. [r+1]) (m+1) */
     gpad_real *row_alpha;       /* ||G_i||_2 */
     /* reduced rows */
     gpad_real *g_red;           /* G~ (mr x n) */
@@ -48,12 +50,21 @@ struct gpad_solver {
      * and G, H's Cholesky factor, a bound on its condition number, scratch */
     gpad_cert_real *cert_h, *cert_l, *cert_g, *cert_q, *cert_y;
     gpad_cert_real *cert_g_l1;  /* ||G_i||_1: bounds each row's rounding without a second sum */
-    gpad_cert_real *cert_gt;    /* G' (n x m), for the certificate's row pass (as g_red_t) */
-    gpad_cert_real *cert_res;   /* its residuals (m) */
+    gpad_cert_real *cert_ut;    /* the merged rows' unit directions u_r in double, transposed
+                                   (n x mr): the row pass computes u_r . w once per merged row */
+    gpad_cert_real *cert_a;     /* per original row: a_i = G_i . u_r (m) */
+    gpad_cert_real *cert_dev;   /* per original row: >= ||G_i - a_i u_r||_1, its rounding included (m) */
+    gpad_cert_real *cert_hinv;  /* H^-1 (n x n) from cert_l: the dual bound's y = H^-1 q as one
+                                   matrix-vector product (the bound is exact for any y: see
+                                   certify_exact), not two chains of triangular solves */
+    gpad_cert_real *cert_res;   /* u_r . w per merged row (m) */
     gpad_real *w_cert;          /* a candidate in original variables (n) */
     /* the exact finish (settings.polish): the working rows, their dual Hessian and duals */
     gpad_int *act;              /* reduced rows held as equalities (n at most) */
     gpad_real *kkt;             /* M_AA = G~_A H~^-1 G~_A' (n x n), factored in place */
+    gpad_real *kkt_inv;         /* its inverse (n x n), formed when the factor is: a kept factor
+                                   then costs one matrix-vector product per solve */
+    gpad_real *kkt_rhs;         /* G~_A w0 - b~_A (n) */
     gpad_real *kkt_y;           /* duals of the working rows (n) */
     gpad_real *lam_polish;      /* the duals of a polished point in all reduced rows (m) */
     gpad_int *kkt_rows;         /* the rows kkt holds the factor of (n), kkt_count of them; -1: none */
@@ -85,12 +96,15 @@ static size_t layout_bytes(gpad_int n, gpad_int m) {
     size_t total = align_up(sizeof(struct gpad_solver)) + ALIGN_BYTES; /* + alignment slack */
     total += align_up(nn * r) * 6u + align_up(nn * nn * r) * 4u;      /* n arrays, H~, H~^-1, 2 scratch */
     total += align_up(mm * sizeof(gpad_int)) * 2u + align_up(mm * r);  /* row_group, row_tight, row_alpha */
+    total += align_up(mm * sizeof(gpad_int)) + align_up((mm + 1) * sizeof(gpad_int)); /* members */
     total += align_up(mm * nn * r) * 3u;                             /* G~, G~', P' */
     total += align_up(mm * r) * 11u;                                 /* per reduced row */
     total += align_up(nn * nn * sizeof(gpad_cert_real)) * 2u + align_up(mm * nn * sizeof(gpad_cert_real)) +
              align_up(nn * sizeof(gpad_cert_real)) * 3u + align_up(nn * r) +
-             align_up(mm * sizeof(gpad_cert_real)) * 2u + align_up(mm * nn * sizeof(gpad_cert_real)); /* the exact certificate */
-    total += align_up(nn * sizeof(gpad_int)) * 2u + align_up(nn * nn * r) + align_up(nn * r) + align_up(mm * r); /* polish */
+             align_up(mm * sizeof(gpad_cert_real)) * 4u + align_up(mm * nn * sizeof(gpad_cert_real)); /* the exact certificate */
+    total += align_up(nn * sizeof(gpad_int)) * 2u + align_up(nn * nn * r) * 2u + align_up(nn * r) * 2u +
+             align_up(mm * r);                                       /* polish */
+    total += align_up(nn * nn * sizeof(gpad_cert_real));             /* cert_hinv */
     return total;
 }
 
@@ -281,6 +295,8 @@ static int carve_all(gpad_solver *s, carver *cv) {
     if (!(s->h_inv = (gpad_real *)carve(cv, n * n * r))) return 0;
     if (!(s->row_group = (gpad_int *)carve(cv, m * sizeof(gpad_int)))) return 0;
     if (!(s->row_tight = (gpad_int *)carve(cv, m * sizeof(gpad_int)))) return 0;
+    if (!(s->members = (gpad_int *)carve(cv, m * sizeof(gpad_int)))) return 0;
+    if (!(s->member_start = (gpad_int *)carve(cv, (m + 1) * sizeof(gpad_int)))) return 0;
     if (!(s->row_alpha = (gpad_real *)carve(cv, m * r))) return 0;
     if (!(s->g_red = (gpad_real *)carve(cv, m * n * r))) return 0;
     if (!(s->g_red_t = (gpad_real *)carve(cv, m * n * r))) return 0;
@@ -292,7 +308,9 @@ static int carve_all(gpad_solver *s, carver *cv) {
     if (!(s->cert_g = (gpad_cert_real *)carve(cv, m * n * sizeof(gpad_cert_real)))) return 0;
     if (!(s->cert_q = (gpad_cert_real *)carve(cv, n * sizeof(gpad_cert_real)))) return 0;
     if (!(s->cert_g_l1 = (gpad_cert_real *)carve(cv, m * sizeof(gpad_cert_real)))) return 0;
-    if (!(s->cert_gt = (gpad_cert_real *)carve(cv, m * n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_ut = (gpad_cert_real *)carve(cv, m * n * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_a = (gpad_cert_real *)carve(cv, m * sizeof(gpad_cert_real)))) return 0;
+    if (!(s->cert_dev = (gpad_cert_real *)carve(cv, m * sizeof(gpad_cert_real)))) return 0;
     if (!(s->cert_res = (gpad_cert_real *)carve(cv, m * sizeof(gpad_cert_real)))) return 0;
     if (!(s->cert_y = (gpad_cert_real *)carve(cv, 2 * n * sizeof(gpad_cert_real)))) return 0;
     if (!(s->w_cert = (gpad_real *)carve(cv, n * r))) return 0;
@@ -301,6 +319,9 @@ static int carve_all(gpad_solver *s, carver *cv) {
     s->kkt_count = -1;
     if (!(s->kkt = (gpad_real *)carve(cv, n * n * r))) return 0;
     if (!(s->kkt_y = (gpad_real *)carve(cv, n * r))) return 0;
+    if (!(s->kkt_inv = (gpad_real *)carve(cv, n * n * r))) return 0;
+    if (!(s->kkt_rhs = (gpad_real *)carve(cv, n * r))) return 0;
+    if (!(s->cert_hinv = (gpad_cert_real *)carve(cv, n * n * sizeof(gpad_cert_real)))) return 0;
     if (!(s->lam_polish = (gpad_real *)carve(cv, m * r))) return 0;
     return 1;
 }
@@ -428,8 +449,16 @@ static int setup_hessian(gpad_solver *s, const gpad_real *H, gpad_real *l) {
 /* Phase 4: merged rows scaled, G~_r = s_r u_r D (unit 2-norm in w~ with scale_rows), and the dual
  * directions P' rows -H~^-1 G~_r' (Jacobi scaling makes M_rr = -G~_r . P_r equal to 1). */
 static void setup_rows(gpad_solver *s, const gpad_real *G) {
-    gpad_int n = s->n, i, j, r;
+    gpad_int n = s->n, i, j, r, k = 0;
     merge_rows(s, G);
+    for (r = 0; r < s->mr; ++r) { /* each reduced row's members in order, then the zero rows */
+        s->member_start[r] = k;
+        for (i = 0; i < s->m; ++i)
+            if (s->row_group[i] == r) s->members[k++] = i;
+    }
+    s->member_start[s->mr] = k;
+    for (i = 0; i < s->m; ++i)
+        if (s->row_group[i] < 0) s->members[k++] = i;
     for (r = 0; r < s->mr; ++r) {
         gpad_real *g = s->g_red + (size_t)r * n, norm;
         for (j = 0; j < n; ++j) g[j] *= s->d[j];
@@ -500,10 +529,30 @@ static void setup_tolerances(gpad_solver *s) {
     }
 }
 
+/* x <- H^-1 x with H's gpad_cert_real Cholesky factor l */
+static void cert_solve(const gpad_cert_real *l, gpad_cert_real *x, gpad_int n) {
+    forward_cert(l, x, n);
+    backward_cert(l, x, n);
+}
+
+/* out <- a x, a dense n x n (row-major): n independent sums, no chain of divisions */
+#define GPAD_DEFINE_MATVEC(suffix, real)                                                             \
+    static void matvec##suffix(const real *a, const real *x, real *out, gpad_int n) {                \
+        gpad_int i, j;                                                                               \
+        for (i = 0; i < n; ++i) {                                                                    \
+            real t = 0;                                                                              \
+            for (j = 0; j < n; ++j) t += a[(size_t)i * n + j] * x[j];                                \
+            out[i] = t;                                                                              \
+        }                                                                                            \
+    }
+GPAD_DEFINE_MATVEC(, gpad_real)
+GPAD_DEFINE_MATVEC(_cert, gpad_cert_real)
+
+
 /* Phase 7: the exact certificate's data: the caller's H (symmetrised as phase 3 does) and G in
  * gpad_cert_real, and H's Cholesky factor in it. */
 static int setup_certificate(gpad_solver *s, const gpad_real *H, const gpad_real *G) {
-    gpad_int n = s->n, i, j;
+    gpad_int n = s->n, i, j, r, k;
     gpad_cert_real *a = s->cert_l;
     for (i = 0; i < n; ++i)
         for (j = 0; j < n; ++j)
@@ -512,10 +561,40 @@ static int setup_certificate(gpad_solver *s, const gpad_real *H, const gpad_real
     for (i = 0; i < s->m; ++i) {
         s->cert_g_l1[i] = 0;
         for (j = 0; j < n; ++j) s->cert_g_l1[i] += fabs(s->cert_g[(size_t)i * n + j]);
-        for (j = 0; j < n; ++j) s->cert_gt[(size_t)j * s->m + i] = s->cert_g[(size_t)i * n + j];
+    }
+    /* each merged row's direction u_r = G_f / ||G_f|| (f its first member) in double; every member
+     * i is G_i = a_i u_r + e_i with ||e_i||_1 <= dev_i, so G_i w = a_i (u_r . w) + e_i . w exactly:
+     * the row pass costs one product per merged row, not per original row */
+    for (r = 0; r < s->mr; ++r) {
+        const gpad_cert_real *gf = s->cert_g + (size_t)s->members[s->member_start[r]] * n;
+        gpad_cert_real norm = 0, *u = s->cert_q; /* scratch at setup */
+        gpad_int k;
+        for (j = 0; j < n; ++j) norm += gf[j] * gf[j];
+        norm = sqrt(norm);
+        for (j = 0; j < n; ++j) u[j] = s->cert_ut[(size_t)j * s->mr + r] = gf[j] / norm;
+        for (k = s->member_start[r]; k < s->member_start[r + 1]; ++k) {
+            const gpad_cert_real *gi = s->cert_g + (size_t)s->members[k] * n;
+            gpad_cert_real ai = 0, dev = 0;
+            i = s->members[k];
+            for (j = 0; j < n; ++j) ai += gi[j] * u[j];
+            for (j = 0; j < n; ++j) dev += fabs(gi[j] - ai * u[j]);
+            s->cert_a[i] = ai;
+            /* dev's own rounding, and u's: a few n eps of the row's size, taken 16 times over */
+            s->cert_dev[i] = dev + 16.0 * (gpad_cert_real)(n + 2) * GPAD_CERT_EPS_MACHINE * s->cert_g_l1[i];
+        }
+    }
+    for (k = s->member_start[s->mr]; k < s->m; ++k) { /* zero rows */
+        s->cert_a[s->members[k]] = 0;
+        s->cert_dev[s->members[k]] = 0;
     }
     memcpy(a, s->cert_h, (size_t)n * n * sizeof(gpad_cert_real));
     if (!cholesky_cert(a, n)) return GPAD_ERR_NOT_POSITIVE_DEFINITE;
+    for (i = 0; i < n; ++i) { /* H^-1 column by column (symmetric, so rows too) */
+        gpad_cert_real *col = s->cert_hinv + (size_t)i * n;
+        for (j = 0; j < n; ++j) col[j] = 0;
+        col[i] = 1;
+        cert_solve(a, col, n);
+    }
     return GPAD_OK;
 }
 
@@ -643,11 +722,6 @@ static gpad_real finish(const gpad_solver *s, const gpad_real *w_scaled, const g
 
 /* --- the exact certificate ------------------------------------------------------------- */
 
-/* x <- H^-1 x with H's gpad_cert_real Cholesky factor l */
-static void cert_solve(const gpad_cert_real *l, gpad_cert_real *x, gpad_int n) {
-    forward_cert(l, x, n);
-    backward_cert(l, x, n);
-}
 
 /* Does w (original variables, as returned) meet both tolerances for the caller's c and b, with
  * the duals lam (reduced rows, >= 0) as the witness? In gpad_cert_real on the caller's data:
@@ -659,9 +733,11 @@ static void cert_solve(const gpad_cert_real *l, gpad_cert_real *x, gpad_int n) {
  *         with y = H^-1 q and r = H y - q: one refinement step, so the Cholesky's rounding enters
  *         only squared. What is left of the double rounding (each sum within (terms) x its size
  *         of magnitudes x eps) is added to the gap before it is compared.
- * Returns 1 if both hold; *gap and *violation (max(0, max_i (Gw-b)_i)) are set either way. */
+ * Returns 1 if both hold; *gap, *violation (max(0, max_i (Gw-b)_i)) and *value (V(w)) are set
+ * either way. */
 static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_real *c, const gpad_real *b,
-                         const gpad_real *lam, gpad_cert_real *gap, gpad_cert_real *violation) {
+                         const gpad_real *lam, gpad_cert_real *gap, gpad_cert_real *violation,
+                         gpad_cert_real *value) {
     gpad_int n = s->n, i, j, r;
     gpad_cert_real *q = s->cert_q, *y = s->cert_y, *res = s->cert_y + n, *rows = s->cert_res;
     gpad_cert_real eps_g = s->settings.eps_g, eps_v = s->settings.eps_v, worst = 0, v = 0, v_mag = 0;
@@ -673,19 +749,22 @@ static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_re
         q[j] = w[j]; /* w in the certificate's type, once */
         if (fabs(q[j]) > w_max) w_max = fabs(q[j]);
     }
-    for (i = 0; i < s->m; ++i) rows[i] = -(gpad_cert_real)b[i];
-    for (j = 0; j < n; ++j) { /* G w - b down the columns of G' (vectorised, as row_residuals) */
-        const gpad_cert_real *gt = s->cert_gt + (size_t)j * s->m;
+    for (r = 0; r < s->mr; ++r) rows[r] = 0;
+    for (j = 0; j < n; ++j) { /* u_r . w down the columns of U' (vectorised, as row_residuals) */
+        const gpad_cert_real *ut = s->cert_ut + (size_t)j * s->mr;
         gpad_cert_real wj = q[j];
-        for (i = 0; i < s->m; ++i) rows[i] += gt[i] * wj;
+        for (r = 0; r < s->mr; ++r) rows[r] += ut[r] * wj;
     }
     for (i = 0; i < s->m; ++i) {
-        gpad_cert_real t = rows[i], bi = b[i];
-        /* the sum's magnitudes, bounded without a second sum: |b_i| + ||G_i||_1 ||w||_inf */
-        gpad_cert_real mag = fabs(bi) + s->cert_g_l1[i] * w_max;
-        if (t > worst) worst = t;
-        /* the row within its tolerance after its own rounding */
-        if (t + gamma * mag > eps_g * (fabs(bi) > 1 ? fabs(bi) : 1)) rows_ok = 0;
+        gpad_cert_real bi = fabs((gpad_cert_real)b[i]);
+        r = s->row_group[i];
+        /* (G w - b)_i = a_i (u_r . w) - b_i + e_i . w, |e_i . w| <= dev_i ||w||_inf */
+        gpad_cert_real t = (r < 0 ? 0 : s->cert_a[i] * rows[r]) - (gpad_cert_real)b[i];
+        /* the sums' magnitudes, bounded without a second sum: |b_i| + ||G_i||_1 ||w||_inf */
+        gpad_cert_real mag = bi + (s->cert_g_l1[i] + fabs(s->cert_a[i])) * w_max;
+        worst = t > worst ? t : worst;
+        /* the row within its tolerance after its own rounding and its deviation from a_i u_r */
+        rows_ok &= t + s->cert_dev[i] * w_max + gamma * mag <= eps_g * (bi > 1 ? bi : 1);
     }
     *violation = worst;
     for (i = 0; i < n; ++i) { /* V(w) = sum_i w_i (1/2 (Hw)_i + c_i) */
@@ -714,8 +793,7 @@ static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_re
         lb_mag += fabs(li * (gpad_cert_real)b[i]);
     }
     for (j = 0; j < n; ++j) q_err += fabs((gpad_cert_real)c[j]);
-    memcpy(y, q, (size_t)n * sizeof(gpad_cert_real));
-    cert_solve(s->cert_l, y, n);
+    matvec_cert(s->cert_hinv, q, y, n); /* y ~ H^-1 q; the refinement below makes the bound exact */
     for (i = 0; i < n; ++i) { /* r = H y - q; y'Hy; y'r */
         const gpad_cert_real *h = s->cert_h + (size_t)i * n;
         gpad_cert_real hy = 0, hy_mag = 0;
@@ -732,14 +810,14 @@ static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_re
         yr += y[i] * res[i];
         yr_mag += fabs(y[i] * res[i]);
     }
-    memcpy(q, res, (size_t)n * sizeof(gpad_cert_real));
-    cert_solve(s->cert_l, q, n); /* H^-1 r: r is tiny, its own rounding does not matter */
+    matvec_cert(s->cert_hinv, res, q, n); /* H^-1 r: r is tiny, its own rounding does not matter */
     for (i = 0; i < n; ++i) corr += res[i] * q[i];
     lower = -0.5 * (yhy - 2 * yr + (corr > 0 ? corr : 0)) - lb;
     /* q's own rounding moves q'H^-1 q by about 2 |dq| |y| (|dq| <= gamma x q's magnitudes) */
     margin = gamma * (v_mag + 0.5 * yhy_mag + yr_mag + lb_mag);
     for (j = 0; j < n; ++j) margin += 2 * gamma * q_err * fabs(y[j]);
     *gap = v - lower;
+    *value = v;
     if (lower > 0) smallest = lower;
     else if (v < 0) smallest = -v;
     return rows_ok && *gap + margin <= eps_v * (smallest > 1 ? smallest : 1);
@@ -750,27 +828,33 @@ static int certify_exact(const gpad_solver *s, const gpad_real *w, const gpad_re
 /* Phase 1: per-solve data: c~, w0 = -H~^-1 c~, merged bounds and row tolerances (scaled). Returns
  * 0, or 1 when a row without variables is already violated (then the QP is infeasible). */
 static int solve_prepare(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real eps_g) {
-    gpad_int n = s->n, mr = s->mr, i, r;
+    gpad_int n = s->n, mr = s->mr, i, r, k;
     for (i = 0; i < n; ++i) s->c_scaled[i] = s->d[i] * c[i];
     for (i = 0; i < n; ++i) s->w0[i] = -dot(s->h_inv + (size_t)i * n, s->c_scaled, n);
-    for (r = 0; r < mr; ++r) s->b_red[r] = s->tol_red[r] = -1;
-    for (i = 0; i < s->m; ++i) {
+    for (k = s->member_start[mr]; k < s->m; ++k) { /* zero rows say 0 <= b_i: they may be violated */
+        i = s->members[k];
+        if (b[i] < -eps_g * (GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1)) return 1;
+    }
+    for (r = 0; r < mr; ++r) { /* the tightest member's bound, the smallest member's tolerance */
+        gpad_int end = s->member_start[r + 1], tight;
         gpad_real bound, tol;
-        gpad_real mag = GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1;
-        r = s->row_group[i];
-        if (r < 0) { /* 0 <= b_i: nothing to iterate on, but it may be violated */
-            if (b[i] < -eps_g * mag) return 1;
-            continue;
-        }
+        k = s->member_start[r];
+        tight = i = s->members[k];
         /* division, not a stored reciprocal: in float the 1-ulp difference flipped one of
          * test_gpad.py's mixed-scale QPs from solved to the 200000-iteration cap */
         bound = b[i] / s->row_alpha[i];
-        tol = mag / s->row_alpha[i];
-        if (s->tol_red[r] < 0 || bound < s->b_red[r]) {
-            s->b_red[r] = bound;
-            s->row_tight[r] = i;
+        tol = (GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1) / s->row_alpha[i];
+        for (++k; k < end; ++k) {
+            gpad_real bi, ti;
+            i = s->members[k];
+            bi = b[i] / s->row_alpha[i];
+            ti = (GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1) / s->row_alpha[i];
+            if (bi < bound) bound = bi, tight = i;
+            tol = ti < tol ? ti : tol;
         }
-        if (s->tol_red[r] < 0 || tol < s->tol_red[r]) s->tol_red[r] = tol;
+        s->b_red[r] = bound;
+        s->tol_red[r] = tol;
+        s->row_tight[r] = tight;
     }
     for (r = 0; r < mr; ++r) {
         s->b_red[r] *= s->row_scale[r];
@@ -834,7 +918,7 @@ static int solve_certify(gpad_solver *s, gpad_real eps_v, const gpad_real *c, co
     gpad_real v_hat = objective(s->h_scaled, s->c_scaled, s->w_hat, n), gap_hat = -dot(s->y, s->res_hat, mr);
     const gpad_real *cand[3], *cres[3];
     gpad_real cv[3], v_z, lower;
-    gpad_cert_real gap = 0, violation = 0;
+    gpad_cert_real gap = 0, violation = 0, value = 0;
     int q, order[3], passed = 0, k, t;
     if (!((excess_violation(s, s->res_hat) <= 0 || excess_violation(s, s->res_bar) <= 0) &&
           gap_hat <= gap_tolerance(eps_v, v_hat - gap_hat, v_hat)))
@@ -855,7 +939,7 @@ static int solve_certify(gpad_solver *s, gpad_real eps_v, const gpad_real *c, co
     for (k = 0; k < passed; ++k) {
         q = order[k];
         for (i = 0; i < n; ++i) s->w_cert[i] = s->d[i] * cand[q][i];
-        if (certify_exact(s, s->w_cert, c, b, s->lam_next, &gap, &violation)) break;
+        if (certify_exact(s, s->w_cert, c, b, s->lam_next, &gap, &violation, &value)) break;
     }
     if (k == passed && !give_up) return 2;
     t = k < passed ? q : order[0];
@@ -947,19 +1031,19 @@ static int solve_infeasible(gpad_solver *s, const gpad_real *b) {
  * exact certificate holds, y then kept as the next warm start. */
 static int polish_accept(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real *w, gpad_info *info) {
     gpad_int n = s->n, mr = s->mr, i;
-    gpad_cert_real gap = 0, violation = 0;
+    gpad_cert_real gap = 0, violation = 0, value = 0;
     memset(s->lam_polish, 0, (size_t)mr * sizeof(gpad_real));
     for (i = 0; i < s->kkt_count; ++i) s->lam_polish[s->kkt_rows[i]] = s->kkt_y[i];
     for (i = 0; i < n; ++i) s->w_cert[i] = s->d[i] * s->w_z[i];
-    if (!certify_exact(s, s->w_cert, c, b, s->lam_polish, &gap, &violation)) return 0;
+    if (!certify_exact(s, s->w_cert, c, b, s->lam_polish, &gap, &violation, &value)) return 0;
     memcpy(w, s->w_cert, (size_t)n * sizeof(gpad_real));
     memcpy(s->lam, s->lam_polish, (size_t)mr * sizeof(gpad_real));
     s->has_duals = 1;
     info->status = GPAD_SOLVED;
-    info->objective = objective(s->h_scaled, s->c_scaled, s->w_z, n);
+    info->objective = (gpad_real)value; /* V(w), the certificate's, in double on the caller's data */
     info->gap = (gpad_real)gap;
     info->max_violation = (gpad_real)(violation > 0 ? violation : 0);
-    info->dual_norm = GPAD_SQRT(dot(s->lam, s->lam, mr));
+    info->dual_norm = GPAD_SQRT(dot(s->kkt_y, s->kkt_y, s->kkt_count)); /* the only nonzero duals */
     return 1;
 }
 
@@ -987,14 +1071,19 @@ static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *
                     s->kkt[(size_t)i * na + k] = s->kkt[(size_t)k * na + i] = -dot(gi, s->p_t + (size_t)s->act[k] * n, n);
             }
             if (na > 0 && !cholesky(s->kkt, na)) return 0; /* dependent working rows */
+            for (i = 0; i < na; ++i) { /* M_AA^-1 column by column (symmetric) */
+                gpad_real *col = s->kkt_inv + (size_t)i * na;
+                for (k = 0; k < na; ++k) col[k] = 0;
+                col[i] = 1;
+                forward(s->kkt, col, na);
+                backward(s->kkt, col, na);
+            }
             memcpy(s->kkt_rows, s->act, (size_t)na * sizeof(gpad_int));
             s->kkt_count = na;
         }
-        for (i = 0; i < na; ++i) s->kkt_y[i] = dot(s->g_red + (size_t)s->act[i] * n, s->w0, n) - s->b_red[s->act[i]];
-        if (na > 0) {
-            forward(s->kkt, s->kkt_y, na);
-            backward(s->kkt, s->kkt_y, na);
-        }
+        for (i = 0; i < na; ++i)
+            s->kkt_rhs[i] = dot(s->g_red + (size_t)s->act[i] * n, s->w0, n) - s->b_red[s->act[i]];
+        matvec(s->kkt_inv, s->kkt_rhs, s->kkt_y, na);
         for (i = 0; i < na; ++i)
             if (s->kkt_y[i] < dual_min) dual_min = s->kkt_y[i], dual_min_at = i;
         if (dual_min_at >= 0) { /* the most negative dual's row leaves */
