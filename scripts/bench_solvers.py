@@ -2,9 +2,10 @@
 """Benchmark: GPAD against the QP solvers a user would pick instead today (not a test).
 
 Part 1, the paper's fig. 2: for each n of a sweep, 20 random QPs of the paper's generator, each
-solved 10 times from a cold start; mean time per solve for GPAD (C timing loop, and through the
-Python extension), OSQP, DAQP, quadprog (Goldfarb-Idnani, the family of the paper's QPKWIK),
-ProxQP (proxsuite) and Clarabel. Log-log plot of time against n.
+solved 10 times from a cold start; mean time per solve for GPAD and DAQP at the C level (one C
+program: GPAD's duals reset, DAQP's working set emptied before each solve), GPAD through the
+Python extension, and through their Python bindings OSQP, DAQP, quadprog (Goldfarb-Idnani, the
+family of the paper's QPKWIK), ProxQP (proxsuite) and Clarabel. Log-log plot of time against n.
 
 Part 2, the MPC's own QPs (8 x 87 and 8 x 343), logged from closed loops on the nonlinear
 simulator (nominal, wind, battery): median/p99/max time and iterations per solver, warm-started
@@ -189,15 +190,18 @@ def build_c_bench(out: Path) -> Path:
     return out
 
 
-def c_set_times(bench: Path, qps, repeats: int) -> list[float]:
+def c_set_times(bench: Path, qps, repeats: int, solver: str = "gpad", program: str = "gpad_bench") -> list[float]:
     with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as f:
         f.write(f"{len(qps)}\n")
         for H, c, G, b in qps:
             f.write(f"{len(c)} {len(b)}\n" + " ".join(f"{v:.17g}" for v in
                                                      np.concatenate([H.ravel(), c, G.ravel(), b, [0.0]])) + "\n")
-    out = subprocess.run([str(bench / "gpad_bench_double"), "set", f.name, str(repeats), str(EPS)],
+    out = subprocess.run([str(bench / f"{program}_double"), "set", f.name, str(repeats), str(EPS), solver],
                          capture_output=True, text=True, check=True).stdout
-    return [float(line.split()[9]) for line in out.splitlines() if line.startswith("qp ")]
+    rows = [line.split() for line in out.splitlines() if line.startswith("qp ")]
+    if any(int(r[11]) != 1 for r in rows):
+        raise RuntimeError(f"{solver} (C) did not solve every fig. 2 QP: statuses {[int(r[11]) for r in rows]}")
+    return [float(r[9]) for r in rows]
 
 
 def c_seq(bench: Path, H, G, steps, precision: str, warm: bool, switches: str, passes: int = 1,
@@ -280,14 +284,17 @@ def part_c_level(peers: Path, H, G, steps) -> dict:
 
 
 # --- the two parts ----------------------------------------------------------------------------
-def part_fig2(sizes, bench: Path, qps_per_size=20, repeats=10) -> dict:
+def part_fig2(sizes, bench: Path, peers: Path, qps_per_size=20, repeats=10) -> dict:
+    """gpad_c and daqp_c: the C cores in one C program (cold: GPAD's duals reset, DAQP's working
+    set emptied before each solve); the rest through their Python bindings."""
     rng = np.random.default_rng(2024)
-    results = {name: [] for name in ["gpad_c", "gpad_python", *PEERS]}
+    results = {name: [] for name in ["gpad_c", "daqp_c", "gpad_python", *PEERS]}
     print(f"\nPart 1 (paper fig. 2): mean time per cold solve [us], {qps_per_size} QPs x {repeats} solves per n")
     print(f"{'n':>4} " + " ".join(f"{k:>12}" for k in results))
     for n in sizes:
         qps = [paper_random_qp(n, rng) for _ in range(qps_per_size)]
-        row = {"gpad_c": float(np.mean(c_set_times(bench, qps, repeats)))}
+        row = {"gpad_c": float(np.mean(c_set_times(peers, qps, repeats, "gpad", "peer_bench"))),
+               "daqp_c": float(np.mean(c_set_times(peers, qps, repeats, "daqp", "peer_bench")))}
         for name, cls in [("gpad_python", None), *PEERS.items()]:
             times = []
             for H, c, G, b in qps:
@@ -448,12 +455,12 @@ def main() -> int:
     out = Path(args.out)
     out.mkdir(exist_ok=True)
     bench = build_c_bench(out / "c_build")
-    fig2 = part_fig2(args.sizes, bench)
     try:
         peers = build_peers(out / "c_build", out / "c_peers")
     except PeerError as exc:
         print(f"bench_solvers: {exc}")
         return 1
+    fig2 = part_fig2(args.sizes, bench, peers)
     mpc, switches, certified, c_level = part_mpc(bench, peers, args.seconds)
     (out / "solvers.json").write_text(json.dumps({"fig2": fig2, "mpc": mpc, "mpc_switches": switches,
                                                   "mpc_certified": certified, "c_level": c_level}, indent=2))

@@ -5,9 +5,9 @@ one run (issue #18).
 
   python scripts/c_peers.py [--cache DIR]     fetch, check, build; print the programs' paths
 
-DAQP 0.11.0 (MIT): its PyPI sdist carries the C core in csrc/. OSQP: see docs/results.md, "GPAD
-against DAQP in C" (its sdist builds its C core through CMake and a code generator; not
-attempted here).
+DAQP 0.11.0 (MIT): its PyPI sdist carries the C core in csrc/. OSQP 1.1.3's sdist holds no C
+sources: its CMakeLists.txt fetches the core from github.com (FetchContent), which this machine
+cannot reach, so OSQP is measured through its Python binding only (labelled so).
 """
 from __future__ import annotations
 

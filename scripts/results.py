@@ -4,9 +4,9 @@
   scripts/bench_flight.py --ablation && scripts/bench_envelope.py && scripts/bench_margins.py
   scripts/results.py [--bench bench_out] [--out docs/results.md]
 
-Also rewrites README's block between <!-- results:flight --> and <!-- /results:flight --> (the
-paper profile beside the flight profile and the PID, nominal case). A section whose JSON is
-missing says which benchmark writes it.
+Also rewrites README's blocks between <!-- results:NAME --> and <!-- /results:NAME -->: flight (the
+paper profile beside the flight profile and the PID, nominal case), campaigns, solver (GPAD against
+DAQP in C). A section whose JSON is missing says which benchmark writes it.
 """
 
 from __future__ import annotations
@@ -179,8 +179,9 @@ def c_level_section(sol) -> list[str]:
              "DAQP_SINGLE_PRECISION). GPAD with the flags of its own builds (-O3), DAQP with its Python binding's. "
              "Accuracy: every step's solution against DAQP's in double (row violation relative to max(1, |b_i|), "
              "suboptimality relative to max(1, |V*|)). Targets: GPAD's median <= DAQP's and p99 <= 2x DAQP's, "
-             "within 1e-3 on every step. OSQP's C core: not measured (its source distribution builds through "
-             "CMake with a code generator; not attempted).", "",
+             "within 1e-3 on every step. OSQP's C core: not measured; its source distribution (osqp 1.1.3) holds no C "
+             "sources: its CMakeLists.txt fetches them from github.com (FetchContent), which this machine cannot "
+             "reach.", "",
              "| size | solver | median [us] | p99 [us] | max [us] | iterations median / p99 / max | "
              "worst violation / suboptimality | not solved |", "|---|---|---|---|---|---|---|---|"]
     for size, block in c_level.items():
@@ -420,6 +421,18 @@ def readme_campaigns_block(camp) -> str:
     return "\n".join(rows)
 
 
+def readme_solver_block(sol) -> str:
+    c_level = (sol or {}).get("c_level")
+    if not c_level:
+        return "(run scripts/bench_solvers.py, then scripts/results.py)"
+    rows = ["| QP (variables x rows) | GPAD double | DAQP double | GPAD float | DAQP float |", "|---|---|---|---|---|"]
+    for size, block in c_level.items():
+        cells = [f"{block['rows'][f'{s} {p}']['median_us']:.2f} / {block['rows'][f'{s} {p}']['p99_us']:.2f} us"
+                 for p in ("double", "float") for s in ("GPAD", "DAQP")]
+        rows.append(f"| {size} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
 def _replace_block(text: str, name: str, body: str) -> str:
     block = f"<!-- results:{name} -->\n{body}\n<!-- /results:{name} -->"
     return re.sub(rf"<!-- results:{name} -->.*?<!-- /results:{name} -->", lambda _: block, text, flags=re.S)
@@ -455,6 +468,7 @@ def main() -> int:
     text = readme.read_text()
     new = _replace_block(_replace_block(text, "flight", readme_block(flight)), "campaigns",
                          readme_campaigns_block(camp))
+    new = _replace_block(new, "solver", readme_solver_block(sol))
     if new != text:
         readme.write_text(new)
     print(f"wrote {out}" + (" and README's results block" if new != text else ""))

@@ -38,6 +38,7 @@ struct gpad_solver {
     gpad_int *members;          /* original rows grouped by reduced row (m), zero rows last */
     gpad_int *member_start;     /* reduced row r's members: members[member_start[r] .. [r+1]) (m+1) */
     gpad_real *row_alpha;       /* ||G_i||_2 */
+    gpad_real *row_inv_alpha;   /* 1 / ||G_i||_2 (0 for a zero row): the tolerances without a division */
     /* reduced rows */
     gpad_real *g_red;           /* G~ (mr x n) */
     gpad_real *g_red_t;         /* G~' (n x mr): the residual passes run down its columns, one
@@ -95,7 +96,7 @@ static size_t layout_bytes(gpad_int n, gpad_int m) {
     size_t nn = (size_t)n, mm = (size_t)m, r = sizeof(gpad_real);
     size_t total = align_up(sizeof(struct gpad_solver)) + ALIGN_BYTES; /* + alignment slack */
     total += align_up(nn * r) * 6u + align_up(nn * nn * r) * 4u;      /* n arrays, H~, H~^-1, 2 scratch */
-    total += align_up(mm * sizeof(gpad_int)) * 2u + align_up(mm * r);  /* row_group, row_tight, row_alpha */
+    total += align_up(mm * sizeof(gpad_int)) * 2u + align_up(mm * r) * 2u; /* row_group, row_tight, alpha, 1/alpha */
     total += align_up(mm * sizeof(gpad_int)) + align_up((mm + 1) * sizeof(gpad_int)); /* members */
     total += align_up(mm * nn * r) * 3u;                             /* G~, G~', P' */
     total += align_up(mm * r) * 11u;                                 /* per reduced row */
@@ -298,6 +299,7 @@ static int carve_all(gpad_solver *s, carver *cv) {
     if (!(s->members = (gpad_int *)carve(cv, m * sizeof(gpad_int)))) return 0;
     if (!(s->member_start = (gpad_int *)carve(cv, (m + 1) * sizeof(gpad_int)))) return 0;
     if (!(s->row_alpha = (gpad_real *)carve(cv, m * r))) return 0;
+    if (!(s->row_inv_alpha = (gpad_real *)carve(cv, m * r))) return 0;
     if (!(s->g_red = (gpad_real *)carve(cv, m * n * r))) return 0;
     if (!(s->g_red_t = (gpad_real *)carve(cv, m * n * r))) return 0;
     if (!(s->p_t = (gpad_real *)carve(cv, m * n * r))) return 0;
@@ -343,7 +345,10 @@ static gpad_real row_norm(const gpad_real *g, gpad_int n) {
 /* Group rows into reduced rows (unit directions u_r stored in g_red, original coordinates). */
 static void merge_rows(gpad_solver *s, const gpad_real *G) {
     gpad_int n = s->n, i, j, r;
-    for (i = 0; i < s->m; ++i) s->row_alpha[i] = row_norm(G + (size_t)i * n, n);
+    for (i = 0; i < s->m; ++i) {
+        s->row_alpha[i] = row_norm(G + (size_t)i * n, n);
+        s->row_inv_alpha[i] = s->row_alpha[i] > 0 ? 1 / s->row_alpha[i] : 0;
+    }
     s->mr = 0;
     for (i = 0; i < s->m; ++i) {
         const gpad_real *gi = G + (size_t)i * n;
@@ -840,15 +845,16 @@ static int solve_prepare(gpad_solver *s, const gpad_real *c, const gpad_real *b,
         gpad_real bound, tol;
         k = s->member_start[r];
         tight = i = s->members[k];
-        /* division, not a stored reciprocal: in float the 1-ulp difference flipped one of
-         * test_gpad.py's mixed-scale QPs from solved to the 200000-iteration cap */
+        /* the bound by a division, not a stored reciprocal: in float that 1-ulp difference flipped
+         * one of test_gpad.py's mixed-scale QPs from solved to the 200000-iteration cap (the
+         * tolerance's reciprocal did not) */
         bound = b[i] / s->row_alpha[i];
-        tol = (GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1) / s->row_alpha[i];
+        tol = (GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1) * s->row_inv_alpha[i];
         for (++k; k < end; ++k) {
             gpad_real bi, ti;
             i = s->members[k];
             bi = b[i] / s->row_alpha[i];
-            ti = (GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1) / s->row_alpha[i];
+            ti = (GPAD_FABS(b[i]) > 1 ? GPAD_FABS(b[i]) : 1) * s->row_inv_alpha[i];
             if (bi < bound) bound = bi, tight = i;
             tol = ti < tol ? ti : tol;
         }

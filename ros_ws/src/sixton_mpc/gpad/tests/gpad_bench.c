@@ -1,6 +1,7 @@
 /* Pure-C timing loop of the GPAD solver (no Python in the way), for scripts/bench_solvers.py.
  *
- *   gpad_bench set SETFILE REPEATS EPS      independent QPs (the test's set format), each solved
+ *   gpad_bench set SETFILE REPEATS EPS [SOLVER]
+ *                                            independent QPs (the test's set format), each solved
  *                                            REPEATS times from a cold start; prints per QP:
  *                                            "qp <k> n <n> m <m> iterations <i> seconds <mean>"
  *   gpad_bench seq SEQFILE EPS WARM [SWITCHES [PASSES [SOLVER]]]
@@ -23,6 +24,7 @@
 #ifdef GPAD_BENCH_DAQP
 #include "api.h"   /* DAQP's C API (scripts/c_peers.py fetches its source distribution) */
 #include "utils.h" /* daqp_update_ldp, as daqp.Model calls it */
+#include "auxiliary.h" /* daqp_deactivate_constraints: a cold start */
 #endif
 
 static double now(void) {
@@ -50,52 +52,13 @@ static void *must_alloc(size_t bytes) { /* the bench's own buffers; the solver n
     return p;
 }
 
-static int bench_set(FILE *f, int repeats, double eps) {
-    int count, k;
-    gpad_settings s;
-    gpad_default_settings(&s);
-    s.eps_g = s.eps_v = (gpad_real)eps;
-    s.max_iter = 200000;
-    s.warm_start = 0;
-    if (fscanf(f, "%d", &count) != 1) return 2;
-    for (k = 0; k < count; ++k) {
-        int n, m, r;
-        double f_star, t0, elapsed;
-        gpad_real *H, *c, *G, *b, *w;
-        void *ws;
-        size_t bytes;
-        gpad_solver *solver;
-        gpad_info info;
-        if (fscanf(f, "%d %d", &n, &m) != 2) return 2;
-        H = must_alloc(sizeof(gpad_real) * (size_t)n * n);
-        c = must_alloc(sizeof(gpad_real) * (size_t)n);
-        G = must_alloc(sizeof(gpad_real) * (size_t)m * n);
-        b = must_alloc(sizeof(gpad_real) * (size_t)m);
-        w = must_alloc(sizeof(gpad_real) * (size_t)n);
-        if (!read_reals(f, H, (long)n * n) || !read_reals(f, c, n) || !read_reals(f, G, (long)m * n) ||
-            !read_reals(f, b, m) || fscanf(f, "%lf", &f_star) != 1)
-            return 2;
-        bytes = gpad_workspace_size(n, m);
-        ws = must_alloc(bytes);
-        if (gpad_setup(&solver, ws, bytes, n, m, H, G, &s) != GPAD_OK) return 3;
-        t0 = now();
-        for (r = 0; r < repeats; ++r) {
-            gpad_reset_duals(solver);
-            gpad_solve(solver, c, b, w, &info);
-        }
-        elapsed = (now() - t0) / repeats;
-        printf("qp %d n %d m %d iterations %d seconds %.9g status %d\n", k, n, m, (int)info.iterations, elapsed,
-               info.status);
-        free(H), free(c), free(G), free(b), free(w), free(ws);
-    }
-    return 0;
-}
-
-/* ---- the solvers the sequence mode times, behind one interface ------------------------- */
-/* setup once per pass (untimed: a pass starts from the same cold state), then solve per step. */
+/* ---- the solvers both modes time, behind one interface --------------------------------- */
+/* setup once per QP or pass (untimed), then solve per step; cold forgets the last solve's duals
+ * or working set (the set mode's cold starts). */
 typedef struct {
     int (*setup)(void *self, int n, int m, gpad_real *H, gpad_real *G, gpad_real *c0, gpad_real *b0);
     int (*solve)(void *self, gpad_real *c, gpad_real *b, gpad_real *w, int *iterations, int *status);
+    void (*cold)(void *self);
     void (*teardown)(void *self);
 } seq_solver;
 
@@ -121,6 +84,8 @@ static int gpad_peer_solve(void *self, gpad_real *c, gpad_real *b, gpad_real *w,
     *status = info.status == GPAD_SOLVED ? 1 : info.status + 10; /* 1: solved; else 10 + gpad_status */
     return rc;
 }
+
+static void gpad_peer_cold(void *self) { gpad_reset_duals(((gpad_peer *)self)->solver); }
 
 static void gpad_peer_teardown(void *self) { free(((gpad_peer *)self)->ws); }
 
@@ -164,6 +129,8 @@ static int daqp_peer_solve(void *self, gpad_real *c, gpad_real *b, gpad_real *w,
     return 0;
 }
 
+static void daqp_peer_cold(void *self) { daqp_deactivate_constraints(&((daqp_peer *)self)->work); }
+
 static void daqp_peer_teardown(void *self) {
     daqp_peer *p = self;
     free_daqp_workspace(&p->work);
@@ -171,6 +138,69 @@ static void daqp_peer_teardown(void *self) {
     free(p->lower), free(p->lam), free(p->sense);
 }
 #endif
+
+/* The solver named `which` ("gpad", or "daqp" in a bench built with DAQP): 1 if known. */
+typedef struct {
+    gpad_peer gpad;
+#ifdef GPAD_BENCH_DAQP
+    daqp_peer daqp;
+#endif
+} peers;
+
+static int pick_solver(const char *which, peers *all, const seq_solver **ops, void **self) {
+    static const seq_solver gpad_ops = {gpad_peer_setup, gpad_peer_solve, gpad_peer_cold, gpad_peer_teardown};
+#ifdef GPAD_BENCH_DAQP
+    static const seq_solver daqp_ops = {daqp_peer_setup, daqp_peer_solve, daqp_peer_cold, daqp_peer_teardown};
+    if (strcmp(which, "daqp") == 0) {
+        *ops = &daqp_ops, *self = &all->daqp;
+        return 1;
+    }
+#endif
+    if (strcmp(which, "gpad") == 0) {
+        *ops = &gpad_ops, *self = &all->gpad;
+        return 1;
+    }
+    return 0;
+}
+
+/* Independent QPs, each solved `repeats` times from a cold start (GPAD with its defaults). */
+static int bench_set(FILE *f, int repeats, double eps, const char *which) {
+    int count, k;
+    peers all;
+    const seq_solver *ops;
+    void *self;
+    if (!pick_solver(which, &all, &ops, &self) || repeats < 1) return 2;
+    gpad_default_settings(&all.gpad.settings);
+    all.gpad.settings.eps_g = all.gpad.settings.eps_v = (gpad_real)eps;
+    all.gpad.settings.max_iter = 200000;
+    all.gpad.settings.warm_start = 0;
+    if (fscanf(f, "%d", &count) != 1) return 2;
+    for (k = 0; k < count; ++k) {
+        int n, m, r, iterations = 0, status = 0;
+        double f_star, t0, elapsed;
+        gpad_real *H, *c, *G, *b, *w;
+        if (fscanf(f, "%d %d", &n, &m) != 2) return 2;
+        H = must_alloc(sizeof(gpad_real) * (size_t)n * n);
+        c = must_alloc(sizeof(gpad_real) * (size_t)n);
+        G = must_alloc(sizeof(gpad_real) * (size_t)m * n);
+        b = must_alloc(sizeof(gpad_real) * (size_t)m);
+        w = must_alloc(sizeof(gpad_real) * (size_t)n);
+        if (!read_reals(f, H, (long)n * n) || !read_reals(f, c, n) || !read_reals(f, G, (long)m * n) ||
+            !read_reals(f, b, m) || fscanf(f, "%lf", &f_star) != 1)
+            return 2;
+        if (ops->setup(self, n, m, H, G, c, b)) return 3;
+        t0 = now();
+        for (r = 0; r < repeats; ++r) {
+            ops->cold(self);
+            if (ops->solve(self, c, b, w, &iterations, &status)) return 5;
+        }
+        elapsed = (now() - t0) / repeats;
+        ops->teardown(self);
+        printf("qp %d n %d m %d iterations %d seconds %.9g status %d\n", k, n, m, iterations, elapsed, status);
+        free(H), free(c), free(G), free(b), free(w);
+    }
+    return 0;
+}
 
 /* switches: GPAD's speed-ups in force, one letter each (v scale variables, r scale rows, d
  * remove duplicate rows, j Jacobi, a adaptive restart, p polish); "-" for none. The whole sequence is
@@ -182,18 +212,11 @@ static int bench_seq(FILE *f, double eps, int warm, const char *switches, int pa
     gpad_real *H, *G, *cb, *w;
     double *first, *best;
     int *iterations, *status;
-    gpad_peer gp;
-#ifdef GPAD_BENCH_DAQP
-    daqp_peer dp;
-    seq_solver daqp_ops = {daqp_peer_setup, daqp_peer_solve, daqp_peer_teardown};
-#endif
-    seq_solver gpad_ops = {gpad_peer_setup, gpad_peer_solve, gpad_peer_teardown}, *ops = NULL;
-    void *self = NULL;
-    if (strcmp(which, "gpad") == 0) ops = &gpad_ops, self = &gp;
-#ifdef GPAD_BENCH_DAQP
-    else if (strcmp(which, "daqp") == 0) ops = &daqp_ops, self = &dp;
-#endif
-    if (!ops || passes < 1) return 2;
+    peers all;
+    gpad_peer *gp = &all.gpad;
+    const seq_solver *ops;
+    void *self;
+    if (!pick_solver(which, &all, &ops, &self) || passes < 1) return 2;
     if (fscanf(f, "%d %d", &n, &m) != 2) return 2;
     H = must_alloc(sizeof(gpad_real) * (size_t)n * n);
     G = must_alloc(sizeof(gpad_real) * (size_t)m * n);
@@ -208,16 +231,16 @@ static int bench_seq(FILE *f, double eps, int warm, const char *switches, int pa
     status = must_alloc(sizeof(int) * (size_t)count);
     for (k = 0; k < count; ++k)
         if (!read_reals(f, cb + (size_t)k * (n + m), n + m)) return 2;
-    gpad_default_settings(&gp.settings);
-    gp.settings.eps_g = gp.settings.eps_v = (gpad_real)eps;
-    gp.settings.max_iter = 20000;
-    gp.settings.warm_start = warm;
-    gp.settings.scale_variables = strchr(switches, 'v') != NULL;
-    gp.settings.scale_rows = strchr(switches, 'r') != NULL;
-    gp.settings.remove_duplicates = strchr(switches, 'd') != NULL;
-    gp.settings.jacobi = strchr(switches, 'j') != NULL;
-    gp.settings.adaptive_restart = strchr(switches, 'a') != NULL;
-    gp.settings.polish = strchr(switches, 'p') != NULL;
+    gpad_default_settings(&gp->settings);
+    gp->settings.eps_g = gp->settings.eps_v = (gpad_real)eps;
+    gp->settings.max_iter = 20000;
+    gp->settings.warm_start = warm;
+    gp->settings.scale_variables = strchr(switches, 'v') != NULL;
+    gp->settings.scale_rows = strchr(switches, 'r') != NULL;
+    gp->settings.remove_duplicates = strchr(switches, 'd') != NULL;
+    gp->settings.jacobi = strchr(switches, 'j') != NULL;
+    gp->settings.adaptive_restart = strchr(switches, 'a') != NULL;
+    gp->settings.polish = strchr(switches, 'p') != NULL;
     for (pass = 0; pass < passes; ++pass) {
         if (ops->setup(self, n, m, H, G, cb, cb + n)) return 3;
         for (k = 0; k < count; ++k) {
@@ -251,7 +274,7 @@ int main(int argc, char **argv) {
     FILE *f;
     int rc;
     if (argc < 4) {
-        fprintf(stderr, "usage: %s set FILE REPEATS EPS | seq FILE EPS WARM [SWITCHES: any of vrdja, - for none;"
+        fprintf(stderr, "usage: %s set FILE REPEATS EPS [SOLVER] | seq FILE EPS WARM [SWITCHES: any of vrdjap, - for none;"
                 " default vrdjap] [PASSES: default 1] [SOLVER: gpad (default), daqp in a bench built with DAQP]\n", argv[0]);
         return 2;
     }
@@ -260,7 +283,7 @@ int main(int argc, char **argv) {
         fprintf(stderr, "cannot open %s\n", argv[2]);
         return 2;
     }
-    if (strcmp(argv[1], "set") == 0 && argc >= 5) rc = bench_set(f, atoi(argv[3]), atof(argv[4]));
+    if (strcmp(argv[1], "set") == 0 && argc >= 5) rc = bench_set(f, atoi(argv[3]), atof(argv[4]), argc > 5 ? argv[5] : "gpad");
     else if (strcmp(argv[1], "seq") == 0 && argc >= 5)
         rc = bench_seq(f, atof(argv[3]), atoi(argv[4]), argc > 5 ? argv[5] : "vrdjap", argc > 6 ? atoi(argv[6]) : 1,
                        argc > 7 ? argv[7] : "gpad");
