@@ -193,8 +193,9 @@ static int is_finite_cert(gpad_cert_real v) {
     return (u & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
 }
 
-/* In-place Cholesky A = L L' (lower triangle of a; 0 if not positive definite) and
- * x <- L^-1 x (forward), x <- L'^-1 x (backward), L's diagonal stored as its reciprocal, for one real type: defined once for the
+/* In-place Cholesky A = L L' (lower triangle of a, its diagonal stored as 1 / L_jj; 0 if not
+ * positive definite), x <- L^-1 x (forward), x <- L'^-1 x (backward) and inv <- A^-1 (inverse,
+ * column by column; A symmetric, so rows too), for one real type: defined once for the
  * iteration's gpad_real and once for the certificate's gpad_cert_real. */
 #define GPAD_DEFINE_CHOLESKY(suffix, real, root, finite)                                             \
     static int cholesky##suffix(real *a, gpad_int n) {                                               \
@@ -227,6 +228,16 @@ static int is_finite_cert(gpad_cert_real v) {
             real t = x[i];                                                                           \
             for (k = i + 1; k < n; ++k) t -= l[(size_t)k * n + i] * x[k];                            \
             x[i] = t * l[(size_t)i * n + i];                                                         \
+        }                                                                                            \
+    }                                                                                                \
+    static void inverse##suffix(const real *l, real *inv, gpad_int n) {                              \
+        gpad_int i, j;                                                                               \
+        for (i = 0; i < n; ++i) {                                                                    \
+            real *col = inv + (size_t)i * n;                                                         \
+            for (j = 0; j < n; ++j) col[j] = 0;                                                      \
+            col[i] = 1;                                                                              \
+            forward##suffix(l, col, n);                                                              \
+            backward##suffix(l, col, n);                                                             \
         }                                                                                            \
     }
 
@@ -441,13 +452,7 @@ static int setup_hessian(gpad_solver *s, const gpad_real *H, gpad_real *l) {
         }
     memcpy(l, s->h_scaled, (size_t)n * n * sizeof(gpad_real));
     if (!cholesky(l, n)) return GPAD_ERR_NOT_POSITIVE_DEFINITE;
-    for (i = 0; i < n; ++i) { /* H~^-1 column by column (symmetric, so rows too) */
-        gpad_real *col = s->h_inv + (size_t)i * n;
-        memset(col, 0, (size_t)n * sizeof(gpad_real));
-        col[i] = 1;
-        forward(l, col, n);
-        backward(l, col, n);
-    }
+    inverse(l, s->h_inv, n);
     return GPAD_OK;
 }
 
@@ -534,12 +539,6 @@ static void setup_tolerances(gpad_solver *s) {
     }
 }
 
-/* x <- H^-1 x with H's gpad_cert_real Cholesky factor l */
-static void cert_solve(const gpad_cert_real *l, gpad_cert_real *x, gpad_int n) {
-    forward_cert(l, x, n);
-    backward_cert(l, x, n);
-}
-
 /* out <- a x, a dense n x n (row-major): n independent sums, no chain of divisions */
 #define GPAD_DEFINE_MATVEC(suffix, real)                                                             \
     static void matvec##suffix(const real *a, const real *x, real *out, gpad_int n) {                \
@@ -552,7 +551,6 @@ static void cert_solve(const gpad_cert_real *l, gpad_cert_real *x, gpad_int n) {
     }
 GPAD_DEFINE_MATVEC(, gpad_real)
 GPAD_DEFINE_MATVEC(_cert, gpad_cert_real)
-
 
 /* Phase 7: the exact certificate's data: the caller's H (symmetrised as phase 3 does) and G in
  * gpad_cert_real, and H's Cholesky factor in it. */
@@ -573,7 +571,6 @@ static int setup_certificate(gpad_solver *s, const gpad_real *H, const gpad_real
     for (r = 0; r < s->mr; ++r) {
         const gpad_cert_real *gf = s->cert_g + (size_t)s->members[s->member_start[r]] * n;
         gpad_cert_real norm = 0, *u = s->cert_q; /* scratch at setup */
-        gpad_int k;
         for (j = 0; j < n; ++j) norm += gf[j] * gf[j];
         norm = sqrt(norm);
         for (j = 0; j < n; ++j) u[j] = s->cert_ut[(size_t)j * s->mr + r] = gf[j] / norm;
@@ -594,12 +591,7 @@ static int setup_certificate(gpad_solver *s, const gpad_real *H, const gpad_real
     }
     memcpy(a, s->cert_h, (size_t)n * n * sizeof(gpad_cert_real));
     if (!cholesky_cert(a, n)) return GPAD_ERR_NOT_POSITIVE_DEFINITE;
-    for (i = 0; i < n; ++i) { /* H^-1 column by column (symmetric, so rows too) */
-        gpad_cert_real *col = s->cert_hinv + (size_t)i * n;
-        for (j = 0; j < n; ++j) col[j] = 0;
-        col[i] = 1;
-        cert_solve(a, col, n);
-    }
+    inverse_cert(a, s->cert_hinv, n);
     return GPAD_OK;
 }
 
@@ -726,7 +718,6 @@ static gpad_real finish(const gpad_solver *s, const gpad_real *w_scaled, const g
 
 
 /* --- the exact certificate ------------------------------------------------------------- */
-
 
 /* Does w (original variables, as returned) meet both tolerances for the caller's c and b, with
  * the duals lam (reduced rows, >= 0) as the witness? In gpad_cert_real on the caller's data:
@@ -1025,14 +1016,6 @@ static int solve_infeasible(gpad_solver *s, const gpad_real *b) {
     return found;
 }
 
-/* Phase 8 (the exact finish, settings.polish): the rows that `seed` holds active (duals > 0)
- * taken as equalities: the equality-constrained QP's duals solve M_AA y = G~_A w0 - b~_A
- * (M = G~ H~^-1 G~', Cholesky of at most n x n), w = w0 + P_A y. A negative dual leaves the
- * working rows, else the most violated row joins them (one change per step, at most
- * GPAD_POLISH_STEPS steps, each O(mr n)); a point with every dual >= 0 and every row within
- * tolerance goes to the exact certificate (certify_exact, with y as its witness) and is returned
- * only if that holds. Returns 1 then (w, info set, y kept as the next warm start), else 0 and
- * leaves the iteration's state untouched (scratch: w_z, res_z, the polish arrays). */
 /* The exact finish's candidate w_z with the working rows' duals kkt_y: returned (1) only if the
  * exact certificate holds, y then kept as the next warm start. */
 static int polish_accept(gpad_solver *s, const gpad_real *c, const gpad_real *b, gpad_real *w, gpad_info *info) {
@@ -1053,6 +1036,15 @@ static int polish_accept(gpad_solver *s, const gpad_real *c, const gpad_real *b,
     return 1;
 }
 
+/* Phase 8 (the exact finish, settings.polish): the rows that `seed` holds active (duals > 0)
+ * taken as equalities: the equality-constrained QP's duals solve M_AA y = G~_A w0 - b~_A
+ * (M = G~ H~^-1 G~', at most n x n, its factor and inverse kept while the rows stay the same),
+ * w = w0 + P_A y. A negative dual leaves the working rows, else the most violated row joins
+ * them (one change per step, at most GPAD_POLISH_STEPS steps, each O(mr n)); a point with every
+ * dual >= 0 goes to the exact certificate (polish_accept: first, when the rows held before;
+ * else once no row is violated) and is returned only if that holds. Returns 1 then (w, info
+ * set, y kept as the next warm start), else 0 and leaves the iteration's state untouched
+ * (scratch: w_z, res_z, the polish arrays). */
 static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *c, const gpad_real *b,
                         gpad_real *w, gpad_info *info) {
     gpad_int n = s->n, mr = s->mr, na = 0, r, i, k, j, step;
@@ -1077,13 +1069,7 @@ static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *
                     s->kkt[(size_t)i * na + k] = s->kkt[(size_t)k * na + i] = -dot(gi, s->p_t + (size_t)s->act[k] * n, n);
             }
             if (na > 0 && !cholesky(s->kkt, na)) return 0; /* dependent working rows */
-            for (i = 0; i < na; ++i) { /* M_AA^-1 column by column (symmetric) */
-                gpad_real *col = s->kkt_inv + (size_t)i * na;
-                for (k = 0; k < na; ++k) col[k] = 0;
-                col[i] = 1;
-                forward(s->kkt, col, na);
-                backward(s->kkt, col, na);
-            }
+            inverse(s->kkt, s->kkt_inv, na);
             memcpy(s->kkt_rows, s->act, (size_t)na * sizeof(gpad_int));
             s->kkt_count = na;
         }

@@ -98,7 +98,6 @@ typedef struct {
     DAQPProblem qp;
     c_float *lower, *lam;
     int *sense;
-    int n;
 } daqp_peer;
 
 static int daqp_peer_setup(void *self, int n, int m, gpad_real *H, gpad_real *G, gpad_real *c0, gpad_real *b0) {
@@ -106,7 +105,6 @@ static int daqp_peer_setup(void *self, int n, int m, gpad_real *H, gpad_real *G,
     int i;
     c_float setup_time = 0;
     memset(p, 0, sizeof *p);
-    p->n = n;
     p->lower = must_alloc(sizeof(c_float) * (size_t)m);
     p->lam = must_alloc(sizeof(c_float) * (size_t)m);
     p->sense = must_alloc(sizeof(int) * (size_t)m);
