@@ -41,7 +41,10 @@ ABLATION = {
     "with reference extrapolation": {"reference_extrapolation": True},
     "hover kinematics (Euler rates as states)": {"kinematics": "hover"},
     "without acceleration rows": {"acceleration_limits": [0.0, 0.0, 0.0, 0.0]},
-    "without yaw reference limiter": {"yaw_reference_limits": [0.0, 0.0]},
+    "without yaw reference limiter": {"yaw_reference_limits": [0.0, 0.0], "yaw_preview": False},
+    "without yaw preview": {"yaw_preview": False},
+    "without yaw lead limit": {"yaw_reference_lead_rad": 0.0},
+    "control horizon 1": {"control_horizon": 1, "move_block_steps": 1},
     "without landed phase": {"takeoff_altitude_m": 0.0},
     "yawing on the gear": {"takeoff_hold_heading": False},
     "soft rows at the first stages": {"soft_stages": "first"},
@@ -84,21 +87,11 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 
 # Where the flight profile does not (yet) meet a target, measured and stated rather than hidden:
 # (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept.
-# Yaw (nominal, wind, battery): both laws hold the heading on the gear and turn after lift-off;
-# the MPC's heading follows a rate and acceleration limiter (what the drag torques brake within
-# its 0.2 s horizon), the PID's rate loop turns a little faster. Roll and pitch in the 0.5 rad
-# cases: three causes that add (--anatomy flies the set-point without the yaw turn and with a
-# 1 m climb): a slower tilt rise from the ground, the rotors saturated while climbing tilted (the
-# QP trades a little tilt for climb and yaw), and the yaw turn moving the Euler roll and pitch
-# through W(eta), which the constant-drift prediction does not see (docs/guide.md "MPC profiles").
-KNOWN_GAPS = {
-    ("nominal", "yaw", "iae"): 1.06, ("wind", "yaw", "iae"): 1.06, ("battery", "yaw", "iae"): 1.06,
-    ("nominal", "yaw", "settling_time_s"): 1.25, ("wind", "yaw", "settling_time_s"): 1.25,
-    ("battery", "yaw", "settling_time_s"): 1.25,
-    **{(case, ch, metric): bound for case in ("aggressive_wind", "aggressive_battery")
-       for ch, metric, bound in (("roll", "settling_time_s", 3.6), ("pitch", "settling_time_s", 2.8),
-                                 ("roll", "iae", 1.12), ("pitch", "iae", 1.13))},
-}
+# Roll settling in the 0.5 rad cases: the yaw turn while tilted moves the Euler roll through
+# W(eta) and takes the lower rotors' range as the tilt arrives, so the last 0.02 rad of roll come
+# in slowly (--anatomy: without the yaw turn the MPC's roll settles in 0.72 s against the PID's
+# 0.66 s; roll IAE and every pitch figure are at or better than the PID's).
+KNOWN_GAPS = {(case, "roll", "settling_time_s"): 1.3 for case in ("aggressive_wind", "aggressive_battery")}
 
 
 def target_misses(case: str, flight: dict, pid: dict, paper: dict) -> list[dict]:

@@ -100,8 +100,12 @@ def read_timing(path: Path) -> np.ndarray:
 
 
 def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path, rerun: bool,
-        scheduling: Scheduling | None = None, tag: str = ""):
+        scheduling: Scheduling | None = None, tag: str = "", mpc: dict | None = None):
     scenario = load(name).with_overrides(controller=controller, mode=mode, duration_s=duration_s)
+    if mpc:
+        import dataclasses
+
+        scenario = dataclasses.replace(scenario, mpc={**scenario.mpc, **mpc})
     run_dir = out_dir / f"{mode}_{controller}_{int(duration_s)}s{tag}"
     if run_dir.exists():
         import shutil
@@ -247,14 +251,19 @@ def bench_realtime(args, out_dir: Path) -> None:
     print(f"plot: {plot_realtime(plots, out_dir)}")
 
 
-# The levers of issue #20, cumulative, each flown with the recorder on (the Rerun bridge as named)
+# The levers of issue #20, each flown with the recorder on (the Rerun bridge as named), the MPC
+# law as the node's default unless named: (label, scheduling, Rerun bridge, MPC parameters)
+GENERATED = {"implementation": "generated"}
 LEVERS = [
-    ("equal priorities: every node at nice 0", Scheduling(off_path_niceness=0), True),
-    ("recorder, shaper and Rerun bridge at nice 10 (the default)", Scheduling(), True),
-    ("+ simulator and controller under SCHED_FIFO (priority 51 / 50)", Scheduling(fifo_priority=50), True),
+    ("equal priorities: every node at nice 0", Scheduling(off_path_niceness=0), True, {}),
+    ("recorder, shaper and Rerun bridge at nice 10 (the default)", Scheduling(), True, {}),
+    ("+ simulator and controller under SCHED_FIFO (priority 51 / 50)", Scheduling(fifo_priority=50), True, {}),
     ("+ simulator and controller pinned to the last CPU, the rest to the others",
-     Scheduling(fifo_priority=50, pin=True), True),
-    ("as above without the Rerun bridge", Scheduling(fifo_priority=50, pin=True), False),
+     Scheduling(fifo_priority=50, pin=True), True, {}),
+    ("SCHED_FIFO, not pinned, without the Rerun bridge", Scheduling(fifo_priority=50), False, {}),
+    ("SCHED_FIFO + the generated C step (implementation: generated)", Scheduling(fifo_priority=50), True,
+     GENERATED),
+    ("SCHED_FIFO + generated C step + pinned", Scheduling(fifo_priority=50, pin=True), True, GENERATED),
 ]
 
 
@@ -278,16 +287,16 @@ def bench_levers(args, out_dir: Path) -> int:
     more than the floor's rate; latency p99 < 2 ms, max < 5 ms)."""
     before = probe_floor(args.floor_duration)
     rows = []
-    for k, (name, scheduling, rerun) in enumerate(LEVERS):
+    for k, (name, scheduling, rerun, mpc) in enumerate(LEVERS):
         print(f"[bench] lever {k}: {name} (MPC, real time, {args.duration:.0f} s)", flush=True)
         try:
             _, _, timing, procs, data = fly("nominal_mpc", "mpc", "realtime", args.duration, out_dir, rerun=rerun,
-                                            scheduling=scheduling, tag=f"_lever{k}")
+                                            scheduling=scheduling, tag=f"_lever{k}", mpc=mpc)
         except RunError as exc:
             print(f"  lever {k} could not run: {exc}", flush=True)
             rows.append({"lever": name, "error": str(exc)})
             continue
-        row = {"lever": name, "scheduling": vars(scheduling), "rerun_bridge": rerun,
+        row = {"lever": name, "scheduling": vars(scheduling), "rerun_bridge": rerun, "mpc": mpc,
                **realtime_rows("mpc", timing, procs), **latency_split(timing, data)}
         rows.append(row)
     after = probe_floor(args.floor_duration)

@@ -358,8 +358,9 @@ def levers_section(lv) -> list[str]:
     if lv is None:
         return [*lines, "(no bench_out/realtime/levers.json: run scripts/bench_realtime.py --levers)", ""]
     fb, fa = lv["floor_before"], lv["floor_after"]
-    lines += [f"MPC, nominal, real time, {lv['duration_s']:.0f} s per lever, recorder on; each lever adds to the one "
-              "above. The machine's floor in the same run (a bare 100 Hz loop, before and after the levers): "
+    lines += [f"MPC, nominal, real time, {lv['duration_s']:.0f} s per lever, recorder on; the first "
+              "four rows add up, the rest are as labelled. The machine's floor in the same run (a bare 100 Hz "
+              "loop, before and after the levers): "
               f"a period or more late at {fb['deadline_misses']} of {fb['steps']} and {fa['deadline_misses']} of "
               f"{fa['steps']} ticks (period p99 {fb['period_p99_ms']:.2f} / {fa['period_p99_ms']:.2f} ms). Targets: "
               "no misses where the floor has none (else no higher a rate than the floor's), latency p99 < 2 ms, "

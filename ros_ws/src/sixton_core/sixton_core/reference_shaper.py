@@ -69,18 +69,40 @@ class ReferenceShaper:
             self.velocity = move / dt
             self.value = self.value + move
         else:
-            # the fastest speed from which braking at a, one step of dt at a time, still stops on
-            # the target: n steps cover dt^2 a n (n+1) / 2, so v = a dt (sqrt(1/4 + 2|e|/(a dt^2)) - 1/2)
-            a_dt = self._acc * dt
-            brake = a_dt * (np.sqrt(0.25 + 2 * np.abs(error) / (a_dt * dt)) - 0.5)
-            v_des = np.sign(error) * np.minimum(self._rate, brake)
-            v_new = self.velocity + np.clip(v_des - self.velocity, -a_dt, a_dt)
-            # the last step lands exactly where that is within the acceleration limit; otherwise
-            # it may pass the target by less than a dt^2 and come back
-            land = (np.abs(v_new * dt) >= np.abs(error)) & (np.abs(error / dt - self.velocity) <= a_dt)
-            self.velocity = np.where(land, error / dt, v_new)
-            self.value = np.where(land, target, self.value + v_new * dt)
+            moved = [second_order_step(float(v), float(w), float(t), float(rl), float(al), dt)
+                     for v, w, t, rl, al in zip(self.value, self.velocity, target, self._rate, self._acc, strict=True)]
+            self.value = np.array([m[0] for m in moved])
+            self.velocity = np.array([m[1] for m in moved])
         return self.value.copy(), self.velocity.copy()
+
+
+def second_order_step(value: float, velocity: float, target: float, rate_limit: float, accel_limit: float,
+                      dt: float) -> tuple[float, float]:
+    """One step of the second-order limiter on one channel: (value, velocity) after dt [s]
+    towards target, within rate_limit and accel_limit (units per s, per s^2)."""
+    # the fastest speed from which braking at a, one step of dt at a time, still stops on the
+    # target: n steps cover dt^2 a n (n+1) / 2, so v = a dt (sqrt(1/4 + 2|e|/(a dt^2)) - 1/2)
+    error = target - value
+    a_dt = accel_limit * dt
+    brake = a_dt * (math.sqrt(0.25 + 2 * abs(error) / (a_dt * dt)) - 0.5)
+    v_des = math.copysign(min(rate_limit, brake), error) if error != 0 else 0.0
+    v_new = velocity + min(max(v_des - velocity, -a_dt), a_dt)
+    # the last step lands exactly where that is within the acceleration limit; otherwise it may
+    # pass the target by less than a dt^2 and come back
+    if abs(v_new * dt) >= abs(error) and abs(error / dt - velocity) <= a_dt:
+        return target, error / dt
+    return value + v_new * dt, v_new
+
+
+def second_order_plan(value: float, velocity: float, target: float, rate_limit: float, accel_limit: float,
+                      dt: float, steps: int) -> tuple[list, list]:
+    """The limiter's next ``steps`` (value, velocity) pairs towards a fixed target, as two lists."""
+    values, velocities = [], []
+    for _ in range(steps):
+        value, velocity = second_order_step(value, velocity, target, rate_limit, accel_limit, dt)
+        values.append(value)
+        velocities.append(velocity)
+    return values, velocities
 
 
 def as_state_reference(value: np.ndarray, rate: np.ndarray) -> np.ndarray:

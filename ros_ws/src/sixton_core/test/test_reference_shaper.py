@@ -1,7 +1,13 @@
 """Reference shaper: limits never exceeded, the target is reached, pass-through is exact."""
 import numpy as np
 import pytest
-from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings, as_state_reference
+from sixton_core.reference_shaper import (
+    ReferenceShaper,
+    ShaperConfigError,
+    ShaperSettings,
+    as_state_reference,
+    second_order_plan,
+)
 
 TARGETS = [np.array([0.26, -0.26, 0.785, 5.0]), np.array([-0.5, 0.3, -2.0, 1.0]), np.array([0.0, 0.0, 0.0, 0.1])]
 
@@ -57,3 +63,17 @@ def test_state_reference_layout():
 def test_bad_settings_are_named(kwargs, message):
     with pytest.raises(ShaperConfigError, match=message):
         ReferenceShaper(ShaperSettings(**kwargs))
+
+
+def test_second_order_plan_is_the_shapers_path_ahead():
+    """The plan from the shaper's state is exactly the values the shaper then steps through."""
+    settings = ShaperSettings(mode="second_order", rate_limits=(0.8, 1, 1, 1), acceleration_limits=(1.2, 1, 1, 1))
+    shaper = ReferenceShaper(settings)
+    shaper.reset([0.0, 0, 0, 0])
+    for _ in range(30):
+        shaper.step([0.785, 0, 0, 0], 0.01)
+    values, rates = second_order_plan(float(shaper.value[0]), float(shaper.velocity[0]), 0.785, 0.8, 1.2, 0.01, 200)
+    for v, w in zip(values, rates, strict=True):
+        value, rate = shaper.step([0.785, 0, 0, 0], 0.01)
+        assert (value[0], rate[0]) == (v, w)
+    assert values[-1] == 0.785 and rates[-1] == 0.0

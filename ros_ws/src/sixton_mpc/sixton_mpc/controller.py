@@ -22,7 +22,7 @@ from sixton_core.control_result import (
     SOLVER_SOLVED_INACCURATE,
     ControlResult,
 )
-from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings
+from sixton_core.reference_shaper import second_order_plan, second_order_step
 
 from . import gpad
 from .certification import OperatingEnvelope, certify_solver
@@ -96,8 +96,13 @@ class ObserverSettings:
 # weights), kept for fidelity. flight: the node's default; the same condensed QP solved by GPAD,
 # grown the way MPC practice does:
 FLIGHT_SETTINGS = MpcSettings(
-    # the infinite-horizon cost-to-go after x(N): without it the 0.2 s horizon with Nu = 1 does not
-    # see the overshoot it causes
+    # two moves: the first held 60 ms, the second for the rest of the horizon (move blocking). One
+    # move for 0.2 s cannot both start and brake a tilt; a 10 ms first move (no blocking) made
+    # GPAD's worst step 840 iterations, 60 ms keeps it under 20 (scripts/bench_flight.py)
+    control_horizon=2,
+    move_block_steps=6,
+    # the infinite-horizon cost-to-go after x(N): without it the 0.2 s horizon does not see the
+    # overshoot it causes
     terminal_cost="lqr",
     # the shaper's reference stops at the set-point: extrapolating its rate over 0.2 s aims past it
     reference_extrapolation=False,
@@ -106,18 +111,24 @@ FLIGHT_SETTINGS = MpcSettings(
     kinematics="body",
     # priorities under saturation: yaw and climb may take only part of the rotors' range, the rest
     # stays for roll and pitch (a climb or a yaw turn with every rotor at a limit cannot tilt)
-    acceleration_limits=(0.0, 0.0, 1.75, 3.5),
-    # target calculation: the altitude aimed at is at most 5 m away (a long climb while tilted
+    acceleration_limits=(0.0, 0.0, 2.5, 3.5),
+    # target calculation: the altitude aimed at is at most 6 m away (a long climb while tilted
     # otherwise holds the collective at its limit until the vehicle rolls over: the envelope_climb
     # scenario, scripts/bench_flight.py)
-    altitude_error_limit_m=5.0,
+    altitude_error_limit_m=6.0,
     # the heading followed within what the drag torques can brake inside the horizon [rad/s,
     # rad/s^2]; faster limits overshoot the yaw target (scripts/bench_flight.py's yaw figures)
-    yaw_reference_limits=(0.8, 1.2),
+    yaw_reference_limits=(0.8, 1.224),
+    # the limiter's plan over the horizon as the stage references (its braking seen in time), and
+    # its heading kept within 0.1 rad of the vehicle's: while the rotors are busy with lift and
+    # tilt the limiter waits instead of running ahead and having the vehicle catch up at a rate it
+    # cannot brake (the 2.6 % yaw overshoot of the last profile; scripts/bench_flight.py --ablation)
+    yaw_preview=True,
+    yaw_reference_lead_rad=0.1,
     # weights found by scripts/bench_flight.py's targets (the altitude error otherwise dominates
     # the cost at take-off; pitch moves the heavier arm B)
-    state_weights=(10.0, 0.2, 10.0, 0.6, 20.0, 1.0, 2.0, 1.0),
-    input_rate_weight=0.2,
+    state_weights=(14.0, 1.3, 10.0, 0.91, 21.6, 1.5, 1.5, 0.5),
+    input_rate_weight=0.5,
     # landed phase: below 0.12 m (2 cm above the ground's reading) level tilt references, the
     # observer held and the heading held where the vehicle points (the gear's friction holds it;
     # a yaw demand there takes the lift: heavier vehicles of the robustness campaign never lifted
@@ -212,11 +223,7 @@ class MpcController:
         self._vehicle = vehicle
         self._cos_min = lift_cos_min(vehicle, settings) if settings.thrust_margin > 0 else None
         self._cos_min_at = (math.nan, math.nan)   # (voltage [V], lift_cos_min there): the last one computed
-        self._yaw_filter = None
-        if max(settings.yaw_reference_limits) > 0:
-            rate, accel = settings.yaw_reference_limits
-            self._yaw_filter = ReferenceShaper(ShaperSettings(mode="second_order", rate_limits=(rate, 1, 1, 1),
-                                                              acceleration_limits=(accel, 1, 1, 1)))
+        self._yaw_limited = max(settings.yaw_reference_limits) > 0
         self.failsafe_mv = failsafe_mv_scale * self.model.mv_trim
         self.solver_name = "osqp" if solver.solver == "osqp" else (
             "gpad" if solver.precision == "double" else "gpad_float")
@@ -279,8 +286,8 @@ class MpcController:
         self._known = np.zeros(4)        # eq. 4's f of the last state: acceleration drift
         self._angle_drift = np.zeros(3)  # and angle drift (kinematics "body", RigidBodyTerms)
         self._released_tilt = None
-        if self._yaw_filter is not None:
-            self._yaw_filter.value = None
+        self._yaw_state = None           # the yaw limiter's (heading [rad], rate [rad/s])
+        self._yaw_plan = None            # and its planned target, for the preview
         self.u_prev = np.zeros(N_U)
         if self.solver_settings.solver == "gpad":
             self._gpad.reset_duals()
@@ -308,14 +315,37 @@ class MpcController:
     def _feasible_yaw(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
         """The yaw reference through the rate and acceleration limiter (yaw_reference_limits),
         started where the vehicle points; the short way round to the given reference."""
-        f = self._yaw_filter
-        if f.value is None:
-            f.reset([x[4], 0.0, 0.0, 0.0])
-        target = f.value[0] + math.remainder(r[4] - f.value[0], 2 * math.pi)
-        value, rate = f.step([target, 0.0, 0.0, 0.0], self.settings.sample_time_s)
+        if self._yaw_state is None:
+            self._yaw_state = (float(x[4]), 0.0)
+        value, rate = self._yaw_state
+        target = value + math.remainder(r[4] - value, 2 * math.pi)
+        value, rate = second_order_step(value, rate, target, *self.settings.yaw_reference_limits,
+                                        self.settings.sample_time_s)
+        lead = self.settings.yaw_reference_lead_rad
+        if lead > 0 and abs(value - x[4]) > lead:
+            # the vehicle lags (the rotors busy with lift or tilt): the limiter waits for it rather
+            # than run ahead and have it catch up at a rate it then cannot brake
+            value = float(x[4]) + math.copysign(lead, value - x[4])
+        self._yaw_state = (value, rate)
+        self._yaw_plan = target
         r = r.copy()
-        r[4], r[5] = value[0], rate[0]
+        r[4], r[5] = self._yaw_state
         return r
+
+    def _yaw_preview_term(self, r: np.ndarray) -> np.ndarray:
+        """c's part from the yaw limiter's plan over stages 1..N (yaw_preview): each stage's
+        heading and rate away from r's (which c_r holds for all N), the rate as body rates at
+        the reference attitude (kinematics "body") or as psi_dot (hover)."""
+        s = self.settings
+        headings, rates = second_order_plan(*self._yaw_state, self._yaw_plan, *s.yaw_reference_limits,
+                                            s.sample_time_s, s.horizon)
+        d_heading = np.asarray(headings) - r[4]
+        d_rate = np.asarray(rates) - self._yaw_state[1]
+        if s.kinematics == "body":
+            axis = np.array([-math.sin(r[2]), math.sin(r[0]) * math.cos(r[2]), math.cos(r[0]) * math.cos(r[2])])
+        else:
+            axis = np.array([0.0, 0.0, 1.0])
+        return self.qp.c_yaw @ d_heading + self.qp.c_rate @ axis @ d_rate
 
     def _takeoff_reference(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
         """Landed phase (as the PID's): below takeoff_altitude_m the gear holds the vehicle, so a
@@ -330,8 +360,7 @@ class MpcController:
             r[:4] = 0.0
             if self.settings.takeoff_hold_heading:
                 r[4], r[5] = x[4], 0.0
-                if self._yaw_filter is not None:
-                    self._yaw_filter.value = None   # after lift-off it starts where the vehicle points
+                self._yaw_state = None   # after lift-off the yaw limiter starts where the vehicle points
             return r
         if self._released_tilt is None:
             return r
@@ -373,7 +402,7 @@ class MpcController:
         x[4] = r[4] + math.remainder(x[4] - r[4], 2 * math.pi)  # yaw error the short way round
         if self.settings.takeoff_altitude_m > 0:
             r = self._takeoff_reference(x, r)
-        if self._yaw_filter is not None:
+        if self._yaw_limited:
             r = self._feasible_yaw(x, r)
         tilt_limits = np.full(2, self.settings.max_tilt_rad)
         if self._cos_min is not None:
@@ -404,6 +433,8 @@ class MpcController:
             r[1:6:2] = body_rates(r[0], r[2], r[1:6:2])
         d = self._observe(x, known, angle_drift)
         c = self.qp.linear_term(x, r, d, self.u_prev, angle_drift)
+        if self.settings.yaw_preview and self._yaw_state is not None:
+            c = c + self._yaw_preview_term(r)
         b = self.qp.bounds(x, d, known[3], angle_drift)
         if self.settings.takeoff_climb_accel_mps2 > 0 and x[6] < self.settings.takeoff_altitude_m:
             b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]

@@ -56,6 +56,8 @@ class MpcSettings:
 
     horizon: int = 20                 # N
     control_horizon: int = 1          # Nu
+    # each of the first Nu - 1 moves holds this many steps (move blocking), the last one the rest
+    move_block_steps: int = 1
     constraint_horizon: int = 5       # Ncy
     sample_time_s: float = 0.01       # Ts
     state_weights: tuple = (10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5)  # W_phi ... W_h_dot (paper)
@@ -90,6 +92,11 @@ class MpcSettings:
     # limiter matched to what the rotors' drag torques can do (the shaper's 1 rad/s slew asks more
     # than a 1.5 rad/s^2 yaw can brake from within a 0.2 s horizon)
     yaw_reference_limits: tuple = (0.0, 0.0)
+    # the yaw limiter's planned heading and rate over the horizon as the stage references
+    # (preview) instead of its present value held for N steps: the MPC brakes the turn in time
+    yaw_preview: bool = False
+    # > 0: the yaw limiter's heading stays within this of the measured heading [rad]
+    yaw_reference_lead_rad: float = 0.0
     # "hover": eq. 3's rate states are the Euler rates (exact at hover, the paper); "body": they are
     # the body rates p, q, r, whose dynamics eq. 3 gives exactly, and the rest of the rigid-body
     # kinematics at the measured state enters as eq. 4's affine term f (rigid_body_terms)
@@ -117,6 +124,9 @@ class MpcSettings:
         need(isinstance(self.horizon, int) and 1 <= self.horizon <= 200, "horizon", "must be an int in 1..200")
         need(isinstance(self.control_horizon, int) and 1 <= self.control_horizon <= self.horizon,
              "control_horizon", "must be an int in 1..horizon")
+        need(isinstance(self.move_block_steps, int) and self.move_block_steps >= 1
+             and (self.control_horizon - 1) * self.move_block_steps < self.horizon,
+             "move_block_steps", "must be an int >= 1 with (control_horizon - 1) x move_block_steps < horizon")
         need(isinstance(self.constraint_horizon, int) and 1 <= self.constraint_horizon <= self.horizon,
              "constraint_horizon", "must be an int in 1..horizon")
         need(0 < self.sample_time_s <= 1, "sample_time_s", "must be in (0, 1] s")
@@ -140,6 +150,11 @@ class MpcSettings:
         need(len(self.yaw_reference_limits) == 2 and all(math.isfinite(v) and v >= 0 for v in self.yaw_reference_limits)
              and (min(self.yaw_reference_limits) > 0 or max(self.yaw_reference_limits) == 0),
              "yaw_reference_limits", "must be [rate, acceleration], both > 0, or both 0 (off)")
+        need(not self.yaw_preview or (min(self.yaw_reference_limits) > 0 and not self.reference_extrapolation),
+             "yaw_preview", "needs yaw_reference_limits > 0 (its plan is the preview) and "
+             "reference_extrapolation false")
+        need(math.isfinite(self.yaw_reference_lead_rad) and self.yaw_reference_lead_rad >= 0, "yaw_reference_lead_rad",
+             "must be >= 0 [rad] (0: off)")
         need(math.isfinite(self.descent_rate_gain) and self.descent_rate_gain >= 0, "descent_rate_gain",
              "must be >= 0 [1/s] (0: no descent rows)")
         need(math.isfinite(self.altitude_error_limit_m) and self.altitude_error_limit_m >= 0,
@@ -286,6 +301,10 @@ class CondensedQP:
     b_lift: np.ndarray | None = None  # (m,) b per m/s^2 of the lift drift (RigidBodyTerms.accel_drift[3])
     climb_rows: np.ndarray | None = None  # indices of the rows h_dd(u) <= limit (acceleration_limits[3])
     c_v: np.ndarray | None = None    # (n, 3) c per rad/s of angle drift (RigidBodyTerms.angle_drift)
+    # (n, N) c per rad of stage k's yaw reference away from r's (yaw_preview), and (n, N, 3) per
+    # rad/s of its body-rate references p, q, r away from r's
+    c_yaw: np.ndarray | None = None
+    c_rate: np.ndarray | None = None
     b_v: np.ndarray | None = None    # (m, 3) b per rad/s of angle drift
     row_kinds: list = field(default_factory=list)  # "hard", "soft", "terminal", "slack" per row
     # prediction pieces, for tests and for reading the plan
@@ -336,7 +355,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
     A, B, E = model.A, model.B, model.E
     nu_tot = N_U * Nu
     nvar = nu_tot + 2
-    # x(k) = A^k x0 + sum_j A^(k-1-j) (B u(j) + E d), u(j) = u(min(j, Nu-1))
+    # x(k) = A^k x0 + sum_j A^(k-1-j) (B u(j) + E d), u(j) = u(min(j // move_block_steps, Nu-1))
     powers = [np.eye(N_X)]
     for _ in range(N):
         powers.append(A @ powers[-1])
@@ -346,7 +365,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
     for k in range(1, N + 1):
         rows = slice((k - 1) * N_X, k * N_X)
         for j in range(k):
-            block = min(j, Nu - 1)
+            block = min(j // settings.move_block_steps, Nu - 1)
             Gam[rows, block * N_U:(block + 1) * N_U] += powers[k - 1 - j] @ B
             Psi[rows] += powers[k - 1 - j] @ E
     # a constant angle drift v adds k Ts v to the angles of stage k (kinematics "body")
@@ -372,7 +391,10 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
     c_x = 2 * Gw.T @ Wx @ Phi
     c_v = 2 * Gw.T @ Wx @ Psi_v
     c_d = 2 * Gw.T @ Wx @ Psi
-    c_r = -2 * Gw.T @ Wx @ R_stack
+    c_stage = -2 * Gw.T @ Wx          # c per stage reference, stages 1..N
+    c_r = c_stage @ R_stack
+    c_yaw = c_stage[:, 4::N_X]
+    c_rate = np.stack([c_stage[:, 1::N_X], c_stage[:, 3::N_X], c_stage[:, 5::N_X]], axis=2)
     c_u = np.zeros((nvar, N_U))
     c_u[:N_U] = -2 * settings.input_rate_weight**2 * np.eye(N_U)
 
@@ -447,7 +469,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
 
     emitted_blocks = set()
     for k in range(Ncy):
-        block = min(k, Nu - 1)
+        block = min(k // settings.move_block_steps, Nu - 1)
         if not (settings.remove_redundant_rows and block in emitted_blocks):
             hard_rows(block)
             acceleration_rows(block)
@@ -483,7 +505,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
         c0[nu_tot:] = settings.slack_linear_weight
     return CondensedQP(H=H, G=np.array(G_rows), c_x=c_x, c_r=c_r, c_d=c_d, c_u=c_u, b0=np.array(b0),
                        b_x=np.array(bx), b_d=np.array(bd), n_inputs=nu_tot, c0=c0, tilt_axis=tilt_axis,
-                       b_lift=b_lift, c_v=c_v_out, b_v=b_v,
+                       b_lift=b_lift, c_v=c_v_out, b_v=b_v, c_yaw=c_yaw, c_rate=c_rate,
                        climb_rows=np.array(climb, dtype=int),
                        row_kinds=kinds,
                        Phi=Phi, Gam=Gam, Psi=Psi)

@@ -20,6 +20,7 @@ from .formulation import MpcConfigError, MpcSettings
 MPC_FIELDS = {
     "horizon": ("prediction horizon N [steps]", (1, 200), True),
     "control_horizon": ("control horizon Nu [steps]", (1, 200), True),
+    "move_block_steps": ("move blocking: each of the first Nu - 1 moves holds this many steps [steps]", (1, 200), True),
     "constraint_horizon": ("constraint horizon Ncy: stages with soft state rows [steps]", (1, 200), True),
     "sample_time_s": ("sampling time Ts [s]", (1e-4, 1.0), False),
     "state_weights": ("W for phi, phi_dot, theta, theta_dot, psi, psi_dot, h, h_dot [1/unit]", None, False),
@@ -49,6 +50,10 @@ MPC_FIELDS = {
     "takeoff_hold_heading": ("while landed the yaw reference is the heading the vehicle has", None, False),
     "yaw_reference_limits": ("yaw reference followed within [rate [rad/s], acceleration [rad/s^2]]; 0, 0: as "
                              "given", None, False),
+    "yaw_preview": ("the yaw limiter's plan over the horizon as the stage references (needs "
+                    "yaw_reference_limits)", None, False),
+    "yaw_reference_lead_rad": ("the yaw limiter's heading kept within this of the measured heading; 0: off [rad]",
+                               (0.0, 10.0), False),
     "kinematics": ("hover: Euler rates as the rate states (paper) | body: body rates, the rest of the "
                    "rigid-body kinematics as eq. 4's affine term", None, False),
     "thrust_margin": ("tilt limit tightened so that the rotors still lift (1 + margin) x weight at the "

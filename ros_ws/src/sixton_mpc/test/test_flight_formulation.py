@@ -135,6 +135,64 @@ def test_lift_limited_tilt_keeps_the_lift_and_the_limit(vehicle):
         assert np.allclose(lift_limited_tilt(np.array(ref), math.pi / 4, cos_min, 0.1), single_axis)
 
 
+def _first_step_c(vehicle, settings, x, r):
+    ctl = MpcController(vehicle, settings, SolverSettings(), PROFILES["flight"][2])
+    seen = {}
+    ctl.on_solve = lambda c, b, w, info: seen.setdefault("c", np.array(c, dtype=float))
+    ctl.step(x, r)
+    return ctl, seen["c"]
+
+
+def test_yaw_preview_is_the_stage_cost_of_the_limiter_plan(vehicle):
+    """With yaw_preview the stage references of c are the yaw limiter's plan: the heading of
+    stage k and its rate as body rates at the reference attitude. Against an independent
+    computation: the gradient of the stage and terminal cost from the prediction matrices,
+    applied to the plan's stage references minus the held ones."""
+    import dataclasses
+
+    from sixton_core.reference_shaper import second_order_plan
+
+    settings = dataclasses.replace(FLIGHT, yaw_preview=True, yaw_reference_lead_rad=0.0,
+                                   yaw_reference_limits=(0.8, 1.2), kinematics="body")
+    x = np.array([0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 5.0, 0.0])
+    r = np.array([0.2, 0.0, -0.1, 0.0, 0.9, 0.0, 5.0, 0.0])
+    ctl, c_preview = _first_step_c(vehicle, settings, x, r)
+    _, c_held = _first_step_c(vehicle, dataclasses.replace(settings, yaw_preview=False), x, r)
+    qp, N, Ts = ctl.qp, settings.horizon, settings.sample_time_s
+    # the limiter after this step: one step from (0.1, 0) towards 0.9
+    value, rate = second_order_plan(0.1, 0.0, 0.9, 0.8, 1.2, Ts, 1)
+    headings, rates = second_order_plan(value[0], rate[0], 0.9, 0.8, 1.2, Ts, N)
+    axis = body_rates(0.2, -0.1, np.array([0.0, 0.0, 1.0]))
+    deviation = np.zeros((N, 8))
+    deviation[:, 4] = np.array(headings) - value[0]
+    deviation[:, [1, 3, 5]] = np.outer(np.array(rates) - rate[0], axis)
+    Wx = np.diag(np.tile(np.square(settings.state_weights), N))
+    Wx[-8:, -8:] += terminal_weight(ctl.model, settings)
+    gradient = -2 * np.hstack([qp.Gam, np.zeros((8 * N, 2))]).T @ Wx @ deviation.ravel()
+    assert np.abs(gradient).max() > 1e-3   # the plan moves: the test sees the preview
+    assert np.allclose(c_preview - c_held, gradient, rtol=1e-9, atol=1e-9 * np.abs(gradient).max())
+
+
+def test_yaw_reference_waits_for_a_vehicle_that_lags(vehicle):
+    """yaw_reference_lead_rad: with the vehicle held at its heading the limiter's heading stays
+    within the lead of it instead of running to the set-point."""
+    import dataclasses
+
+    settings = dataclasses.replace(FLIGHT, yaw_reference_lead_rad=0.1, yaw_reference_limits=(0.8, 1.2))
+    ctl = MpcController(vehicle, settings, SolverSettings(), PROFILES["flight"][2])
+    seen = []
+    ctl.on_solve = lambda c, b, w, info: seen.append(np.array(c, dtype=float))
+    x = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])
+    r = np.array([0.0, 0.0, 0.0, 0.0, 1.5, 0.0, 5.0, 0.0])
+    free = MpcController(vehicle, dataclasses.replace(settings, yaw_reference_lead_rad=0.0), SolverSettings(),
+                         PROFILES["flight"][2])
+    for _ in range(400):
+        ctl.step(x, r)
+        free.step(x, r)
+    assert ctl._yaw_state[0] == pytest.approx(0.1, abs=1e-12)
+    assert free._yaw_state[0] == pytest.approx(1.5, abs=1e-9)   # 4 s: at up to 0.8 rad/s it arrives
+
+
 def test_linear_law_equals_the_controller_near_hover(vehicle):
     """The unconstrained first move closed through the observer (linear_law.py) against the
     controller itself on a small excursion where no row is active. The yaw reference limiter
@@ -142,7 +200,7 @@ def test_linear_law_equals_the_controller_near_hover(vehicle):
     import dataclasses
 
     settings, _, observer = PROFILES["flight"]
-    settings = dataclasses.replace(settings, yaw_reference_limits=(0.0, 0.0))
+    settings = dataclasses.replace(settings, yaw_reference_limits=(0.0, 0.0), yaw_preview=False)
     ctl = MpcController(vehicle, settings, SolverSettings(eps=1e-9, max_iter=100000), observer)
     law = mpc_linear_law(ctl)
     rng = np.random.default_rng(7)

@@ -50,6 +50,20 @@ def test_condensed_prediction_equals_step_by_step_simulation(model):
         assert np.allclose(predicted[k], x, rtol=1e-10, atol=1e-10)
 
 
+@pytest.mark.parametrize("block_steps", [1, 4])
+def test_blocked_moves_hold_for_their_block(model, block_steps):
+    """move_blocking: u(0) acts for block_steps steps, u(1) for the next block_steps, u(2) the rest."""
+    qp = condense(model, MpcSettings(control_horizon=3, move_block_steps=block_steps))
+    rng = np.random.default_rng(5)
+    x0, d, u = rng.normal(size=8), rng.normal(size=4), rng.normal(size=18)
+    predicted = (qp.Phi @ x0 + qp.Gam @ u + qp.Psi @ d).reshape(20, 8)
+    x = x0
+    for k in range(20):
+        block = min(k // block_steps, 2)
+        x = model.A @ x + model.B @ u[6 * block:6 * block + 6] + model.E @ d
+        assert np.allclose(predicted[k], x, rtol=1e-10, atol=1e-10)
+
+
 def test_cost_of_the_qp_equals_the_cost_of_eq_5(model):
     settings = MpcSettings(input_rate_weight=0.3)
     qp = condense(model, settings)
@@ -131,7 +145,9 @@ def test_constraints_are_the_hard_and_soft_limits(model):
                                                                              "constraint_horizon"),
     ("input_weight", -1.0, "input_weight"), ("null_space_weight", -1.0, "null_space_weight"),
     ("state_weights", (1.0,) * 7, "state_weights"),
-    ("rho_stage", -1.0, "rho_stage"), ("max_tilt_rad", 2.0, "max_tilt_rad"), ("terminal_rows", "x", "terminal")])
+    ("rho_stage", -1.0, "rho_stage"), ("max_tilt_rad", 2.0, "max_tilt_rad"), ("terminal_rows", "x", "terminal"),
+    ("move_block_steps", 0, "move_block_steps"), ("yaw_preview", True, "yaw_preview"),
+    ("yaw_reference_lead_rad", -0.1, "yaw_reference_lead_rad")])
 def test_bad_settings_name_the_field(model, field, value, message):
     with pytest.raises(MpcConfigError, match=message):
         condense(model, dataclasses.replace(MpcSettings(), **{field: value}))

@@ -125,29 +125,58 @@ static void landed_phase(sixton_mpc_context *ctx, const double x[N_X], double r[
     }
 }
 
-/* The yaw reference through the second-order limiter (ReferenceShaper, channel yaw). */
-static void yaw_limiter(sixton_mpc_context *ctx, const double x[N_X], double r[N_X]) {
+/* One step of the second-order limiter on one channel (reference_shaper.second_order_step). */
+static void limiter_step(double *value, double *rate, double target) {
     const double dt = SMPC_TS, a_dt = SMPC_YAW_ACCEL_LIMIT * dt;
-    double target, error, brake, v_des, v_new;
+    const double error = target - *value;
+    const double brake = a_dt * (sqrt(0.25 + 2 * fabs(error) / (a_dt * dt)) - 0.5);
+    const double v_des = sign_of(error) * min2(SMPC_YAW_RATE_LIMIT, brake);
+    const double v_new = *rate + clip(v_des - *rate, -a_dt, a_dt);
+    if (fabs(v_new * dt) >= fabs(error) && fabs(error / dt - *rate) <= a_dt) {
+        *rate = error / dt;
+        *value = target;
+    } else {
+        *value = *value + v_new * dt;
+        *rate = v_new;
+    }
+}
+
+/* The yaw reference through the limiter (MpcController._feasible_yaw), started where the vehicle
+ * points, kept within SMPC_YAW_LEAD_RAD of the measured heading. */
+static void yaw_limiter(sixton_mpc_context *ctx, const double x[N_X], double r[N_X]) {
     if (!ctx->yaw_valid) {
         ctx->yaw_value = x[4];
         ctx->yaw_rate = 0;
         ctx->yaw_valid = 1;
     }
-    target = ctx->yaw_value + remainder(r[4] - ctx->yaw_value, TWO_PI);
-    error = target - ctx->yaw_value;
-    brake = a_dt * (sqrt(0.25 + 2 * fabs(error) / (a_dt * dt)) - 0.5);
-    v_des = sign_of(error) * min2(SMPC_YAW_RATE_LIMIT, brake);
-    v_new = ctx->yaw_rate + clip(v_des - ctx->yaw_rate, -a_dt, a_dt);
-    if (fabs(v_new * dt) >= fabs(error) && fabs(error / dt - ctx->yaw_rate) <= a_dt) {
-        ctx->yaw_rate = error / dt;
-        ctx->yaw_value = target;
-    } else {
-        ctx->yaw_rate = v_new;
-        ctx->yaw_value = ctx->yaw_value + v_new * dt;
-    }
+    ctx->yaw_target = ctx->yaw_value + remainder(r[4] - ctx->yaw_value, TWO_PI);
+    limiter_step(&ctx->yaw_value, &ctx->yaw_rate, ctx->yaw_target);
+    if (SMPC_YAW_LEAD_RAD > 0 && fabs(ctx->yaw_value - x[4]) > SMPC_YAW_LEAD_RAD)
+        ctx->yaw_value = x[4] + copysign(SMPC_YAW_LEAD_RAD, ctx->yaw_value - x[4]);
     r[4] = ctx->yaw_value;
     r[5] = ctx->yaw_rate;
+}
+
+/* c's part from the limiter's plan over stages 1..N (MpcController._yaw_preview_term). */
+static void yaw_preview(const sixton_mpc_context *ctx, const double r[N_X], double c[N_VAR]) {
+    double value = ctx->yaw_value, rate = ctx->yaw_rate, axis[3] = {0, 0, 1};
+    int i, k;
+    if (SMPC_KINEMATICS_BODY) {
+        axis[0] = -sin(r[2]);
+        axis[1] = sin(r[0]) * cos(r[2]);
+        axis[2] = cos(r[0]) * cos(r[2]);
+    }
+    for (k = 0; k < SMPC_HORIZON; ++k) {
+        double d_heading, d_rate;
+        limiter_step(&value, &rate, ctx->yaw_target);
+        d_heading = value - r[4];
+        d_rate = rate - ctx->yaw_rate;
+        for (i = 0; i < N_VAR; ++i) {
+            const double *per_rate = &SMPC_C_RATE[(i * SMPC_HORIZON + k) * 3];
+            c[i] += SMPC_C_YAW[i * SMPC_HORIZON + k] * d_heading +
+                    (per_rate[0] * axis[0] + per_rate[1] * axis[1] + per_rate[2] * axis[2]) * d_rate;
+        }
+    }
 }
 
 /* ---- Target calculation (lift_cos_min, lift_limited_tilt, the feasible target) ------------- */
@@ -321,6 +350,7 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
     add_mat_vec(c, SMPC_C_U, ctx->u_prev, N_VAR, N_U);
     add_mat_vec(c, SMPC_C_V, drift, N_VAR, 3);
     for (i = 0; i < N_VAR; ++i) c[i] += SMPC_C0[i];
+    if (SMPC_YAW_PREVIEW && ctx->yaw_valid) yaw_preview(ctx, r, c);
     for (i = 0; i < N_CON; ++i) b[i] = SMPC_B0[i];
     add_mat_vec(b, SMPC_B_X, x, N_CON, N_X);
     add_mat_vec(b, SMPC_B_D, d, N_CON, 4);

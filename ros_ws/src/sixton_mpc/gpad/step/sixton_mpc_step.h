@@ -73,6 +73,7 @@ typedef struct {
     double released_tilt[2];         /* tilt references returning after lift-off [rad] */
     int released_valid;
     double yaw_value, yaw_rate;      /* the yaw reference limiter [rad, rad/s] */
+    double yaw_target;               /* and the heading it moves to [rad] (the preview) */
     int yaw_valid;
     double cos_min_voltage, cos_min_value; /* the lift-limited tilt's last (voltage [V], cos_min) */
     gpad_real c[SIXTON_MPC_N_VAR];   /* the last QP's data and solution */
