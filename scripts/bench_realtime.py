@@ -281,6 +281,23 @@ def latency_split(timing: np.ndarray, data, skip_s: float = 2.0) -> dict:
             "transport_wake_p50_ms": pct(rest, 50) * 1e3, "transport_wake_p99_ms": pct(rest, 99) * 1e3}
 
 
+def judge(row: dict, floor_rate_pct: float) -> str:
+    """The issue's targets on one run beside the floor of the same run: no misses where the bare
+    loop has none (else no higher a rate than its), latency p99 < 2 ms and max < 5 ms. Sets
+    row["misses_met"], row["latency_met"]; returns the verdict as printed."""
+    row["misses_met"] = row["deadline_misses"] == 0 if floor_rate_pct == 0 else row["miss_rate_pct"] <= floor_rate_pct
+    row["latency_met"] = row["latency_p99_ms"] < 2.0 and row["latency_max_ms"] < 5.0
+    if row["misses_met"] and row["latency_met"]:
+        return "met"
+    return "WORSE THAN THE TARGETS" + ("" if row["misses_met"] else " (misses above the floor's)")
+
+
+LEVER_COLUMNS = [("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f"),
+                 ("latency_p50_ms", "lat p50 ms", ".2f"), ("latency_p99_ms", "lat p99 ms", ".2f"),
+                 ("latency_max_ms", "lat max ms", ".1f"), ("compute_p99_ms", "ctl p99 ms", ".2f"),
+                 ("transport_wake_p99_ms", "rest p99 ms", ".2f"), ("period_p99_ms", "T p99 ms", ".2f")]
+
+
 def bench_levers(args, out_dir: Path) -> int:
     """Each lever of LEVERS in one run, the machine floor probed before and after; the stack is
     judged against the floor of the same run (targets: 0 misses where the floor has 0, else no
@@ -301,22 +318,10 @@ def bench_levers(args, out_dir: Path) -> int:
         rows.append(row)
     after = probe_floor(args.floor_duration)
     floor_rate = max(before["miss_rate_pct"], after["miss_rate_pct"])
-    for row in rows:
-        if "error" in row:
-            continue
-        row["misses_met"] = row["deadline_misses"] == 0 if floor_rate == 0 else row["miss_rate_pct"] <= floor_rate
-        row["latency_met"] = row["latency_p99_ms"] < 2.0 and row["latency_max_ms"] < 5.0
-    ok_rows = [r for r in rows if "error" not in r]
+    verdicts = ["error" if "error" in row else judge(row, floor_rate) for row in rows]
     print_table("Real-time levers, MPC, 100 Hz, recorder on (targets: misses as the floor's, latency p99 < 2 ms, "
-                "max < 5 ms)", ok_rows, [
-                    ("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f"),
-                    ("latency_p50_ms", "lat p50 ms", ".2f"), ("latency_p99_ms", "lat p99 ms", ".2f"),
-                    ("latency_max_ms", "lat max ms", ".1f"), ("compute_p99_ms", "ctl p99 ms", ".2f"),
-                    ("transport_wake_p99_ms", "rest p99 ms", ".2f"), ("period_p99_ms", "T p99 ms", ".2f")])
-    for k, row in enumerate(rows):
-        verdict = "error" if "error" in row else (
-            "met" if row["misses_met"] and row["latency_met"] else
-            "WORSE THAN THE TARGETS" + ("" if row["misses_met"] else " (misses above the floor's)"))
+                "max < 5 ms)", [r for r in rows if "error" not in r], LEVER_COLUMNS)
+    for k, (row, verdict) in enumerate(zip(rows, verdicts, strict=True)):
         print(f"  lever {k}: {row['lever']}: {verdict}")
     print(f"  floor (bare loop) before: {before['deadline_misses']} of {before['steps']} ticks late by a period; "
           f"after: {after['deadline_misses']} of {after['steps']}")
@@ -354,12 +359,30 @@ def bench_lockstep(args, out_dir: Path) -> None:
     (out_dir / "lockstep.json").write_text(json.dumps({"duration_s": 30.0, "runs": rows}, indent=1))
 
 
+def soak_scheduling(args) -> tuple[Scheduling, dict]:
+    """The soak's scheduling and MPC parameters from the command line (the levers to hold)."""
+    scheduling = Scheduling(fifo_priority=args.fifo_priority, pin=args.pin_cpus)
+    return scheduling, ({"implementation": args.mpc_implementation} if args.mpc_implementation else {})
+
+
 def bench_soak(args, out_dir: Path) -> int:
+    """One long real-time flight (recorder and Rerun on) with the levers given, the floor probed
+    before and after: the levers' columns and the targets' verdict, and each node's RSS growth."""
     duration = args.soak_duration
-    floor = probe_floor(args.floor_duration)
-    print(f"[bench] soak: real time, nominal, mpc, {duration:.0f} s (recorder + Rerun on)", flush=True)
-    _, _, timing, procs, _ = fly("nominal_mpc", "mpc", "realtime", duration, out_dir, rerun=True)
-    row = realtime_rows("mpc", timing, procs)
+    scheduling, mpc = soak_scheduling(args)
+    before = probe_floor(args.floor_duration)
+    print(f"[bench] soak: real time, nominal, mpc, {duration:.0f} s (recorder + Rerun on; {vars(scheduling)}, "
+          f"MPC {mpc or 'as the node defaults'})", flush=True)
+    _, _, timing, procs, data = fly("nominal_mpc", "mpc", "realtime", duration, out_dir, rerun=True,
+                                    scheduling=scheduling, mpc=mpc)
+    after = probe_floor(args.floor_duration)
+    row = {**realtime_rows("mpc", timing, procs), **latency_split(timing, data)}
+    floor = before if before["miss_rate_pct"] >= after["miss_rate_pct"] else after
+    verdict = judge(row, floor["miss_rate_pct"])
+    print_table(f"Soak, {duration:.0f} s, MPC, 100 Hz, recorder and Rerun on", [row], LEVER_COLUMNS)
+    print(f"  targets (misses as the floor's, latency p99 < 2 ms, max < 5 ms): {verdict}")
+    print(f"  floor (bare loop) before: {before['deadline_misses']} of {before['steps']} ticks late by a period; "
+          f"after: {after['deadline_misses']} of {after['steps']}")
     failed = False
     growths = {}
     print(f"\nSoak, {duration:.0f} s: RSS growth per node = median RSS of the last minute - median of the "
@@ -373,10 +396,7 @@ def bench_soak(args, out_dir: Path) -> int:
         failed |= not ok
         print(f"  {label:13s} RSS {np.median(early):7.1f} -> {np.median(late):7.1f} MB  growth {growth:+6.1f} MB  "
               f"{'ok' if ok else 'OVER BOUND'}")
-    print(f"  deadline misses: {row['deadline_misses']} of {row['steps']} steps ({row['miss_rate_pct']:.2f} %), "
-          f"latency p99 {row['latency_p99_ms']:.2f} ms, max {row['latency_max_ms']:.1f} ms")
     floor_rate = floor["miss_rate_pct"]
-    print(f"  machine floor: the bare loop woke a period or more late at {floor_rate:.2f} % of its ticks")
     benchmark = out_dir / "realtime.json"
     if benchmark.exists():
         recorded = json.loads(benchmark.read_text())
@@ -393,8 +413,10 @@ def bench_soak(args, out_dir: Path) -> int:
                   f"{'ok' if ok else 'MORE MISSES THAN THE BENCHMARK'}")
     else:
         print(f"  (no {benchmark}: run the real-time benchmark first to compare misses with its figure)")
-    (out_dir / "soak.json").write_text(json.dumps({"floor": floor, "run": row, "rss_growth_mb": growths,
-                                                   "rss_bound_mb": args.rss_bound_mb, "failed": failed}, indent=1))
+    (out_dir / "soak.json").write_text(json.dumps({
+        "floor": floor, "floor_before": before, "floor_after": after, "scheduling": vars(scheduling), "mpc": mpc,
+        "run": row, "targets": verdict, "rss_growth_mb": growths, "rss_bound_mb": args.rss_bound_mb,
+        "failed": failed}, indent=1))
     print(f"plot: {plot_realtime({'mpc': (timing, procs)}, out_dir)}")
     return 1 if failed else 0
 
@@ -500,6 +522,11 @@ def main() -> int:
     parser.add_argument("--failsafe", action="store_true", help="the failsafe latency instead")
     parser.add_argument("--levers", action="store_true",
                         help="the scheduling levers (niceness, SCHED_FIFO, CPU pinning, Rerun off) instead, MPC")
+    parser.add_argument("--fifo-priority", type=int, default=0,
+                        help="soak: simulator (P + 1) and controller (P) under SCHED_FIFO; 0: off")
+    parser.add_argument("--pin-cpus", action="store_true", help="soak: the control path on the last CPU")
+    parser.add_argument("--mpc-implementation", choices=["python", "generated"],
+                        help="soak: the MPC law's implementation (default: the node's)")
     parser.add_argument("--failsafe-rounds", type=int, default=4, help="simulator/controller pairs started")
     parser.add_argument("--failsafe-stops", type=int, default=5, help="simulator stops per pair")
     parser.add_argument("--floor-duration", type=float, default=30.0, help="the bare-loop probe [s]")

@@ -339,9 +339,15 @@ def realtime_section(rt, ls, soak) -> list[str]:
     if soak is not None:
         r, fl = soak["run"], soak["floor"]
         growth = ", ".join(f"{k} {v:+.1f}" for k, v in sorted(soak.get("rss_growth_mb", {}).items()))
-        lines += [f"Soak, real time, MPC, {r['steps'] / 100:.0f} s: deadline misses {r['miss_rate_pct']:.2f} % "
-                  f"(floor {fl['miss_rate_pct']:.2f} %), latency p99 {r['latency_p99_ms']:.2f} ms; RSS growth from "
-                  f"the second minute to the last [MB]: {growth or '-'}; "
+        levers = soak.get("scheduling")
+        held = (f" (scheduling {levers}, MPC {soak.get('mpc') or 'as the node defaults'})" if levers else "")
+        lines += [f"Soak, real time, MPC, {r['steps'] / 100:.0f} s{held}: deadline misses {r['deadline_misses']} "
+                  f"({r['miss_rate_pct']:.2f} %; floor {fl['miss_rate_pct']:.2f} %), latency p50 / p99 / max "
+                  f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms"
+                  + (f", ctl p99 {r['compute_p99_ms']:.2f} ms, rest p99 {r['transport_wake_p99_ms']:.2f} ms"
+                     if "compute_p99_ms" in r else "")
+                  + (f"; targets: {soak['targets']}" if "targets" in soak else "")
+                  + f"; RSS growth from the second minute to the last [MB]: {growth or '-'}; "
                   f"{'FAILED its bounds' if soak['failed'] else 'within its bounds'}.", ""]
     return lines
 
