@@ -38,7 +38,7 @@ TOLERANCE = 0.02
 ABLATION = {
     "flight": {},
     "without terminal cost": {"terminal_cost": "none"},
-    "with reference extrapolation": {"reference_extrapolation": True},
+    "with reference extrapolation (so without yaw preview)": {"reference_extrapolation": True, "yaw_preview": False},
     "hover kinematics (Euler rates as states)": {"kinematics": "hover"},
     "without acceleration rows": {"acceleration_limits": [0.0, 0.0, 0.0, 0.0]},
     "without yaw reference limiter": {"yaw_reference_limits": [0.0, 0.0], "yaw_preview": False},

@@ -510,6 +510,39 @@ def readme_block(flight) -> str:
     return "\n".join(rows)
 
 
+def readme_causes_block(flight) -> str:
+    """Per flight-profile change: the figure it moves most when taken back (bench_flight.py
+    --ablation, nominal and aggressive_wind), beside the flight profile's."""
+    if not flight or not flight.get("ablation"):
+        return "(run scripts/bench_flight.py --ablation, then scripts/results.py)"
+    labels = {"overshoot_pct": ("overshoot", "{:.1f} %"), "settling_time_s": ("2 % settling", "{:.2f} s"),
+              "iae": ("IAE", "{:.3f}")}
+    rows = ["| flight-profile change taken back | where it shows most | taken back | flight profile |",
+            "|---|---|---|---|"]
+    cases = flight["ablation"]
+    for label in next(iter(cases.values())):
+        if label == "flight":
+            continue
+        best = None
+        for case, runs in cases.items():
+            base, other = runs["flight"], runs[label]
+            for ch in CHANNELS:
+                for key in labels:
+                    a, b = other["channels"][ch][key], base["channels"][ch][key]
+                    score = (a - b) / 5.0 if key == "overshoot_pct" else (
+                        math.log(a / b) if a > 0 and b > 0 else 0.0)
+                    if best is None or score > best[0]:
+                        best = (score, case, ch, key, a, b)
+            a, b = other["iterations_max"], base["iterations_max"]
+            score = math.log((a + 1) / (b + 1))
+            if score > best[0]:
+                best = (score, case, "GPAD", "iterations_max", a, b)
+        _, case, ch, key, a, b = best
+        name, fmt = labels.get(key, ("worst-step iterations", "{:.0f}"))
+        rows.append(f"| {label} | {case}, {ch} {name} | {fmt.format(a)} | {fmt.format(b)} |")
+    return "\n".join(rows)
+
+
 def readme_campaigns_block(camp) -> str:
     if camp is None or not camp.get("campaigns"):
         return "(run scripts/bench_campaign.py, then scripts/results.py)"
@@ -589,6 +622,7 @@ def main() -> int:
     text = readme.read_text()
     new = _replace_block(_replace_block(text, "flight", readme_block(flight)), "campaigns",
                          readme_campaigns_block(camp))
+    new = _replace_block(new, "causes", readme_causes_block(flight))
     new = _replace_block(new, "solver", readme_solver_block(sol))
     new = _replace_block(new, "target", readme_target_block(_load(bench, "codegen.json")))
     new = _replace_block(new, "realtime", readme_realtime_block(_load(bench / "realtime", "levers.json")))
