@@ -285,8 +285,9 @@ def judge(row: dict, floor_rate_pct: float) -> str:
     """The issue's targets on one run beside the floor of the same run: no misses where the bare
     loop has none (else no higher a rate than its), latency p99 < 2 ms and max < 5 ms. Sets
     row["misses_met"], row["latency_met"]; returns the verdict as printed."""
-    row["misses_met"] = row["deadline_misses"] == 0 if floor_rate_pct == 0 else row["miss_rate_pct"] <= floor_rate_pct
-    row["latency_met"] = row["latency_p99_ms"] < 2.0 and row["latency_max_ms"] < 5.0
+    row["misses_met"] = bool(row["deadline_misses"] == 0 if floor_rate_pct == 0
+                             else row["miss_rate_pct"] <= floor_rate_pct)
+    row["latency_met"] = bool(row["latency_p99_ms"] < 2.0 and row["latency_max_ms"] < 5.0)
     if row["misses_met"] and row["latency_met"]:
         return "met"
     return "WORSE THAN THE TARGETS" + ("" if row["misses_met"] else " (misses above the floor's)")

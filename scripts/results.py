@@ -537,9 +537,10 @@ def readme_causes_block(flight) -> str:
             score = math.log((a + 1) / (b + 1))
             if score > best[0]:
                 best = (score, case, "GPAD", "iterations_max", a, b)
-        _, case, ch, key, a, b = best
+        score, case, ch, key, a, b = best
         name, fmt = labels.get(key, ("worst-step iterations", "{:.0f}"))
-        rows.append(f"| {label} | {case}, {ch} {name} | {fmt.format(a)} | {fmt.format(b)} |")
+        rows.append(f"| {label} | no figure worse on these two cases | | |" if score <= 0 else
+                    f"| {label} | {case}, {ch} {name} | {fmt.format(a)} | {fmt.format(b)} |")
     return "\n".join(rows)
 
 
@@ -570,7 +571,7 @@ def readme_solver_block(sol) -> str:
     return "\n".join(rows)
 
 
-def readme_realtime_block(lv) -> str:
+def readme_realtime_block(lv, soak=None) -> str:
     if lv is None:
         return "(run scripts/bench_realtime.py --levers, then scripts/results.py)"
     fb, fa = lv["floor_before"], lv["floor_after"]
@@ -578,10 +579,24 @@ def readme_realtime_block(lv) -> str:
     rows = [f"This VM in that run: a bare 100 Hz loop woke a period late {late} times in {fb['steps'] + fa['steps']} "
             "ticks.", "",
             "| scheduling (MPC, recorder on) | misses | latency p99 / max [ms] | targets |", "|---|---|---|---|"]
+    met_by = []
     for r, met in _lever_verdicts(lv):
         rows.append(f"| {r['lever']} | could not run | | |" if met is None else
                     f"| {r['lever']} | {r['deadline_misses']} of {r['steps']} | {r['latency_p99_ms']:.2f} / "
                     f"{r['latency_max_ms']:.1f} | {met} |")
+        if met == "met":
+            met_by.append(r["lever"])
+    rows.append("")
+    rows.append(f"On a host like this one, {lv['duration_s']:.0f} s per row: the targets hold with "
+                + ("; ".join(f"\"{m}\"" for m in met_by) if met_by else "none of these levers") + ".")
+    if soak is not None and "targets" in soak:
+        r = soak["run"]
+        rows.append(f"The long run ({r['steps'] / 100:.0f} s, scheduling {soak['scheduling']}, MPC "
+                    f"{soak.get('mpc') or 'as the node defaults'}, recorder and Rerun on): {r['deadline_misses']} "
+                    f"misses of {r['steps']} (the floor probe {soak['floor']['deadline_misses']} of "
+                    f"{soak['floor']['steps']}, its longest period {soak['floor']['period_max_ms']:.1f} ms), "
+                    f"latency p99 / max {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms: targets "
+                    f"{soak['targets'] if soak['targets'] == 'met' else '**not met**'}.")
     return "\n".join(rows)
 
 
@@ -625,7 +640,8 @@ def main() -> int:
     new = _replace_block(new, "causes", readme_causes_block(flight))
     new = _replace_block(new, "solver", readme_solver_block(sol))
     new = _replace_block(new, "target", readme_target_block(_load(bench, "codegen.json")))
-    new = _replace_block(new, "realtime", readme_realtime_block(_load(bench / "realtime", "levers.json")))
+    new = _replace_block(new, "realtime", readme_realtime_block(_load(bench / "realtime", "levers.json"),
+                                                                _load(bench / "realtime", "soak.json")))
     if new != text:
         readme.write_text(new)
     print(f"wrote {out}" + (" and README's results block" if new != text else ""))
