@@ -293,6 +293,12 @@ def judge(row: dict, floor_rate_pct: float) -> str:
     return "WORSE THAN THE TARGETS" + ("" if row["misses_met"] else " (misses above the floor's)")
 
 
+def worse_floor(before: dict, after: dict) -> dict:
+    """Of the floor probes around a run, the one with the higher miss rate: what the run is judged
+    against."""
+    return before if before["miss_rate_pct"] >= after["miss_rate_pct"] else after
+
+
 LEVER_COLUMNS = [("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f"),
                  ("latency_p50_ms", "lat p50 ms", ".2f"), ("latency_p99_ms", "lat p99 ms", ".2f"),
                  ("latency_max_ms", "lat max ms", ".1f"), ("compute_p99_ms", "ctl p99 ms", ".2f"),
@@ -318,7 +324,7 @@ def bench_levers(args, out_dir: Path) -> int:
                **realtime_rows("mpc", timing, procs), **latency_split(timing, data)}
         rows.append(row)
     after = probe_floor(args.floor_duration)
-    floor_rate = max(before["miss_rate_pct"], after["miss_rate_pct"])
+    floor_rate = worse_floor(before, after)["miss_rate_pct"]
     verdicts = ["error" if "error" in row else judge(row, floor_rate) for row in rows]
     print_table("Real-time levers, MPC, 100 Hz, recorder on (targets: misses as the floor's, latency p99 < 2 ms, "
                 "max < 5 ms)", [r for r in rows if "error" not in r], LEVER_COLUMNS)
@@ -378,7 +384,7 @@ def bench_soak(args, out_dir: Path) -> int:
                                     scheduling=scheduling, mpc=mpc)
     after = probe_floor(args.floor_duration)
     row = {**realtime_rows("mpc", timing, procs), **latency_split(timing, data)}
-    floor = before if before["miss_rate_pct"] >= after["miss_rate_pct"] else after
+    floor = worse_floor(before, after)
     verdict = judge(row, floor["miss_rate_pct"])
     print_table(f"Soak, {duration:.0f} s, MPC, 100 Hz, recorder and Rerun on", [row], LEVER_COLUMNS)
     print(f"  targets (misses as the floor's, latency p99 < 2 ms, max < 5 ms): {verdict}")

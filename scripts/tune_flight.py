@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import json
 import random
 import sys
@@ -37,6 +38,7 @@ ITERATION_ALLOWANCE = 80        # GPAD's worst step: no penalty up to this many 
 _PID: dict = {}                 # per worker: the PID's and the paper profile's metrics per case
 
 
+@functools.cache
 def _vehicle(motor_lag_scale: float = 1.0):
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
@@ -50,20 +52,23 @@ def _init() -> None:
                       bench_flight.fly(case, "mpc", {"profile": "paper"}, vehicle=vehicle))
 
 
-def flies(metrics: dict, settled: bool = True) -> bool:
-    """No ground contact, no time beyond the tilt limit's tolerance, and (``settled``) every
-    channel settled within 15 s (a stress set-point beyond the limit never settles on itself)."""
+def holds_envelope(metrics: dict) -> bool:
+    """A stress flight as bench_flight reports it: no ground contact, no time beyond the tilt
+    limit's tolerance, no hard-limit violation."""
     e = metrics["envelope"]
     return (e["ground_contacts"] == 0 and e["time_beyond_limit_tolerance_s"] == 0
-            and (not settled or all(metrics["channels"][ch]["settling_time_s"] < 15 for ch in bench_flight.CHANNELS)))
+            and metrics["hard_limit_violation"] == 0)
 
 
 def longest_delay(overrides: dict) -> int:
-    """The longest command delay [periods] of DELAYS up to which the nominal flight flies."""
+    """The longest command delay [periods] of DELAYS up to which the nominal flight succeeds by
+    the delay_sweep campaign's verdict (orchestration.campaign.verdict)."""
+    from orchestration.campaign import verdict
+
     vehicle, best = _vehicle(DELAY_MOTOR_LAG), 0
     for d in DELAYS:
         sc = dataclasses.replace(scenarios.load("nominal_mpc"), command_delay_steps=d, duration_s=20.0)
-        if not flies(bench_flight.metrics_of(inprocess.fly(sc, vehicle=vehicle, law_overrides=overrides), "tune")):
+        if not verdict(inprocess.fly(sc, vehicle=vehicle, law_overrides=overrides))["success"]:
             break
         best = d
     return best
@@ -86,7 +91,7 @@ def evaluate(args: tuple[dict, float]) -> dict:
         for case in STRESS:
             m = bench_flight.fly(case, "mpc", overrides, vehicle=vehicle)
             worst_iterations = max(worst_iterations, m["iterations_max"])
-            if not flies(m, settled=False) or m["hard_limit_violation"] > 0:
+            if not holds_envelope(m):
                 misses.append(f"{case}: ground, tilt limit or hard limit")
         delay = longest_delay(overrides) if delay_weight > 0 else 0
     except Exception as exc:  # a candidate the schema refuses or that fails: reported, not fatal

@@ -287,7 +287,7 @@ class MpcController:
         self._angle_drift = np.zeros(3)  # and angle drift (kinematics "body", RigidBodyTerms)
         self._released_tilt = None
         self._yaw_state = None           # the yaw limiter's (heading [rad], rate [rad/s])
-        self._yaw_plan = None            # and its planned target, for the preview
+        self._yaw_target = None          # and the heading it moves to [rad] (the preview)
         self.u_prev = np.zeros(N_U)
         if self.solver_settings.solver == "gpad":
             self._gpad.reset_duals()
@@ -327,7 +327,7 @@ class MpcController:
             # than run ahead and have it catch up at a rate it then cannot brake
             value = float(x[4]) + math.copysign(lead, value - x[4])
         self._yaw_state = (value, rate)
-        self._yaw_plan = target
+        self._yaw_target = target
         r = r.copy()
         r[4], r[5] = self._yaw_state
         return r
@@ -337,14 +337,13 @@ class MpcController:
         heading and rate away from r's (which c_r holds for all N), the rate as body rates at
         the reference attitude (kinematics "body") or as psi_dot (hover)."""
         s = self.settings
-        headings, rates = second_order_plan(*self._yaw_state, self._yaw_plan, *s.yaw_reference_limits,
+        headings, rates = second_order_plan(*self._yaw_state, self._yaw_target, *s.yaw_reference_limits,
                                             s.sample_time_s, s.horizon)
         d_heading = np.asarray(headings) - r[4]
         d_rate = np.asarray(rates) - self._yaw_state[1]
+        axis = np.array([0.0, 0.0, 1.0])
         if s.kinematics == "body":
-            axis = np.array([-math.sin(r[2]), math.sin(r[0]) * math.cos(r[2]), math.cos(r[0]) * math.cos(r[2])])
-        else:
-            axis = np.array([0.0, 0.0, 1.0])
+            axis = body_rates(r[0], r[2], axis)
         return self.qp.c_yaw @ d_heading + self.qp.c_rate @ axis @ d_rate
 
     def _takeoff_reference(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:

@@ -157,15 +157,21 @@ static void yaw_limiter(sixton_mpc_context *ctx, const double x[N_X], double r[N
     r[5] = ctx->yaw_rate;
 }
 
+/* Euler rates e as body rates w = W^-1 e at the attitude (phi, theta) (formulation.body_rates,
+ * the same products in the same order as its matrix product). */
+static void euler_to_body(double phi, double theta, const double e[3], double w[3]) {
+    const double sp = sin(phi), cp = cos(phi), st = sin(theta), ct = cos(theta);
+    w[0] = e[0] + 0.0 * e[1] + -st * e[2];
+    w[1] = 0.0 * e[0] + cp * e[1] + sp * ct * e[2];
+    w[2] = 0.0 * e[0] + -sp * e[1] + cp * ct * e[2];
+}
+
 /* c's part from the limiter's plan over stages 1..N (MpcController._yaw_preview_term). */
 static void yaw_preview(const sixton_mpc_context *ctx, const double r[N_X], double c[N_VAR]) {
+    static const double yaw_only[3] = {0, 0, 1};
     double value = ctx->yaw_value, rate = ctx->yaw_rate, axis[3] = {0, 0, 1};
     int i, k;
-    if (SMPC_KINEMATICS_BODY) {
-        axis[0] = -sin(r[2]);
-        axis[1] = sin(r[0]) * cos(r[2]);
-        axis[2] = cos(r[0]) * cos(r[2]);
-    }
+    if (SMPC_KINEMATICS_BODY) euler_to_body(r[0], r[2], yaw_only, axis);
     for (k = 0; k < SMPC_HORIZON; ++k) {
         double d_heading, d_rate;
         limiter_step(&value, &rate, ctx->yaw_target);
@@ -226,7 +232,7 @@ static void body_terms(double x[N_X], double r[N_X], double known[4], double dri
     const double rr = -sp * theta_dot + cp * ct * psi_dot;
     const double jx = SMPC_INERTIA[0], jy = SMPC_INERTIA[1], jz = SMPC_INERTIA[2];
     const double hx = jx * p, hy = jy * q, hz = jz * rr;
-    double rsp, rcp, rst, rct, e0, e1, e2;
+    double euler[3], body[3];
     known[0] = -(q * hz - rr * hy) / jx;
     known[1] = -(rr * hx - p * hz) / jy;
     known[2] = -(p * hy - q * hx) / jz;
@@ -238,16 +244,13 @@ static void body_terms(double x[N_X], double r[N_X], double known[4], double dri
     drift[1] = theta_dot - q;
     drift[2] = psi_dot - rr;
     /* the reference's Euler rates as body rates at the reference attitude */
-    rsp = sin(r[0]);
-    rcp = cos(r[0]);
-    rst = sin(r[2]);
-    rct = cos(r[2]);
-    e0 = r[1];
-    e1 = r[3];
-    e2 = r[5];
-    r[1] = e0 + 0.0 * e1 + -rst * e2;
-    r[3] = 0.0 * e0 + rcp * e1 + rsp * rct * e2;
-    r[5] = 0.0 * e0 + -rsp * e1 + rcp * rct * e2;
+    euler[0] = r[1];
+    euler[1] = r[3];
+    euler[2] = r[5];
+    euler_to_body(r[0], r[2], euler, body);
+    r[1] = body[0];
+    r[3] = body[1];
+    r[5] = body[2];
 }
 
 /* ---- Disturbance observer (MpcController._observe) ----------------------------------------- */
