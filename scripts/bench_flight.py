@@ -44,11 +44,13 @@ ABLATION = {
     "without yaw reference limiter": {"yaw_reference_limits": [0.0, 0.0], "yaw_preview": False},
     "without yaw preview": {"yaw_preview": False},
     "without yaw lead limit": {"yaw_reference_lead_rad": 0.0},
+    "without lag compensation": {"lag_compensation_steps": 0},
     "control horizon 1": {"control_horizon": 1, "move_block_steps": 1},
     "without landed phase": {"takeoff_altitude_m": 0.0},
     "yawing on the gear": {"takeoff_hold_heading": False},
     "soft rows at the first stages": {"soft_stages": "first"},
     "paper observer": {"observer_disturbance_std": [0.5, 0.5, 0.5, 0.5]},
+    "observer vertical random walk 32x (the last profile's)": {"observer_disturbance_std": [0.5, 0.5, 0.5, 16.0]},
     "paper weights": {"state_weights": [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5], "input_rate_weight": 1.0},
     "paper profile": {"profile": "paper"},
 }
@@ -58,6 +60,28 @@ ABLATION = {
 # set-points with the yaw turn left out, with a 1 m climb instead of 5 m, and both, for both laws
 ANATOMY = {"as shipped (0.785 rad yaw turn, 5 m climb)": {}, "without the yaw turn": {"yaw": 0.0},
            "1 m climb": {"altitude": 1.0}, "neither": {"yaw": 0.0, "altitude": 1.0}}
+
+
+DELAYS = (2, 3, 4, 5, 6)        # command delay [periods] tried on the nominal flight
+DELAY_MOTOR_LAG = 1.5           # with the motors 1.5x slower (the delay_sweep campaign's worst)
+
+
+def longest_delay(overrides: dict | None, controller: str = "mpc") -> int:
+    """The longest command delay [periods] of DELAYS up to which the nominal flight on motors
+    DELAY_MOTOR_LAG x slower succeeds by the delay_sweep campaign's verdict (0: not even the first)."""
+    import dataclasses
+
+    from orchestration.campaign import verdict
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    vehicle = VehicleParams.from_yaml(default_params_path()).perturbed(motor_lag_scale=DELAY_MOTOR_LAG)
+    best = 0
+    for d in DELAYS:
+        sc = dataclasses.replace(scenarios.load(f"nominal_{controller}"), command_delay_steps=d, duration_s=20.0)
+        if not verdict(inprocess.fly(sc, vehicle=vehicle, law_overrides=overrides))["success"]:
+            break
+        best = d
+    return best
 
 
 def fly_changed(case: str, controller: str, change: dict, vehicle=None) -> dict:
@@ -90,8 +114,12 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 # Roll settling in the 0.5 rad cases: the yaw turn while tilted moves the Euler roll through
 # W(eta) and takes the lower rotors' range as the tilt arrives, so the last 0.02 rad of roll come
 # in slowly (--anatomy: without the yaw turn the MPC's roll settles in 0.72 s against the PID's
-# 0.66 s; roll IAE and every pitch figure are at or better than the PID's).
-KNOWN_GAPS = {(case, "roll", "settling_time_s"): 1.3 for case in ("aggressive_wind", "aggressive_battery")}
+# 0.66 s; every pitch figure is at or better than the PID's). Roll IAE: the lag compensation
+# (lag_compensation_steps 2) plans the first move for the state two periods ahead, which brakes
+# the 0.5 rad roll earlier: IAE 0.216 -> 0.228 against the PID's 0.214, the price of flying
+# with 3 periods of command delay on every sampled vehicle (scripts/campaigns/delay_sweep.yaml).
+KNOWN_GAPS = {(case, "roll", metric): bound for case in ("aggressive_wind", "aggressive_battery")
+              for metric, bound in (("settling_time_s", 1.4), ("iae", 1.1))}
 
 
 def target_misses(case: str, flight: dict, pid: dict, paper: dict) -> list[dict]:
@@ -176,6 +204,8 @@ def main() -> int:
             for label, overrides in ABLATION.items():
                 m = fly(case, "mpc", overrides, vehicle=vehicle)
                 m["run"] = label
+                if case == "nominal":   # the delay margin flown: one figure per change
+                    m["longest_delay_periods"] = longest_delay(overrides)
                 ablation.setdefault(case, {})[label] = m
                 print(row(m), flush=True)
     anatomy = {}
@@ -189,7 +219,16 @@ def main() -> int:
                 print(row(m), flush=True)
     out = Path(args.out)
     out.mkdir(exist_ok=True)
-    payload = {"cases": results, "targets_missed": verdicts, "ablation": ablation, "gap_anatomy": anatomy,
+    if ablation:
+        ablation_delay = {"pid": longest_delay(None, "pid"), "motor_lag_scale": DELAY_MOTOR_LAG,
+                          "delays_tried": list(DELAYS)}
+        print(f"longest command delay flown (nominal, motors {DELAY_MOTOR_LAG}x slower): "
+              + ", ".join(f"{label} {m['longest_delay_periods']}" for label, m in ablation["nominal"].items())
+              + f"; PID {ablation_delay['pid']} periods")
+    else:
+        ablation_delay = None
+    payload = {"cases": results, "targets_missed": verdicts, "ablation": ablation, "ablation_delay": ablation_delay,
+               "gap_anatomy": anatomy,
                "overshoot_target_pct": OVERSHOOT_TARGET_PCT, "tolerance": TOLERANCE}
     (out / "flight.json").write_text(json.dumps(payload, indent=1, default=float))
     print(f"\nwrote {out / 'flight.json'}")

@@ -50,11 +50,32 @@ def laws(vehicle) -> dict:
     return out
 
 
+def plant_with_motor_lag(vehicle, ts: float) -> tuple[np.ndarray, np.ndarray]:
+    """(A, B) of eq. 3 behind the rotors' first-order lag (the simulator's motor time constant),
+    ZOH-discretised together; states [x (8); the rotors' normalised MVs (6)]. The lag acts on the
+    rotor speed, and at hover on the MV (speed^2) with the same time constant."""
+    from scipy.linalg import expm
+    from sixton_mpc.formulation import prediction_model
+    from sixton_sim.vehicle import linear_model
+
+    A_c, B_c = linear_model(vehicle)
+    model = prediction_model(vehicle, ts)
+    B_n = B_c * vehicle.battery_gain(vehicle.nominal_voltage_v) * model.mv_half_range
+    tau = vehicle.motor_time_constant_s
+    M = np.zeros((8 + 6 + 6, 8 + 6 + 6))
+    M[:8, :8], M[:8, 8:14] = A_c, B_n
+    M[8:14, 8:14], M[8:14, 14:] = -np.eye(6) / tau, np.eye(6) / tau
+    Md = expm(M * ts)
+    return Md[:14, :14], Md[:14, 14:]
+
+
 def loops(K, plant, ts):
-    """M = K P z^-1 (positive feedback, 6 x 6) as a python-control state space."""
+    """M = K P z^-1 (positive feedback, 6 x 6) as a python-control state space; P's output is its
+    first 8 states (the measured state)."""
     import control
 
-    P = control.ss(plant[0], plant[1], np.eye(8), np.zeros((8, 6)), ts)
+    n = plant[0].shape[0]
+    P = control.ss(plant[0], plant[1], np.eye(n)[:8], np.zeros((8, 6)), ts)
     Kc = control.ss(*K, ts)
     delay = control.ss(np.zeros((6, 6)), np.eye(6), np.eye(6), np.zeros((6, 6)), ts)
     return control.minreal(Kc * P * delay, verbose=False)
@@ -200,11 +221,16 @@ def main() -> int:
         M = loops(K, plant, ts)
         systems[name] = (M, ts)
         m = margins(M, ts)
+        # the same law on the plant with the rotors' 20 ms lag, which the laws' models leave out
+        # (the MPC's lag_compensation_steps accounts for it as dead time)
+        m["delay_margin_extra_steps_with_motor_lag"] = delay_margin_steps(
+            loops(K, plant_with_motor_lag(vehicle, ts), ts), ts)
         results[name] = m
         lat = m["loop_at_a_time"]
         print(f"{name:12s} {m['closed_loop_stable']!s:>6s} {m['disk_margin']:11.3f} {m['disk_gain_margin']:8.2f} "
               f"{m['disk_phase_margin_deg']:7.1f}° | {min(c['gain_margin'] for c in lat):11.2f} "
-              f"{min(c['phase_margin_deg'] for c in lat):10.1f}° {m['delay_margin_extra_steps']:6d} extra steps")
+              f"{min(c['phase_margin_deg'] for c in lat):10.1f}° {m['delay_margin_extra_steps']:6d} extra steps "
+              f"({m['delay_margin_extra_steps_with_motor_lag']} with the motors' lag)")
     print("\nDelay check in the nonlinear simulation (nominal scenario, command delay in periods):")
     check = delay_check(args.max_delay)
     for controller, c in check.items():

@@ -142,18 +142,20 @@ def margins_section(mar) -> list[str]:
         "## Stability margins of the unconstrained laws (scripts/bench_margins.py)",
         "",
         "Linear model of eq. 3, loop broken at the plant input (six rotors), one sample of computation delay; "
-        "python-control disk margins (balanced) for the multivariable loop, loop at a time per rotor beside it.",
+        "python-control disk margins (balanced) for the multivariable loop, loop at a time per rotor beside it; "
+        "the last column: the same loop with the rotors' first-order lag (the simulator's 20 ms) in front of eq. 3.",
         "",
         "| law | disk margin | disk gain margin | disk phase margin [deg] | loop-at-a-time GM (min) | "
-        "loop-at-a-time PM (min) [deg] | extra delay kept stable [periods] |",
-        "|---|---|---|---|---|---|---|",
+        "loop-at-a-time PM (min) [deg] | extra delay kept stable [periods] | the same with the motors' lag "
+        "[periods] |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for name, m in mar["analytic"].items():
         lat = m["loop_at_a_time"]
         lines.append(
             f"| {name} | {m['disk_margin']:.3f} | {m['disk_gain_margin']:.2f} | {m['disk_phase_margin_deg']:.1f} | "
             f"{min(c['gain_margin'] for c in lat):.2f} | {min(c['phase_margin_deg'] for c in lat):.1f} | "
-            f"{m['delay_margin_extra_steps']} |"
+            f"{m['delay_margin_extra_steps']} | {m['delay_margin_extra_steps_with_motor_lag']} |"
         )
     lines += ["", "Delay check in the nonlinear simulation (nominal scenario, the command acting d periods late):", ""]
     for controller, c in mar["nonlinear_delay_check"].items():
@@ -537,10 +539,16 @@ def readme_causes_block(flight) -> str:
             score = math.log((a + 1) / (b + 1))
             if score > best[0]:
                 best = (score, case, "GPAD", "iterations_max", a, b)
+        nominal = cases.get("nominal", {})
+        if "longest_delay_periods" in nominal.get(label, {}):
+            # a period of command delay lost weighs as a 65 % worse transient figure (log 1.65 = 0.5)
+            a, b = nominal[label]["longest_delay_periods"], nominal["flight"]["longest_delay_periods"]
+            if 0.5 * (b - a) > best[0]:
+                best = (0.5 * (b - a), "nominal", "command delay flown on 1.5x slower motors", "delay", a, b)
         score, case, ch, key, a, b = best
-        name, fmt = labels.get(key, ("worst-step iterations", "{:.0f}"))
+        name, fmt = labels.get(key, ("worst-step iterations", "{:.0f}") if key != "delay" else ("", "{} periods"))
         rows.append(f"| {label} | no figure worse on these two cases | | |" if score <= 0 else
-                    f"| {label} | {case}, {ch} {name} | {fmt.format(a)} | {fmt.format(b)} |")
+                    f"| {label} | {case}, {ch}{' ' + name if name else ''} | {fmt.format(a)} | {fmt.format(b)} |")
     return "\n".join(rows)
 
 

@@ -15,7 +15,6 @@ MPC benchmark is re-run.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import functools
 import json
 import random
@@ -28,12 +27,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_flight
-from orchestration import inprocess
-from orchestration import scenario as scenarios
 
 STRESS = ("envelope_tilt", "envelope_climb", "envelope_battery", "envelope_descent", "envelope_yaw")
-DELAYS = (2, 3, 4, 5, 6)        # command delay [periods] tried on the nominal flight
-DELAY_MOTOR_LAG = 1.5           # with the motors 1.5x slower (the delay_sweep campaign's worst)
 ITERATION_ALLOWANCE = 80        # GPAD's worst step: no penalty up to this many iterations
 _PID: dict = {}                 # per worker: the PID's and the paper profile's metrics per case
 
@@ -60,20 +55,6 @@ def holds_envelope(metrics: dict) -> bool:
             and metrics["hard_limit_violation"] == 0)
 
 
-def longest_delay(overrides: dict) -> int:
-    """The longest command delay [periods] of DELAYS up to which the nominal flight succeeds by
-    the delay_sweep campaign's verdict (orchestration.campaign.verdict)."""
-    from orchestration.campaign import verdict
-
-    vehicle, best = _vehicle(DELAY_MOTOR_LAG), 0
-    for d in DELAYS:
-        sc = dataclasses.replace(scenarios.load("nominal_mpc"), command_delay_steps=d, duration_s=20.0)
-        if not verdict(inprocess.fly(sc, vehicle=vehicle, law_overrides=overrides))["success"]:
-            break
-        best = d
-    return best
-
-
 def evaluate(args: tuple[dict, float]) -> dict:
     overrides, delay_weight = args
     vehicle, score, misses, worst_iterations = _vehicle(), 0.0, [], 0.0
@@ -93,10 +74,10 @@ def evaluate(args: tuple[dict, float]) -> dict:
             worst_iterations = max(worst_iterations, m["iterations_max"])
             if not holds_envelope(m):
                 misses.append(f"{case}: ground, tilt limit or hard limit")
-        delay = longest_delay(overrides) if delay_weight > 0 else 0
+        delay = bench_flight.longest_delay(overrides) if delay_weight > 0 else 0
     except Exception as exc:  # a candidate the schema refuses or that fails: reported, not fatal
         return {"overrides": overrides, "error": str(exc)}
-    score += 0.02 * max(0.0, worst_iterations - ITERATION_ALLOWANCE) + delay_weight * (max(DELAYS) - delay)
+    score += 0.02 * max(0.0, worst_iterations - ITERATION_ALLOWANCE) + delay_weight * (max(bench_flight.DELAYS) - delay)
     return {"overrides": overrides, "misses": misses, "score": score + len(misses),
             "worst_iterations": worst_iterations, "longest_delay_periods": delay}
 
@@ -109,7 +90,8 @@ def mutate(start: dict, rng: random.Random) -> dict:
     out = dict(start)
     for _ in range(rng.choice([1, 2, 3])):
         knob = rng.choice(["state_weights", "state_weights", "input_rate_weight", "yaw_reference_limits",
-                           "yaw_reference_lead_rad", "acceleration_limits", "move_block_steps"])
+                           "yaw_reference_lead_rad", "acceleration_limits", "move_block_steps",
+                           "lag_compensation_steps"])
         if knob == "state_weights":
             w = list(out.get(knob, o[knob]))
             i = rng.randrange(8)
@@ -123,6 +105,8 @@ def mutate(start: dict, rng: random.Random) -> dict:
             out[knob] = rng.choice([0.05, 0.08, 0.1, 0.15, 0.2])
         elif knob == "acceleration_limits":
             out[knob] = [0.0, 0.0, rng.choice([1.75, 2.0, 2.5, 3.0]), rng.choice([2.5, 3.0, 3.5, 4.0])]
+        elif knob == "lag_compensation_steps":
+            out[knob] = rng.choice([0, 1, 2, 3])
         else:
             out[knob] = rng.choice([4, 6, 8, 10, 12])
     return out

@@ -8,7 +8,7 @@ most 5 % per channel, settles (2 % band) and integrates its error (IAE) no worse
 violates no hard limit and rejects the wind and the battery drop no worse than the paper
 profile. Margins: settling and IAE within 2 % of the PID's (the report's 10 ms grid), the
 disturbance deviation within 2 % (or 1 mm) of the paper profile's. Where the profile misses a
-target today (yaw IAE, pitch settling in the 0.5 rad cases) the miss is listed in
+target today (roll settling and IAE in the 0.5 rad cases) the miss is listed in
 bench_flight.KNOWN_GAPS with the ratio to the PID that is accepted, and asserted against it.
 
 On the stress scenarios (envelope_*) the MPC never touches the ground after take-off and holds
@@ -83,3 +83,22 @@ def test_a_tilt_set_point_beyond_the_limit_is_held_at_the_limit_not_followed(veh
     assert np.max(np.abs(st["roll"][asked])) <= math.pi / 4 + 0.02
     assert np.min(st["altitude"][st.t >= 3.0]) > 2.5
     assert abs(st["altitude"][-1] - 5.0) < 0.05
+
+
+@pytest.mark.parametrize(("lag_compensation_steps", "flies"), [(2, True), (0, False)])
+def test_the_lag_compensation_keeps_the_mpc_flying_with_the_pids_command_delay(lag_compensation_steps, flies):
+    """The nominal flight with the command acting 3 periods late on 1.5x slower motors (the
+    delay_sweep campaign's worst vehicle, where the PID flies): the flight profile succeeds by the
+    campaign's verdict; the same law without lag_compensation_steps loses the roll loop."""
+    import dataclasses
+
+    from orchestration import inprocess
+    from orchestration.campaign import verdict
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    slow_motors = VehicleParams.from_yaml(default_params_path()).perturbed(motor_lag_scale=1.5)
+    for controller, overrides in (("mpc", {"lag_compensation_steps": lag_compensation_steps}), ("pid", None)):
+        sc = dataclasses.replace(scenarios.load(f"nominal_{controller}"), command_delay_steps=3, duration_s=20.0)
+        data = inprocess.fly(sc, vehicle=slow_motors, law_overrides=overrides)
+        expected = flies if controller == "mpc" else True
+        assert verdict(data)["success"] is expected, (controller, lag_compensation_steps)

@@ -108,6 +108,7 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         "SMPC_YAW_ACCEL_LIMIT": settings.yaw_reference_limits[1] if yaw_on else 0.0,
         "SMPC_YAW_LEAD_RAD": settings.yaw_reference_lead_rad,
         "SMPC_YAW_PREVIEW": int(settings.yaw_preview), "SMPC_HORIZON": settings.horizon,
+        "SMPC_LAG_STEPS": settings.lag_compensation_steps,
         "SMPC_FEASIBLE_TARGET": int(settings.feasible_target),
         "SMPC_ALTITUDE_ERROR_LIMIT_M": settings.altitude_error_limit_m,
         "SMPC_KINEMATICS_BODY": int(settings.kinematics == "body"),
@@ -144,6 +145,8 @@ def step_data(controller: MpcController) -> tuple[str, str]:
     Aa, Ba, _, L = controller.observer_matrices()
     parts += [_array("SMPC_OBS_A", Aa), _array("SMPC_OBS_B", Ba), _array("SMPC_OBS_L", L),
               _array("SMPC_MODEL_E", model.E),
+              _array("SMPC_LAG_A", controller.lag.A), _array("SMPC_LAG_B", controller.lag.B),
+              _array("SMPC_LAG_E", controller.lag.E), _array("SMPC_LAG_V", controller.lag.V),
               _array("SMPC_MV_TRIM", model.mv_trim), _array("SMPC_MV_HALF", model.mv_half_range),
               _array("SMPC_MV_MIN", model.mv_min), _array("SMPC_MV_MAX", model.mv_max),
               _array("SMPC_FAILSAFE_MV", controller.failsafe_mv),

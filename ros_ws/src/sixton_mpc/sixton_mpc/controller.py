@@ -34,6 +34,7 @@ from .formulation import (
     MpcSettings,
     body_rates,
     condense,
+    lag_prediction,
     lift_limited_tilt,
     prediction_model,
     rigid_body_terms,
@@ -125,6 +126,12 @@ FLIGHT_SETTINGS = MpcSettings(
     # cannot brake (the 2.6 % yaw overshoot of the last profile; scripts/bench_flight.py --ablation)
     yaw_preview=True,
     yaw_reference_lead_rad=0.1,
+    # the QP starts from the state two periods ahead (the last command held): the rotors' 20 ms
+    # lag as dead time. Without it the two-move law flew with 2 periods of extra command delay on
+    # 1.5x slower motors where the PID flies with 3 (scripts/campaigns/delay_sweep.yaml); with it
+    # the MPC flies every sampled vehicle at 3 and some at 4, for a slower 0.5 rad roll
+    # (bench_flight's KNOWN_GAPS; scripts/bench_margins.py)
+    lag_compensation_steps=2,
     # weights found by scripts/bench_flight.py's targets (the altitude error otherwise dominates
     # the cost at take-off; pitch moves the heavier arm B)
     state_weights=(14.0, 1.3, 10.0, 0.91, 21.6, 1.5, 1.5, 0.5),
@@ -152,9 +159,11 @@ FLIGHT_SETTINGS = MpcSettings(
     feasible_target=True,             # and aim at that tilt, not beyond it
     descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
 )
-# the observer's vertical disturbance random walk 32x the paper profile's: the wind gust's
-# altitude error back to the paper profile's (scripts/bench_flight.py, disturbance window)
-FLIGHT_OBSERVER = ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 16.0))
+# the observer's vertical disturbance random walk 16x the paper profile's: the wind gust's
+# altitude error near the paper profile's (scripts/bench_flight.py, disturbance window); 32x
+# made the altitude loop the first to lose stability under command delay (a 4 Hz h_dot mode,
+# scripts/bench_margins.py)
+FLIGHT_OBSERVER = ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 8.0))
 PROFILES = {"paper": (MpcSettings(), SolverSettings(), ObserverSettings()),
             # variable scaling on: with the flight profile's rows it lowers GPAD's p99 on the stress
             # scenarios (scripts/bench_flight.py's iteration columns)
@@ -216,6 +225,7 @@ class MpcController:
         self.settings, self.solver_settings = settings, solver
         self.model = prediction_model(vehicle, settings.sample_time_s)
         self.qp = condense(self.model, settings)
+        self.lag = lag_prediction(self.model, settings.lag_compensation_steps, settings.sample_time_s)
         # the soft tilt rows and the axis each bounds (a lift-limited tilt moves their b)
         tilt = self.qp.tilt_axis if self.qp.tilt_axis is not None else np.full(self.qp.n_con, -1)
         self._tilt_rows = np.flatnonzero(tilt >= 0)
@@ -431,10 +441,14 @@ class MpcController:
             r = r.copy()
             r[1:6:2] = body_rates(r[0], r[2], r[1:6:2])
         d = self._observe(x, known, angle_drift)
-        c = self.qp.linear_term(x, r, d, self.u_prev, angle_drift)
+        x_qp = x
+        if self.settings.lag_compensation_steps:
+            # the state the first move will act on: the last command still acting for the lag
+            x_qp = self.lag.predict(x, self.u_prev, d, angle_drift)
+        c = self.qp.linear_term(x_qp, r, d, self.u_prev, angle_drift)
         if self.settings.yaw_preview and self._yaw_state is not None:
             c = c + self._yaw_preview_term(r)
-        b = self.qp.bounds(x, d, known[3], angle_drift)
+        b = self.qp.bounds(x_qp, d, known[3], angle_drift)
         if self.settings.takeoff_climb_accel_mps2 > 0 and x[6] < self.settings.takeoff_altitude_m:
             b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]
         if self._cos_min is not None:

@@ -97,6 +97,10 @@ class MpcSettings:
     yaw_preview: bool = False
     # > 0: the yaw limiter's heading stays within this of the measured heading [rad]
     yaw_reference_lead_rad: float = 0.0
+    # > 0: the QP starts from the measured state predicted this many periods ahead with the last
+    # command held (lag_prediction): the rotors' lag from command to thrust taken as dead time,
+    # so that the first move is planned for the state it will act on (a Smith predictor)
+    lag_compensation_steps: int = 0
     # "hover": eq. 3's rate states are the Euler rates (exact at hover, the paper); "body": they are
     # the body rates p, q, r, whose dynamics eq. 3 gives exactly, and the rest of the rigid-body
     # kinematics at the measured state enters as eq. 4's affine term f (rigid_body_terms)
@@ -155,6 +159,9 @@ class MpcSettings:
              "reference_extrapolation false")
         need(math.isfinite(self.yaw_reference_lead_rad) and self.yaw_reference_lead_rad >= 0, "yaw_reference_lead_rad",
              "must be >= 0 [rad] (0: off)")
+        need(isinstance(self.lag_compensation_steps, int) and not isinstance(self.lag_compensation_steps, bool)
+             and 0 <= self.lag_compensation_steps <= self.horizon, "lag_compensation_steps",
+             "must be an int in 0..horizon [periods] (0: the measured state)")
         need(math.isfinite(self.descent_rate_gain) and self.descent_rate_gain >= 0, "descent_rate_gain",
              "must be >= 0 [1/s] (0: no descent rows)")
         need(math.isfinite(self.altitude_error_limit_m) and self.altitude_error_limit_m >= 0,
@@ -223,6 +230,30 @@ def prediction_model(vehicle, sample_time_s: float) -> PredictionModel:
     return PredictionModel(A=Md[:N_X, :N_X], B=Md[:N_X, N_X:N_X + N_U], E=Md[:N_X, N_X + N_U:],
                            mv_trim=trim, mv_half_range=half, mv_min=mv_min, mv_max=mv_max,
                            B_accel=B_n[list(ACCEL_ROWS)].copy())
+
+
+@dataclass(frozen=True)
+class LagPrediction:
+    """x(k + n) = A x + B u + E d + V v: the model stepped n periods with the input u, the
+    disturbance d and the angle drift v held (MpcSettings.lag_compensation_steps)."""
+
+    A: np.ndarray  # (8, 8)
+    B: np.ndarray  # (8, 6) per normalised input
+    E: np.ndarray  # (8, 4)
+    V: np.ndarray  # (8, 3) angle drift [rad/s] on phi, theta, psi
+
+    def predict(self, x, u, d, v) -> np.ndarray:
+        return self.A @ x + self.B @ u + self.E @ d + self.V @ v
+
+
+def lag_prediction(model: PredictionModel, steps: int, sample_time_s: float) -> LagPrediction:
+    """The LagPrediction of ``steps`` periods: sum_j A^j (B u + E d + P v), P puts Ts v on the angles."""
+    P = np.zeros((N_X, 3))
+    P[[0, 2, 4], [0, 1, 2]] = sample_time_s
+    A, B, E, V = np.eye(N_X), np.zeros_like(model.B), np.zeros_like(model.E), np.zeros_like(P)
+    for _ in range(steps):
+        A, B, E, V = model.A @ A, model.A @ B + model.B, model.A @ E + model.E, model.A @ V + P
+    return LagPrediction(A=A, B=B, E=E, V=V)
 
 
 def euler_rate_matrix(phi: float, theta: float) -> np.ndarray:

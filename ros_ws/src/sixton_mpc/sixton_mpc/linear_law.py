@@ -32,7 +32,8 @@ class LinearLaw:
 
 
 def first_move_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(K_x, K_d, K_u): the unconstrained first move u(0) as a function of x, d and u_prev."""
+    """(K_x, K_d, K_u): the unconstrained first move u(0) as a function of x, d and u_prev
+    (with lag_compensation_steps, the QP's state A_l x + B_l u_prev + E_l d folded in)."""
     qp = controller.qp
     nu = qp.n_inputs
     H_uu = qp.H[:nu, :nu]
@@ -40,6 +41,9 @@ def first_move_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     K_x = -solve(H_uu, qp.c_x[:nu])[:N_U]
     K_d = -solve(H_uu, qp.c_d[:nu])[:N_U]
     K_u = -solve(H_uu, qp.c_u[:nu])[:N_U]
+    if controller.settings.lag_compensation_steps:
+        lag = controller.lag
+        K_x, K_d, K_u = K_x @ lag.A, K_d + K_x @ lag.E, K_u + K_x @ lag.B
     return K_x, K_d, K_u
 
 

@@ -54,6 +54,9 @@ MPC_FIELDS = {
                     "yaw_reference_limits)", None, False),
     "yaw_reference_lead_rad": ("the yaw limiter's heading kept within this of the measured heading; 0: off [rad]",
                                (0.0, 10.0), False),
+    "lag_compensation_steps": ("the QP starts from the state predicted this many periods ahead with the last "
+                               "command held (the rotors' lag as dead time); 0: the measured state [periods]",
+                               (0, 200), True),
     "kinematics": ("hover: Euler rates as the rate states (paper) | body: body rates, the rest of the "
                    "rigid-body kinematics as eq. 4's affine term", None, False),
     "thrust_margin": ("tilt limit tightened so that the rotors still lift (1 + margin) x weight at the "

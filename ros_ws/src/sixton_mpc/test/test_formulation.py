@@ -50,6 +50,20 @@ def test_condensed_prediction_equals_step_by_step_simulation(model):
         assert np.allclose(predicted[k], x, rtol=1e-10, atol=1e-10)
 
 
+@pytest.mark.parametrize("steps", [0, 1, 3])
+def test_lag_prediction_is_the_model_stepped_with_the_inputs_held(model, steps):
+    """lag_compensation_steps: x(k + n) from n model steps with u, d and the angle drift held."""
+    from sixton_mpc.formulation import lag_prediction
+
+    rng = np.random.default_rng(11)
+    x, u, d, v = rng.normal(size=8), rng.normal(size=6), rng.normal(size=4), rng.normal(size=3)
+    expected = x.copy()
+    for _ in range(steps):
+        expected = model.A @ expected + model.B @ u + model.E @ d
+        expected[[0, 2, 4]] += 0.01 * v
+    assert np.allclose(lag_prediction(model, steps, 0.01).predict(x, u, d, v), expected, rtol=1e-12, atol=1e-12)
+
+
 @pytest.mark.parametrize("block_steps", [1, 4])
 def test_blocked_moves_hold_for_their_block(model, block_steps):
     """move_blocking: u(0) acts for block_steps steps, u(1) for the next block_steps, u(2) the rest."""
@@ -147,7 +161,9 @@ def test_constraints_are_the_hard_and_soft_limits(model):
     ("state_weights", (1.0,) * 7, "state_weights"),
     ("rho_stage", -1.0, "rho_stage"), ("max_tilt_rad", 2.0, "max_tilt_rad"), ("terminal_rows", "x", "terminal"),
     ("move_block_steps", 0, "move_block_steps"), ("yaw_preview", True, "yaw_preview"),
-    ("yaw_reference_lead_rad", -0.1, "yaw_reference_lead_rad")])
+    ("yaw_reference_lead_rad", -0.1, "yaw_reference_lead_rad"),
+    ("lag_compensation_steps", -1, "lag_compensation_steps"), ("lag_compensation_steps", 1.5, "lag_compensation_steps"),
+    ("lag_compensation_steps", 21, "lag_compensation_steps")])
 def test_bad_settings_name_the_field(model, field, value, message):
     with pytest.raises(MpcConfigError, match=message):
         condense(model, dataclasses.replace(MpcSettings(), **{field: value}))

@@ -47,6 +47,7 @@ def test_the_paper_profile_is_the_papers_formulation():
     for kept in ("horizon", "constraint_horizon", "sample_time_s", "max_tilt_rad"):
         assert kept not in changed
     assert changed["control_horizon"] == (1, 2) and changed["move_block_steps"] == (1, 6)
+    assert changed["lag_compensation_steps"] == (0, 2)
 
 
 @pytest.mark.parametrize(("params", "message"), [

@@ -297,7 +297,7 @@ static void failsafe(sixton_mpc_context *ctx, int reason, double mv_out[N_U], si
 
 int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const double r_in[N_X], double voltage_v,
                     double mv_out[N_U], sixton_mpc_info *info) {
-    double x[N_X], r[N_X], limits[2], known[4] = {0, 0, 0, 0}, drift[3] = {0, 0, 0}, d[4];
+    double x[N_X], x_qp[N_X], r[N_X], limits[2], known[4] = {0, 0, 0, 0}, drift[3] = {0, 0, 0}, d[4];
     double c[N_VAR], b[N_CON], mv_raw;
     gpad_info gi;
     int i, k, err, ok;
@@ -345,9 +345,17 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
     /* phase 3: the model's state (body rates) and the disturbance the prediction carries */
     if (SMPC_KINEMATICS_BODY) body_terms(x, r, known, drift);
     observe(ctx, x, known, drift, d);
+    /* the state the first move acts on: the last command held over the rotors' lag */
+    for (i = 0; i < N_X; ++i) x_qp[i] = SMPC_LAG_STEPS > 0 ? 0 : x[i];
+    if (SMPC_LAG_STEPS > 0) {
+        add_mat_vec(x_qp, SMPC_LAG_A, x, N_X, N_X);
+        add_mat_vec(x_qp, SMPC_LAG_B, ctx->u_prev, N_X, N_U);
+        add_mat_vec(x_qp, SMPC_LAG_E, d, N_X, 4);
+        add_mat_vec(x_qp, SMPC_LAG_V, drift, N_X, 3);
+    }
     /* phase 4: c and b of the condensed QP (CondensedQP.linear_term, bounds) */
     for (i = 0; i < N_VAR; ++i) c[i] = 0;
-    add_mat_vec(c, SMPC_C_X, x, N_VAR, N_X);
+    add_mat_vec(c, SMPC_C_X, x_qp, N_VAR, N_X);
     add_mat_vec(c, SMPC_C_R, r, N_VAR, N_X);
     add_mat_vec(c, SMPC_C_D, d, N_VAR, 4);
     add_mat_vec(c, SMPC_C_U, ctx->u_prev, N_VAR, N_U);
@@ -355,7 +363,7 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
     for (i = 0; i < N_VAR; ++i) c[i] += SMPC_C0[i];
     if (SMPC_YAW_PREVIEW && ctx->yaw_valid) yaw_preview(ctx, r, c);
     for (i = 0; i < N_CON; ++i) b[i] = SMPC_B0[i];
-    add_mat_vec(b, SMPC_B_X, x, N_CON, N_X);
+    add_mat_vec(b, SMPC_B_X, x_qp, N_CON, N_X);
     add_mat_vec(b, SMPC_B_D, d, N_CON, 4);
     add_mat_vec(b, SMPC_B_V, drift, N_CON, 3);
     for (i = 0; i < N_CON; ++i) b[i] += SMPC_B_LIFT[i] * known[3];
