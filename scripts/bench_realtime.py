@@ -264,6 +264,8 @@ LEVERS = [
     ("SCHED_FIFO + the generated C step (implementation: generated)", Scheduling(fifo_priority=50), True,
      GENERATED),
     ("SCHED_FIFO + generated C step + pinned", Scheduling(fifo_priority=50, pin=True), True, GENERATED),
+    ("SCHED_FIFO + generated C step, recorder and Rerun bridge reading every 50 ms",
+     Scheduling(fifo_priority=50, logging_wake_period_s=0.05), True, GENERATED),
 ]
 
 
@@ -368,7 +370,8 @@ def bench_lockstep(args, out_dir: Path) -> None:
 
 def soak_scheduling(args) -> tuple[Scheduling, dict]:
     """The soak's scheduling and MPC parameters from the command line (the levers to hold)."""
-    scheduling = Scheduling(fifo_priority=args.fifo_priority, pin=args.pin_cpus)
+    scheduling = Scheduling(fifo_priority=args.fifo_priority, pin=args.pin_cpus,
+                            logging_wake_period_s=args.logging_wake_period)
     return scheduling, ({"implementation": args.mpc_implementation} if args.mpc_implementation else {})
 
 
@@ -528,10 +531,13 @@ def main() -> int:
     parser.add_argument("--soak-duration", type=float, default=600.0, help="soak flight [s]")
     parser.add_argument("--failsafe", action="store_true", help="the failsafe latency instead")
     parser.add_argument("--levers", action="store_true",
-                        help="the scheduling levers (niceness, SCHED_FIFO, CPU pinning, Rerun off) instead, MPC")
+                        help="the scheduling levers (niceness, SCHED_FIFO, CPU pinning, Rerun off, generated step, "
+                             "batched logging) instead, MPC")
     parser.add_argument("--fifo-priority", type=int, default=0,
                         help="soak: simulator (P + 1) and controller (P) under SCHED_FIFO; 0: off")
     parser.add_argument("--pin-cpus", action="store_true", help="soak: the control path on the last CPU")
+    parser.add_argument("--logging-wake-period", type=float, default=0.0,
+                        help="soak: the recorder and the Rerun bridge read in batches every this many s; 0: off")
     parser.add_argument("--mpc-implementation", choices=["python", "generated"],
                         help="soak: the MPC law's implementation (default: the node's)")
     parser.add_argument("--failsafe-rounds", type=int, default=4, help="simulator/controller pairs started")

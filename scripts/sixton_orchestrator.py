@@ -55,7 +55,7 @@ def cmd_run(args) -> int:
         from orchestration.runner import Scheduling
 
         scheduling = Scheduling(off_path_niceness=args.off_path_niceness, fifo_priority=args.fifo_priority,
-                                pin=args.pin_cpus)
+                                pin=args.pin_cpus, logging_wake_period_s=args.logging_wake_period)
         result = Orchestrator(scen, run_dir, respawn_controller=not args.no_respawn, domain=args.domain,
                               live_view=live, controller_netns=args.controller_netns, standby=args.standby,
                               scheduling=scheduling).run()
@@ -181,6 +181,9 @@ def main(argv=None) -> int:
                           "CAP_SYS_NICE; scripts/bench_realtime.py --levers measures it)")
     run.add_argument("--pin-cpus", action="store_true",
                      help="the simulator and the controller on the last CPU, recorder, shaper and Rerun on the others")
+    run.add_argument("--logging-wake-period", type=float, default=0.0, metavar="S",
+                     help="the recorder and the Rerun bridge read in batches, waking at most every S seconds "
+                          "(0..1; 0, the default: on every message)")
     run.add_argument("--off-path-niceness", type=int, default=10, metavar="N",
                      help="nice value of the recorder, shaper and Rerun bridge (0..19, default 10)")
     run.set_defaults(func=cmd_run)

@@ -37,6 +37,7 @@ class NodeSpec:
     cpus: tuple[int, ...] = ()      # non-empty: the CPUs the node may run on (sched_setaffinity)
     netns: str | None = None        # run in this network namespace (ip netns exec): a computer apart
     node_name: str | None = None    # the node's name instead of its default (-r __node:=...)
+    parameters: dict = field(default_factory=dict)  # name -> value, after the files (-p name:=value)
 
 
 def executable_path(package: str, executable: str) -> Path:
@@ -59,6 +60,8 @@ def command_for(spec: NodeSpec) -> list[str]:
         ros_args += ["-r", f"__node:={spec.node_name}"]
     for f in spec.params_files:
         ros_args += ["--params-file", str(f)]
+    for name, value in spec.parameters.items():
+        ros_args += ["-p", f"{name}:={value!r}"]
     prefix = ["ip", "netns", "exec", spec.netns] if spec.netns else []
     if shutil.which("ros2"):
         return [*prefix, "ros2", "run", spec.package, spec.executable, *ros_args]

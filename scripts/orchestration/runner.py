@@ -73,6 +73,7 @@ def _share(package: str, name: str) -> Path:
 OFF_PATH_NICENESS = 10
 CONTROL_PATH = ("sim", "controller", "standby")
 OFF_PATH = ("recorder", "shaper", "rerun_bridge")
+LOGGING = ("recorder", "rerun_bridge")   # the nodes that only read (wake_period_s)
 
 
 @dataclass(frozen=True)
@@ -83,12 +84,17 @@ class Scheduling:
     off_path_niceness: int = OFF_PATH_NICENESS  # nice value of the off-path nodes
     fifo_priority: int = 0      # > 0: the control path under SCHED_FIFO at this priority (1..98)
     pin: bool = False           # control path on the last CPU, the off-path nodes on the others
+    # > 0: the recorder and the Rerun bridge read in batches, waking at most once per this
+    # period [s] (their wake_period_s parameter, sixton_core.hot_loop)
+    logging_wake_period_s: float = 0.0
 
     def validate(self) -> None:
         if not (isinstance(self.off_path_niceness, int) and 0 <= self.off_path_niceness <= 19):
             raise RunError(f"scheduling off_path_niceness must be an int in 0..19, got {self.off_path_niceness!r}")
         if not (isinstance(self.fifo_priority, int) and 0 <= self.fifo_priority <= 98):
             raise RunError(f"scheduling fifo_priority must be an int in 0..98 (0: off), got {self.fifo_priority!r}")
+        if not (isinstance(self.logging_wake_period_s, (int, float)) and 0 <= self.logging_wake_period_s <= 1.0):
+            raise RunError(f"scheduling logging_wake_period_s must be in [0, 1] s, got {self.logging_wake_period_s!r}")
         if self.pin and len(os.sched_getaffinity(0)) < 2:
             raise RunError("scheduling pin needs at least 2 CPUs available to this process")
 
@@ -98,7 +104,10 @@ class Scheduling:
 
         cpus = sorted(os.sched_getaffinity(0))
         if spec.label in OFF_PATH:
-            return replace(spec, niceness=self.off_path_niceness, cpus=tuple(cpus[:-1]) if self.pin else ())
+            batched = {"wake_period_s": float(self.logging_wake_period_s)} \
+                if self.logging_wake_period_s and spec.label in LOGGING else {}
+            return replace(spec, niceness=self.off_path_niceness, cpus=tuple(cpus[:-1]) if self.pin else (),
+                           parameters={**spec.parameters, **batched})
         if spec.label in CONTROL_PATH:
             priority = self.fifo_priority + (1 if spec.label == "sim" and self.fifo_priority else 0)
             return replace(spec, fifo_priority=priority, cpus=(cpus[-1],) if self.pin else ())

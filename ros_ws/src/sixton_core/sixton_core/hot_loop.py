@@ -20,6 +20,13 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.subscription import Subscription
 
+from .schema import Param
+
+# the logging nodes' (recorder, Rerun bridge) batched reading, a lever of the real-time path
+# (scripts/bench_realtime.py --levers): fewer wake-ups competing with the control path
+WAKE_PERIOD = Param("wake_period_s", 0.0, "read in batches: wake at most once per this period and take every "
+                    "message that arrived; 0: wake on every message [s]", (0.0, 1.0))
+
 
 class _ServedByHotLoop(CallbackGroup):
     """Entities in this group are never run by the fallback executor (it skips what it cannot
@@ -36,9 +43,18 @@ class _ServedByHotLoop(CallbackGroup):
 
 
 class HotLoop:
-    """Spin one node. ``spin_once(timeout_s)`` serves what is ready, ``spin_until(done)`` loops."""
+    """Spin one node. ``spin_once(timeout_s)`` serves what is ready, ``spin_until(done)`` loops.
 
-    def __init__(self, node, housekeeping_period_s: float = 0.1):
+    ``wake_period_s`` > 0 (the logging nodes' batched reading): after a wake-up the loop sleeps
+    until this long after it, so that it wakes at most 1 / wake_period_s times a second and takes
+    what arrived meanwhile in one go; the subscriptions' QoS depth must hold that long's messages
+    (RECORD_QOS holds 100 s of the 100 Hz streams)."""
+
+    def __init__(self, node, housekeeping_period_s: float = 0.1, wake_period_s: float = 0.0):
+        if not wake_period_s >= 0:
+            raise ValueError(f"wake_period_s must be >= 0 [s], got {wake_period_s!r}")
+        self.wake_period_s = wake_period_s
+        self._next_wake = 0.0
         self.node = node
         self.context = node.context
         self.executor = SingleThreadedExecutor(context=self.context)
@@ -55,6 +71,13 @@ class HotLoop:
         return entities
 
     def spin_once(self, timeout_s: float) -> None:
+        if self.wake_period_s > 0:
+            pause = self._next_wake - time.monotonic()
+            if pause > 0:
+                time.sleep(min(pause, timeout_s))
+                if time.monotonic() < self._next_wake:
+                    return
+            self._next_wake = time.monotonic() + self.wake_period_s
         node = self.node
         subs = self._adopt(node.subscriptions)  # re-read: a lifecycle transition adds and removes them
         timers = self._adopt(node.timers)

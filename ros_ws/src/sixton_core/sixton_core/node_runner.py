@@ -28,7 +28,8 @@ def run_node(make_node: Callable, label: str, config_errors: tuple = (), spin: C
     node, code = None, 0
     try:
         node = make_node()
-        loop = HotLoop(node)
+        # a node that reads in batches (the logging nodes' wake_period_s parameter) says so
+        loop = HotLoop(node, wake_period_s=getattr(node, "wake_period_s", 0.0))
         code = (spin or _spin_until_shutdown)(node, loop) or 0
     except (*config_errors, ParameterException) as exc:
         print(f"{label}: configuration error: {exc}", file=sys.stderr)

@@ -65,3 +65,37 @@ def test_services_are_answered_and_late_subscriptions_are_served(context):
     pub.publish(Int64(data=7))
     spin_for([server_loop, client_loop], 3.0, until=lambda: got)
     assert got == [7]
+
+
+@pytest.mark.parametrize(("wake_period_s", "most_wake_ups"), [(0.05, 24), (0.0, None)])
+def test_batched_reading_wakes_once_per_period_and_loses_nothing(context, wake_period_s, most_wake_ups):
+    """wake_period_s (the logging nodes' lever): 200 messages at 200 Hz arrive all and in order,
+    taken in at most 1 s / 50 ms + a few wake-ups; without it the loop wakes for nearly each."""
+    talker, listener = Node("batch_talker"), Node("batch_listener")
+    pub = talker.create_publisher(Int64, "/batch/numbers", 1000)
+    got, stamps = [], []
+
+    def on_number(m):
+        got.append(m.data)
+        stamps.append(time.monotonic())
+
+    listener.create_subscription(Int64, "/batch/numbers", on_number, 1000)
+    loop = HotLoop(listener, wake_period_s=wake_period_s)
+    spin_for([loop], 5.0, until=lambda: pub.get_subscription_count() > 0)
+    start = time.monotonic()
+    for i in range(200):
+        pub.publish(Int64(data=i))
+        while time.monotonic() < start + (i + 1) * 0.005:
+            loop.spin_once(0.002)
+    spin_for([loop], 2.0, until=lambda: len(got) >= 200)
+    assert got == list(range(200))
+    wake_ups = 1 + sum(1 for a, b in itertools.pairwise(stamps) if b - a > 0.002)
+    if most_wake_ups is not None:
+        assert wake_ups <= most_wake_ups, wake_ups
+    else:
+        assert wake_ups > 100, wake_ups
+
+
+def test_a_negative_wake_period_is_refused(context):
+    with pytest.raises(ValueError, match="wake_period_s"):
+        HotLoop(Node("batch_refused"), wake_period_s=-0.1)

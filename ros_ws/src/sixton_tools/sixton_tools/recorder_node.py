@@ -19,8 +19,9 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from sixton_core import topics
+from sixton_core.hot_loop import WAKE_PERIOD
 from sixton_core.node_runner import run_node
-from sixton_core.schema import refuse_unknown_overrides
+from sixton_core.schema import declare, refuse_unknown_overrides
 
 from .bag import BagError
 from .msgdefs import message_class
@@ -34,7 +35,9 @@ class RecorderNode(Node):
         super().__init__("sixton_recorder")
         self.declare_parameter("output", "", ParameterDescriptor(
             description="bag directory to create (must not exist or be empty)", read_only=True))
+        declare(self, [WAKE_PERIOD])
         refuse_unknown_overrides(self)
+        self.wake_period_s = self.get_parameter(WAKE_PERIOD.name).value   # HotLoop's batched reading
         out = self.get_parameter("output").value
         if not out:
             raise ValueError("parameter 'output' (the bag directory) is required")

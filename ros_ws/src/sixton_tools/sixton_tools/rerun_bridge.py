@@ -22,8 +22,9 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sixton_core import topics
+from sixton_core.hot_loop import WAKE_PERIOD
 from sixton_core.node_runner import run_node
-from sixton_core.schema import refuse_unknown_overrides
+from sixton_core.schema import declare, refuse_unknown_overrides
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
 
 from .rerun_view import blueprint, disable_analytics, pose_columns, scalar_columns, vehicle_geometry
@@ -40,7 +41,9 @@ class RerunBridge(Node):
             description="viewer/server to connect to (connect)", read_only=True))
         self.declare_parameter("path", "live.rrd", ParameterDescriptor(description="output .rrd (save)",
                                                                        read_only=True))
+        declare(self, [WAKE_PERIOD])
         refuse_unknown_overrides(self)
+        self.wake_period_s = self.get_parameter(WAKE_PERIOD.name).value   # HotLoop's batched reading
         mode = self.get_parameter("mode").value
         self.rec = rr.RecordingStream("sixton", recording_id="sixton-live")
         if mode == "spawn":
