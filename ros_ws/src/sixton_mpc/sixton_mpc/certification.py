@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .formulation import N_U, N_X, CondensedQP, MpcConfigError, PredictionModel
+from .formulation import N_U, N_X, CondensedQP, LagPrediction, MpcConfigError, PredictionModel
 
 DISTURBANCE_NAMES = ("roll", "pitch", "yaw", "vertical")
 
@@ -128,26 +128,40 @@ def angle_drift_bound(envelope: OperatingEnvelope) -> np.ndarray:
     return rate + w_max
 
 
-def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope):
-    """c over theta_c = [e, r, d, u_prev (, v)] and b over theta_b = [x, d (, v)]: (centre, radius,
-    map) each, and the rotor box. c depends on e and r (and cancels in what only moves the error),
-    b on x; v is the angle drift of the "body" kinematics."""
+def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
+                     lag: LagPrediction | None = None):
+    """c over theta_c = [e, r, d, u_prev (, v)] and b over theta_b = [x, d (, u_prev) (, v)]:
+    (centre, radius, map) each, and the rotor box. c depends on e and r (and cancels in what only
+    moves the error), b on x; v is the angle drift of the "body" kinematics. ``lag``: the QP
+    starts from lag.predict(x, u_prev, d, v) (MpcSettings.lag_compensation_steps), which folds
+    into the maps and makes b depend on u_prev too."""
     u_lo = model.normalised_from_mv(model.mv_min)
     u_hi = model.normalised_from_mv(model.mv_max)
     r_lo, r_hi = np.asarray(envelope.reference_min, float), np.asarray(envelope.reference_max, float)
     x_lo, x_hi = envelope.state_box()
     d_max = np.asarray(envelope.disturbance_max, float)
-    c_box = (np.concatenate([np.zeros(N_X), (r_lo + r_hi) / 2, np.zeros(4), (u_lo + u_hi) / 2]),
-             np.concatenate([envelope.error_max, (r_hi - r_lo) / 2, d_max, (u_hi - u_lo) / 2]),
-             np.hstack([qp.c_x, qp.c_x + qp.c_r, qp.c_d, qp.c_u]))
+    u_centre, u_radius = (u_lo + u_hi) / 2, (u_hi - u_lo) / 2
+    c_x, c_d, c_u, c_v = qp.c_x, qp.c_d, qp.c_u, qp.c_v
+    b_x, b_d, b_v = qp.b_x, qp.b_d, qp.b_v
+    if lag is not None:
+        c_x, c_d, c_u = qp.c_x @ lag.A, qp.c_d + qp.c_x @ lag.E, qp.c_u + qp.c_x @ lag.B
+        b_x, b_d = qp.b_x @ lag.A, qp.b_d + qp.b_x @ lag.E
+        if qp.c_v is not None:
+            c_v, b_v = qp.c_v + qp.c_x @ lag.V, qp.b_v + qp.b_x @ lag.V
+    c_box = (np.concatenate([np.zeros(N_X), (r_lo + r_hi) / 2, np.zeros(4), u_centre]),
+             np.concatenate([envelope.error_max, (r_hi - r_lo) / 2, d_max, u_radius]),
+             np.hstack([c_x, c_x + qp.c_r, c_d, c_u]))
     b_box = (np.concatenate([(x_lo + x_hi) / 2, np.zeros(4)]), np.concatenate([(x_hi - x_lo) / 2, d_max]),
-             np.hstack([qp.b_x, qp.b_d]))
+             np.hstack([b_x, b_d]))
+    if lag is not None:
+        b_box = (np.concatenate([b_box[0], u_centre]), np.concatenate([b_box[1], u_radius]),
+                 np.hstack([b_box[2], qp.b_x @ lag.B]))
     if qp.c_v is not None:
         v_max = angle_drift_bound(envelope)
         c_box = (np.concatenate([c_box[0], np.zeros(3)]), np.concatenate([c_box[1], v_max]),
-                 np.hstack([c_box[2], qp.c_v]))
+                 np.hstack([c_box[2], c_v]))
         b_box = (np.concatenate([b_box[0], np.zeros(3)]), np.concatenate([b_box[1], v_max]),
-                 np.hstack([b_box[2], qp.b_v]))
+                 np.hstack([b_box[2], b_v]))
     return c_box, b_box, u_lo, u_hi
 
 
@@ -167,11 +181,12 @@ def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None) -> np.
 
 
 def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
-                       slack: float, lowest_tilt_rad: float | None = None) -> SlaterCertificate | None:
+                       slack: float, lowest_tilt_rad: float | None = None,
+                       lag: LagPrediction | None = None) -> SlaterCertificate | None:
     """The certificate for the Slater point with both slacks at ``slack``; None if that point is
     not strictly feasible over the whole envelope."""
     envelope.validate()
-    c_box, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope)
+    c_box, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope, lag)
     nu = qp.n_inputs
     blocks = nu // N_U
     w_hat = np.concatenate([np.tile((u_lo + u_hi) / 2, blocks), [slack, slack]])
@@ -198,11 +213,11 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
 
 
 def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
-                   lowest_tilt_rad: float | None = None):
+                   lowest_tilt_rad: float | None = None, lag: LagPrediction | None = None):
     """Certify ``solver`` (a gpad.Solver of this QP) over the envelope with the Slater slack that
     gives the smallest iteration bound; returns (certificate, dual_bound). The solver keeps it."""
     envelope.validate()
-    _, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope)
+    _, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope, lag)
     b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad)
     # the slack must cover the worst soft-row excess of the mid-range input over the envelope
     u_mid = np.tile((u_lo + u_hi) / 2, qp.n_inputs // N_U)
@@ -212,7 +227,7 @@ def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: Op
     shrink = 1 - 8 * float(np.finfo(solver.dtype).eps)
     best = None
     for extra in np.geomspace(1e-3, 1e2, 61):
-        cert = slater_certificate(qp, model, envelope, floor + extra, lowest_tilt_rad)
+        cert = slater_certificate(qp, model, envelope, floor + extra, lowest_tilt_rad, lag)
         if cert is None:
             continue
         dual_bound = solver.certify(cert.row_margin * shrink, cert.gap_bound / shrink)

@@ -248,8 +248,9 @@ class MpcController:
             lowest = None if self._cos_min is None else float(
                 np.min(lift_limited_tilt([settings.max_tilt_rad] * 2, settings.max_tilt_rad, self._cos_min)) *
                 TILT_FLOOR_RAD / settings.max_tilt_rad)
-            self.certificate, self.dual_bound = certify_solver(self._gpad, self.qp, self.model, self.envelope,
-                                                               lowest)
+            self.certificate, self.dual_bound = certify_solver(
+                self._gpad, self.qp, self.model, self.envelope, lowest,
+                self.lag if settings.lag_compensation_steps else None)
             self.iteration_bound = self._gpad.iteration_bound
         else:
             self._osqp = _OsqpSolver(self.qp, solver)

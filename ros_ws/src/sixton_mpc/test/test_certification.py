@@ -55,6 +55,33 @@ def test_slater_certificate_holds_on_qps_drawn_from_the_envelope(ncy):
     assert checked >= 350
 
 
+def test_the_certificate_covers_the_lag_compensated_qps():
+    """lag_compensation_steps: the QP starts from the state predicted with u_prev and d, so b
+    depends on u_prev and c and b on d through the prediction; the certificate's margins and gap
+    hold on QPs built that way, and the one certified without the lag would not hold."""
+    import dataclasses
+
+    from sixton_mpc.certification import certify_solver
+
+    settings = dataclasses.replace(MpcSettings(), lag_compensation_steps=2)
+    ctl = MpcController(VEHICLE, settings, SolverSettings())
+    cert, qp, lag = ctl.certificate, ctl.qp, ctl.lag
+    blind, _ = certify_solver(ctl.gpad_solver, qp, ctl.model, ctl.envelope)   # the lag left out
+    blind_broken = 0
+    for x, r, d, u_prev in envelope_samples(ctl, 300, np.random.default_rng(3)):
+        x_qp = lag.predict(x, u_prev, d, np.zeros(3))
+        c, b = qp.linear_term(x_qp, r, d, u_prev), qp.bounds(x_qp, d)
+        assert np.all(b - qp.G @ cert.slater_point >= cert.row_margin - 1e-9)
+        _, v_star, lam = exact_duals(qp.H, c, qp.G, b)
+        v_hat = 0.5 * cert.slater_point @ qp.H @ cert.slater_point + c @ cert.slater_point
+        assert v_hat - v_star <= cert.gap_bound
+        assert lam @ cert.row_margin <= cert.gap_bound * (1 + 1e-9)   # what the dual bound rests on
+        v_blind = 0.5 * blind.slater_point @ qp.H @ blind.slater_point + c @ blind.slater_point
+        blind_broken += bool(np.any(b - qp.G @ blind.slater_point < blind.row_margin - 1e-9)
+                             or v_blind - v_star > blind.gap_bound)
+    assert blind_broken > 0
+
+
 def test_a_smaller_slack_is_refused_when_it_is_not_strictly_feasible():
     ctl = MpcController(VEHICLE, MpcSettings(), SolverSettings(solver="osqp"))
     assert slater_certificate(ctl.qp, ctl.model, ctl.envelope, slack=1e-6) is None  # tilt rows need ~0.6 rad
