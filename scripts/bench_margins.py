@@ -117,6 +117,20 @@ def delay_margin_steps(M, ts, limit: int = 200) -> int:
     return limit
 
 
+def first_unstable_mode_hz(M, ts, extra: int) -> float:
+    """Frequency [Hz] of the closed loop's largest pole with ``extra`` periods of delay added
+    (the mode that goes unstable first when the delay margin is exceeded by one period)."""
+    import control
+
+    delay = control.ss(np.zeros((6, 6)), np.eye(6), np.eye(6), np.zeros((6, 6)), ts)
+    loop = M
+    for _ in range(extra):
+        loop = loop * delay
+    poles = control.poles(control.feedback(loop, np.eye(6), sign=1))
+    worst = poles[np.argmax(np.abs(poles))]
+    return float(abs(np.angle(worst)) / ts / (2 * math.pi))
+
+
 def margins(M, ts) -> dict:
     import control
 
@@ -135,6 +149,19 @@ def margins(M, ts) -> dict:
             "delay_margin_extra_steps": delay_margin_steps(M, ts)}
 
 
+def tail_oscillation(data, tail_s: float = 3.0) -> dict:
+    """The last ``tail_s`` of a flight: peak-to-peak of altitude [m] and roll [rad], and the
+    altitude's dominant frequency [Hz] (a delay that the linear analysis calls unstable can leave
+    a bounded oscillation the verdict's settling bands accept)."""
+    st = data.state
+    tail = st.t >= st.t[-1] - tail_s
+    h = np.asarray(st["altitude"][tail], dtype=float)
+    spectrum = np.abs(np.fft.rfft(h - h.mean()))
+    freqs = np.fft.rfftfreq(len(h), d=float(np.median(np.diff(st.t[tail]))))
+    return {"altitude_tail_ptp_m": float(np.ptp(h)), "roll_tail_ptp_rad": float(np.ptp(st["roll"][tail])),
+            "altitude_tail_hz": float(freqs[1 + np.argmax(spectrum[1:])]) if len(h) > 2 else math.nan}
+
+
 def delay_check(max_delay: int) -> dict:
     """Smallest command delay [periods] at which the nominal flight fails, per controller."""
     from bench_envelope import success
@@ -147,13 +174,18 @@ def delay_check(max_delay: int) -> dict:
             sc = scenarios.parse({"controller": controller, "duration_s": 20.0, "setpoints": base.setpoints,
                                   "disturbances": {"command_delay_steps": delay}}, f"delay_{delay}")
             try:
-                verdict = success(inprocess.fly(sc))
+                data = inprocess.fly(sc)
+                verdict = success(data)
                 ok, why = verdict["success"], {k: verdict[k] for k in ("no_ground_contact", "tilt_limit_held",
                                                                         "settled")}
+                why.update(tail_oscillation(data))
             except Exception as exc:
                 ok, why = False, {"error": f"{type(exc).__name__}: {exc}"}
             flights.append({"delay_steps": delay, "success": ok, **why})
-            print(f"  {controller}: delay {delay} steps: {'flies' if ok else 'fails'}", flush=True)
+            tail = (f" (last 3 s: altitude {why['altitude_tail_ptp_m'] * 1e3:.1f} mm peak to peak at "
+                    f"{why['altitude_tail_hz']:.1f} Hz, roll {why['roll_tail_ptp_rad']:.4f} rad)"
+                    if "altitude_tail_ptp_m" in why else "")
+            print(f"  {controller}: delay {delay} steps: {'flies' if ok else 'fails'}{tail}", flush=True)
             if not ok:
                 break
         failing = next((f["delay_steps"] for f in flights if not f["success"]), None)
@@ -223,8 +255,11 @@ def main() -> int:
         m = margins(M, ts)
         # the same law on the plant with the rotors' 20 ms lag, which the laws' models leave out
         # (the MPC's lag_compensation_steps accounts for it as dead time)
-        m["delay_margin_extra_steps_with_motor_lag"] = delay_margin_steps(
-            loops(K, plant_with_motor_lag(vehicle, ts), ts), ts)
+        with_lag = loops(K, plant_with_motor_lag(vehicle, ts), ts)
+        m["delay_margin_extra_steps_with_motor_lag"] = delay_margin_steps(with_lag, ts)
+        m["first_unstable_mode_hz"] = first_unstable_mode_hz(M, ts, m["delay_margin_extra_steps"] + 1)
+        m["first_unstable_mode_hz_with_motor_lag"] = first_unstable_mode_hz(
+            with_lag, ts, m["delay_margin_extra_steps_with_motor_lag"] + 1)
         results[name] = m
         lat = m["loop_at_a_time"]
         print(f"{name:12s} {m['closed_loop_stable']!s:>6s} {m['disk_margin']:11.3f} {m['disk_gain_margin']:8.2f} "

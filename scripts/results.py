@@ -157,13 +157,27 @@ def margins_section(mar) -> list[str]:
             f"{min(c['gain_margin'] for c in lat):.2f} | {min(c['phase_margin_deg'] for c in lat):.1f} | "
             f"{m['delay_margin_extra_steps']} | {m['delay_margin_extra_steps_with_motor_lag']} |"
         )
+    lines += ["", "The mode that loses stability first, one period beyond each margin: " + "; ".join(
+        f"{name} {m['first_unstable_mode_hz']:.1f} Hz ({m['first_unstable_mode_hz_with_motor_lag']:.1f} Hz with "
+        "the motors' lag)" for name, m in mar["analytic"].items()) + "."]
     lines += ["", "Delay check in the nonlinear simulation (nominal scenario, the command acting d periods late):", ""]
     for controller, c in mar["nonlinear_delay_check"].items():
         name = "mpc_flight" if controller == "mpc" else "pid"
         lines.append(
             f"- {controller}: first failing delay {c['first_failing_delay_steps']} periods; the linear analysis "
-            f"is stable up to {1 + mar['analytic'][name]['delay_margin_extra_steps']} periods of delay."
+            f"is stable up to {1 + mar['analytic'][name]['delay_margin_extra_steps']} periods of delay "
+            f"({1 + mar['analytic'][name]['delay_margin_extra_steps_with_motor_lag']} with the motors' lag)."
         )
+        flown = [f for f in c["flights"] if f["success"] and "altitude_tail_ptp_m" in f]
+        if flown:
+            f = flown[-1]
+            beyond = f["delay_steps"] > 1 + mar["analytic"][name]["delay_margin_extra_steps_with_motor_lag"]
+            lines.append(
+                f"  At {f['delay_steps']} periods, the last that flies, the last 3 s hold an altitude oscillation "
+                f"of {1e3 * f['altitude_tail_ptp_m']:.1f} mm peak to peak at {f['altitude_tail_hz']:.1f} Hz "
+                f"(roll {f['roll_tail_ptp_rad']:.4f} rad)" + (
+                    ": the linear loop with the motors' lag is unstable there; in the nonlinear flight that mode "
+                    "is this small oscillation, inside the verdict's settling bands." if beyond else "."))
     lines += ["", "Plots: `margins_bode.png`, `margins_nyquist.png` (bench_out/).", ""]
     return lines
 
@@ -342,7 +356,7 @@ def realtime_section(rt, ls, soak) -> list[str]:
         r, fl = soak["run"], soak["floor"]
         growth = ", ".join(f"{k} {v:+.1f}" for k, v in sorted(soak.get("rss_growth_mb", {}).items()))
         levers = soak.get("scheduling")
-        held = (f" (scheduling {levers}, MPC {soak.get('mpc') or 'as the node defaults'})" if levers else "")
+        held = f" ({scheduling_words(levers, soak.get('mpc'))})" if levers else ""
         lines += [f"Soak, real time, MPC, {r['steps'] / 100:.0f} s{held}: deadline misses {r['deadline_misses']} "
                   f"({r['miss_rate_pct']:.2f} %; floor {fl['miss_rate_pct']:.2f} %), latency p50 / p99 / max "
                   f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms"
@@ -579,6 +593,18 @@ def readme_solver_block(sol) -> str:
     return "\n".join(rows)
 
 
+def scheduling_words(s: dict, mpc: dict | None) -> str:
+    """A Scheduling (as vars()) and the MPC's parameters in words, e.g. for the soak's line."""
+    words = [f"control path under SCHED_FIFO {s['fifo_priority']} / {s['fifo_priority'] + 1}"
+             if s.get("fifo_priority") else "no SCHED_FIFO",
+             f"off-path nodes at nice {s['off_path_niceness']}", "pinned" if s.get("pin") else "not pinned"]
+    if s.get("logging_wake_period_s"):
+        words.append(f"recorder and Rerun bridge reading every {1e3 * s['logging_wake_period_s']:.0f} ms")
+    if mpc and mpc.get("implementation"):
+        words.append(f"MPC implementation {mpc['implementation']}")
+    return ", ".join(words)
+
+
 def readme_realtime_block(lv, soak=None) -> str:
     if lv is None:
         return "(run scripts/bench_realtime.py --levers, then scripts/results.py)"
@@ -599,8 +625,8 @@ def readme_realtime_block(lv, soak=None) -> str:
                 + ("; ".join(f"\"{m}\"" for m in met_by) if met_by else "none of these levers") + ".")
     if soak is not None and "targets" in soak:
         r = soak["run"]
-        rows.append(f"The long run ({r['steps'] / 100:.0f} s, scheduling {soak['scheduling']}, MPC "
-                    f"{soak.get('mpc') or 'as the node defaults'}, recorder and Rerun on): {r['deadline_misses']} "
+        rows.append(f"The long run ({r['steps'] / 100:.0f} s; {scheduling_words(soak['scheduling'], soak.get('mpc'))}; "
+                    f"recorder and Rerun on): {r['deadline_misses']} "
                     f"misses of {r['steps']} (the floor probe {soak['floor']['deadline_misses']} of "
                     f"{soak['floor']['steps']}, its longest period {soak['floor']['period_max_ms']:.1f} ms), "
                     f"latency p99 / max {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms: targets "

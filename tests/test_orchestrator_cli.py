@@ -52,3 +52,27 @@ def test_controller_override_convert_and_a_report_of_two_runs(flown, tmp_path):
     rows = [line.split("|")[1:3] for line in first_table]
     # four channels per run in the first table
     assert [(run.strip(), law.strip()) for run, law in rows] == [("run", "mpc")] * 4 + [("flight_pid", "pid")] * 4
+
+
+def test_batched_logging_records_every_step(tmp_path):
+    """--logging-wake-period: the recorder reads every 50 ms (the real-time lever; the live Rerun
+    bridge, started with --rerun live only, takes the same parameter) and still holds every step."""
+    import numpy as np
+    from rerun.chunk import RrdReader
+    from sixton_tools.run_data import load_run, one_sample_per_step
+
+    run = cli("run", "nominal_mpc", "--duration", "8", "--out", str(tmp_path / "run"), "--logging-wake-period",
+              "0.05", "--no-report")
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    assert "-p wake_period_s:=0.05" in (tmp_path / "run" / "logs" / "recorder.log").read_text()
+    # (lockstep repeats the first state until every reader is there: one sample per step)
+    t = np.asarray(one_sample_per_step(load_run(tmp_path / "run" / "bag")).state.t)
+    assert t[0] == 0.0 and t[-1] >= 7.99 and np.allclose(np.diff(t), 0.01, atol=1e-6)   # no step missing
+    entities = {str(c.entity_path) for c in RrdReader(tmp_path / "run" / "run.rrd").stream().to_chunks()}
+    assert "/states/roll/actual" in entities
+
+
+def test_a_bad_logging_wake_period_is_refused_by_name(tmp_path):
+    run = cli("run", "nominal_mpc", "--duration", "1", "--out", str(tmp_path / "run"), "--logging-wake-period", "5")
+    assert run.returncode != 0 and "logging_wake_period_s" in run.stderr + run.stdout
+    assert "Traceback" not in run.stderr

@@ -35,7 +35,20 @@ def test_fifo_and_pinning_keep_the_control_path_apart():
     assert len(control) == 1 and rest and not control & rest
 
 
-@pytest.mark.parametrize("field, value", [("fifo_priority", 99), ("fifo_priority", -1), ("off_path_niceness", 20)])
+def test_batched_logging_reaches_only_the_logging_nodes_command_lines():
+    from orchestration.processes import command_for
+
+    out = specs(Scheduling(logging_wake_period_s=0.05))
+    for label in LABELS:
+        batched = label in ("recorder", "rerun_bridge")
+        assert out[label].parameters == ({"wake_period_s": 0.05} if batched else {}), label
+    line = command_for(NodeSpec("recorder", "sixton_tools", "recorder", parameters={"wake_period_s": 0.05}))
+    assert line[-2:] == ["-p", "wake_period_s:=0.05"]
+    assert all(spec.parameters == {} for spec in specs(Scheduling()).values())
+
+
+@pytest.mark.parametrize("field, value", [("fifo_priority", 99), ("fifo_priority", -1), ("off_path_niceness", 20),
+                                          ("logging_wake_period_s", -0.1), ("logging_wake_period_s", 2.0)])
 def test_out_of_range_settings_name_the_field(field, value):
     with pytest.raises(RunError, match=field):
         Scheduling(**{field: value}).validate()
