@@ -38,48 +38,36 @@ def envelope_samples(ctl: MpcController, count: int, rng: np.random.Generator):
             yield x, r, d, u_prev
 
 
-@pytest.mark.parametrize("ncy", [5, 20])
-def test_slater_certificate_holds_on_qps_drawn_from_the_envelope(ncy):
-    ctl = MpcController(VEHICLE, MpcSettings(constraint_horizon=ncy), SolverSettings())
+@pytest.mark.parametrize(("ncy", "lag_steps"), [(5, 0), (20, 0), (5, 2)])
+def test_slater_certificate_holds_on_qps_drawn_from_the_envelope(ncy, lag_steps):
+    """QPs built the controller's way; with lag_compensation_steps the QP starts from the state
+    predicted with u_prev and d (so b depends on u_prev, c and b on d through the prediction),
+    and the certificate made without the lag would not hold on some of them."""
+    import dataclasses
+
+    from sixton_mpc.certification import certify_solver
+
+    settings = dataclasses.replace(MpcSettings(constraint_horizon=ncy), lag_compensation_steps=lag_steps)
+    ctl = MpcController(VEHICLE, settings, SolverSettings())
     cert, qp = ctl.certificate, ctl.qp
-    checked = 0
-    for x, r, d, u_prev in envelope_samples(ctl, 400, np.random.default_rng(ncy)):
-        c, b = qp.linear_term(x, r, d, u_prev), qp.bounds(x, d)
+    blind = certify_solver(ctl.gpad_solver, qp, ctl.model, ctl.envelope)[0] if lag_steps else None
+    checked = blind_broken = 0
+    for x, r, d, u_prev in envelope_samples(ctl, 400, np.random.default_rng(ncy + lag_steps)):
+        x_qp = ctl.lag.predict(x, u_prev, d, np.zeros(3))   # x itself without the lag
+        c, b = qp.linear_term(x_qp, r, d, u_prev), qp.bounds(x_qp, d)
         assert np.all(b - qp.G @ cert.slater_point >= cert.row_margin - 1e-9)
         w, v_star, lam = exact_duals(qp.H, c, qp.G, b)
         v_hat = 0.5 * cert.slater_point @ qp.H @ cert.slater_point + c @ cert.slater_point
         assert v_hat - v_star <= cert.gap_bound
         assert lam @ cert.row_margin <= cert.gap_bound * (1 + 1e-9)   # what the dual bound rests on
         assert w[qp.n_inputs] <= cert.slack_max[0] + 1e-6 and w[qp.n_inputs + 1] <= cert.slack_max[1] + 1e-6
+        if blind is not None:
+            v_blind = 0.5 * blind.slater_point @ qp.H @ blind.slater_point + c @ blind.slater_point
+            blind_broken += bool(np.any(b - qp.G @ blind.slater_point < blind.row_margin - 1e-9)
+                                 or v_blind - v_star > blind.gap_bound)
         checked += 1
     assert checked >= 350
-
-
-def test_the_certificate_covers_the_lag_compensated_qps():
-    """lag_compensation_steps: the QP starts from the state predicted with u_prev and d, so b
-    depends on u_prev and c and b on d through the prediction; the certificate's margins and gap
-    hold on QPs built that way, and the one certified without the lag would not hold."""
-    import dataclasses
-
-    from sixton_mpc.certification import certify_solver
-
-    settings = dataclasses.replace(MpcSettings(), lag_compensation_steps=2)
-    ctl = MpcController(VEHICLE, settings, SolverSettings())
-    cert, qp, lag = ctl.certificate, ctl.qp, ctl.lag
-    blind, _ = certify_solver(ctl.gpad_solver, qp, ctl.model, ctl.envelope)   # the lag left out
-    blind_broken = 0
-    for x, r, d, u_prev in envelope_samples(ctl, 300, np.random.default_rng(3)):
-        x_qp = lag.predict(x, u_prev, d, np.zeros(3))
-        c, b = qp.linear_term(x_qp, r, d, u_prev), qp.bounds(x_qp, d)
-        assert np.all(b - qp.G @ cert.slater_point >= cert.row_margin - 1e-9)
-        _, v_star, lam = exact_duals(qp.H, c, qp.G, b)
-        v_hat = 0.5 * cert.slater_point @ qp.H @ cert.slater_point + c @ cert.slater_point
-        assert v_hat - v_star <= cert.gap_bound
-        assert lam @ cert.row_margin <= cert.gap_bound * (1 + 1e-9)   # what the dual bound rests on
-        v_blind = 0.5 * blind.slater_point @ qp.H @ blind.slater_point + c @ blind.slater_point
-        blind_broken += bool(np.any(b - qp.G @ blind.slater_point < blind.row_margin - 1e-9)
-                             or v_blind - v_star > blind.gap_bound)
-    assert blind_broken > 0
+    assert blind is None or blind_broken > 0
 
 
 def test_a_smaller_slack_is_refused_when_it_is_not_strictly_feasible():
