@@ -97,11 +97,11 @@ class ObserverSettings:
 # weights), kept for fidelity. flight: the node's default; the same condensed QP solved by GPAD,
 # grown the way MPC practice does:
 FLIGHT_SETTINGS = MpcSettings(
-    # two moves: the first held 60 ms, the second for the rest of the horizon (move blocking). One
-    # move for 0.2 s cannot both start and brake a tilt; a 10 ms first move (no blocking) made
-    # GPAD's worst step 840 iterations, 60 ms keeps it under 20 (scripts/bench_flight.py)
+    # two moves: the first held 50 ms, the second for the rest of the horizon (move blocking), each
+    # within the rotors' hard limits. One move for 0.2 s cannot both start and brake a tilt; a
+    # 10 ms first move made GPAD's worst step 840 iterations (scripts/bench_flight.py)
     control_horizon=2,
-    move_block_steps=6,
+    move_block_steps=5,
     # the infinite-horizon cost-to-go after x(N): without it the 0.2 s horizon does not see the
     # overshoot it causes
     terminal_cost="lqr",
@@ -119,7 +119,7 @@ FLIGHT_SETTINGS = MpcSettings(
     altitude_error_limit_m=6.0,
     # the heading followed within what the drag torques can brake inside the horizon [rad/s,
     # rad/s^2]; faster limits overshoot the yaw target (scripts/bench_flight.py's yaw figures)
-    yaw_reference_limits=(0.8, 1.224),
+    yaw_reference_limits=(0.96, 1.224),
     # the limiter's plan over the horizon as the stage references (its braking seen in time), and
     # its heading kept within 0.1 rad of the vehicle's: while the rotors are busy with lift and
     # tilt the limiter waits instead of running ahead and having the vehicle catch up at a rate it
@@ -132,9 +132,11 @@ FLIGHT_SETTINGS = MpcSettings(
     # the MPC flies every sampled vehicle at 3 and some at 4, for a slower 0.5 rad roll
     # (bench_flight's KNOWN_GAPS; scripts/bench_margins.py)
     lag_compensation_steps=2,
-    # weights found by scripts/bench_flight.py's targets (the altitude error otherwise dominates
-    # the cost at take-off; pitch moves the heavier arm B)
-    state_weights=(14.0, 1.3, 10.0, 0.91, 21.6, 1.5, 1.5, 0.5),
+    # weights found by scripts/tune_flight.py on scripts/bench_flight.py's targets (the altitude
+    # error otherwise dominates the cost at take-off; pitch moves the heavier arm B), re-tuned
+    # once the second move had its hard rotor rows (the yaw weight 21.6 -> 15 and the yaw rate
+    # 0.8 -> 0.96 rad/s: with a feasible second move the old ones overshot pitch by 9 %)
+    state_weights=(14.0, 1.3, 10.0, 0.91, 15.0, 1.5, 1.5, 0.5),
     input_rate_weight=0.5,
     # landed phase: below 0.12 m (2 cm above the ground's reading) level tilt references, the
     # observer held and the heading held where the vehicle points (the gear's friction holds it;

@@ -505,6 +505,14 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
             hard_rows(block)
             acceleration_rows(block)
             emitted_blocks.add(block)
+    # every move the plan holds is a command the rotors must be able to give: a move that no
+    # stage of the constraint horizon reaches (Nu > 1 with move blocking) gets its hard rows too,
+    # else the plan counts on thrust beyond the rotors' limits and the first move waits for it
+    for block in range(Nu):
+        if block not in emitted_blocks:
+            hard_rows(block)
+            acceleration_rows(block)
+            emitted_blocks.add(block)
     for k in settings.soft_row_stages():
         state_rows(k, nu_tot, "soft")
     terminal = settings.terminal_rows

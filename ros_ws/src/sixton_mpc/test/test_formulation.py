@@ -78,6 +78,22 @@ def test_blocked_moves_hold_for_their_block(model, block_steps):
         assert np.allclose(predicted[k], x, rtol=1e-10, atol=1e-10)
 
 
+@pytest.mark.parametrize(("control_horizon", "block_steps"), [(2, 6), (3, 4), (2, 1)])
+def test_every_planned_move_is_within_the_rotor_limits(model, control_horizon, block_steps):
+    """Each move of the control horizon has its hard rotor rows, also a move that no stage of the
+    constraint horizon (Ncy = 5) reaches: a plan with one move beyond the limits is infeasible."""
+    qp = condense(model, MpcSettings(control_horizon=control_horizon, move_block_steps=block_steps))
+    u_lo, u_hi = model.normalised_from_mv(model.mv_min), model.normalised_from_mv(model.mv_max)
+    x0, d = np.zeros(8), np.zeros(4)
+    for block in range(control_horizon):
+        for rotor in range(6):
+            for bound in (u_lo[rotor] - 0.05, u_hi[rotor] + 0.05):
+                w = np.zeros(qp.G.shape[1])
+                w[6 * block + rotor] = bound
+                w[qp.n_inputs:] = 10.0   # slacks large: only a hard row can refuse w
+                assert np.any(qp.G @ w > qp.bounds(x0, d) + 1e-9), (block, rotor, bound)
+
+
 def test_cost_of_the_qp_equals_the_cost_of_eq_5(model):
     settings = MpcSettings(input_rate_weight=0.3)
     qp = condense(model, settings)

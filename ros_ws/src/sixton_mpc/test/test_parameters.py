@@ -42,11 +42,11 @@ def test_the_paper_profile_is_the_papers_formulation():
     assert paper.state_weights == (10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5)
     assert paper.terminal_cost == "none" and paper.kinematics == "hover" and paper.acceleration_limits == (0, 0, 0, 0)
     # the flight profile keeps the paper's prediction and constraint horizons, Ts and limits; of
-    # the control horizon it grows to two blocked moves (the first held 60 ms, controller.py)
+    # the control horizon it grows to two blocked moves (the first held 50 ms, controller.py)
     changed = profile_differences("flight")
     for kept in ("horizon", "constraint_horizon", "sample_time_s", "max_tilt_rad"):
         assert kept not in changed
-    assert changed["control_horizon"] == (1, 2) and changed["move_block_steps"] == (1, 6)
+    assert changed["control_horizon"] == (1, 2) and changed["move_block_steps"] == (1, 5)
     assert changed["lag_compensation_steps"] == (0, 2)
 
 
