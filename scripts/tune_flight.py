@@ -4,8 +4,9 @@ flown in process (scripts/orchestration/inprocess.py) on the five paper scenario
 scenarios, and scored on issue #13's targets (scripts/bench_flight.py's target_misses), GPAD's
 worst-step iterations and the longest command delay the nominal flight survives.
 
-How the session-10 flight profile was found (without the delay term; see docs/guide.md "MPC
-profiles"). Not a benchmark: it prints candidates, best first, and writes them as JSON lines;
+How the flight profile's weights and limits were found (see docs/guide.md "MPC profiles"): the
+last round from the shipped profile with `--seed 41` (60 candidates), then `--seed 43` (40) around
+its best. Not a benchmark: it prints candidates, best first, and writes them as JSON lines;
 a chosen candidate goes into sixton_mpc/controller.py by hand, with its reasons, and then every
 MPC benchmark is re-run.
 
