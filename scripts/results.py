@@ -561,7 +561,7 @@ def readme_causes_block(flight) -> str:
                 best = (0.5 * (b - a), "nominal", "command delay flown on 1.5x slower motors", "delay", a, b)
         score, case, ch, key, a, b = best
         name, fmt = labels.get(key, ("worst-step iterations", "{:.0f}") if key != "delay" else ("", "{} periods"))
-        rows.append(f"| {label} | no figure worse on these two cases | | |" if score <= 0 else
+        rows.append(f"| {label} | no figure 1 % worse or more on these two cases | | |" if score < 0.01 else
                     f"| {label} | {case}, {ch}{' ' + name if name else ''} | {fmt.format(a)} | {fmt.format(b)} |")
     return "\n".join(rows)
 
