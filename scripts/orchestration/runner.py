@@ -93,8 +93,13 @@ class Scheduling:
             raise RunError(f"scheduling off_path_niceness must be an int in 0..19, got {self.off_path_niceness!r}")
         if not (isinstance(self.fifo_priority, int) and 0 <= self.fifo_priority <= 98):
             raise RunError(f"scheduling fifo_priority must be an int in 0..98 (0: off), got {self.fifo_priority!r}")
-        if not (isinstance(self.logging_wake_period_s, (int, float)) and 0 <= self.logging_wake_period_s <= 1.0):
-            raise RunError(f"scheduling logging_wake_period_s must be in [0, 1] s, got {self.logging_wake_period_s!r}")
+        from sixton_core.hot_loop import WAKE_PERIOD
+        from sixton_core.schema import check
+
+        try:   # the logging nodes' own schema of the parameter it becomes
+            check({WAKE_PERIOD.name: self.logging_wake_period_s}, [WAKE_PERIOD], "scheduling logging_wake_period_s")
+        except ValueError as exc:
+            raise RunError(str(exc)) from None
         if self.pin and len(os.sched_getaffinity(0)) < 2:
             raise RunError("scheduling pin needs at least 2 CPUs available to this process")
 

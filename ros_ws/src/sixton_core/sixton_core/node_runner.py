@@ -12,7 +12,7 @@ import rclpy
 from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 
-from .hot_loop import HotLoop
+from .hot_loop import WAKE_PERIOD, HotLoop
 
 
 def _spin_until_shutdown(node, loop: HotLoop) -> None:
@@ -28,8 +28,9 @@ def run_node(make_node: Callable, label: str, config_errors: tuple = (), spin: C
     node, code = None, 0
     try:
         node = make_node()
-        # a node that reads in batches (the logging nodes' wake_period_s parameter) says so
-        loop = HotLoop(node, wake_period_s=getattr(node, "wake_period_s", 0.0))
+        # a node that declares WAKE_PERIOD (the logging nodes) reads in batches
+        wake = node.get_parameter(WAKE_PERIOD.name).value if node.has_parameter(WAKE_PERIOD.name) else 0.0
+        loop = HotLoop(node, wake_period_s=wake)
         code = (spin or _spin_until_shutdown)(node, loop) or 0
     except (*config_errors, ParameterException) as exc:
         print(f"{label}: configuration error: {exc}", file=sys.stderr)

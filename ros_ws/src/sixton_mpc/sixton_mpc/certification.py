@@ -142,20 +142,18 @@ def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: Operatin
     d_max = np.asarray(envelope.disturbance_max, float)
     u_centre, u_radius = (u_lo + u_hi) / 2, (u_hi - u_lo) / 2
     c_x, c_d, c_u, c_v = qp.c_x, qp.c_d, qp.c_u, qp.c_v
-    b_x, b_d, b_v = qp.b_x, qp.b_d, qp.b_v
+    b_x, b_d, b_u, b_v = qp.b_x, qp.b_d, None, qp.b_v
     if lag is not None:
-        c_x, c_d, c_u = qp.c_x @ lag.A, qp.c_d + qp.c_x @ lag.E, qp.c_u + qp.c_x @ lag.B
-        b_x, b_d = qp.b_x @ lag.A, qp.b_d + qp.b_x @ lag.E
-        if qp.c_v is not None:
-            c_v, b_v = qp.c_v + qp.c_x @ lag.V, qp.b_v + qp.b_x @ lag.V
+        c_x, c_d, c_u, c_v = lag.fold(c_x, c_d, c_u, c_v)
+        b_x, b_d, b_u, b_v = lag.fold(b_x, b_d, None, b_v)
     c_box = (np.concatenate([np.zeros(N_X), (r_lo + r_hi) / 2, np.zeros(4), u_centre]),
              np.concatenate([envelope.error_max, (r_hi - r_lo) / 2, d_max, u_radius]),
              np.hstack([c_x, c_x + qp.c_r, c_d, c_u]))
     b_box = (np.concatenate([(x_lo + x_hi) / 2, np.zeros(4)]), np.concatenate([(x_hi - x_lo) / 2, d_max]),
              np.hstack([b_x, b_d]))
-    if lag is not None:
+    if b_u is not None:
         b_box = (np.concatenate([b_box[0], u_centre]), np.concatenate([b_box[1], u_radius]),
-                 np.hstack([b_box[2], qp.b_x @ lag.B]))
+                 np.hstack([b_box[2], b_u]))
     if qp.c_v is not None:
         v_max = angle_drift_bound(envelope)
         c_box = (np.concatenate([c_box[0], np.zeros(3)]), np.concatenate([c_box[1], v_max]),

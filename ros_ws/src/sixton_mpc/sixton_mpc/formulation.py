@@ -245,6 +245,13 @@ class LagPrediction:
     def predict(self, x, u, d, v) -> np.ndarray:
         return self.A @ x + self.B @ u + self.E @ d + self.V @ v
 
+    def fold(self, on_x, on_d, on_u=None, on_v=None) -> tuple:
+        """The gains on (x, d, u, v) of an affine map that takes the predicted state in x's
+        place: on_x predict(x, u, d, v) + on_d d + on_u u + on_v v (on_u None: no u term of its
+        own; on_v None: no v, and None returned for it)."""
+        on_u = on_x @ self.B if on_u is None else on_u + on_x @ self.B
+        return (on_x @ self.A, on_d + on_x @ self.E, on_u, None if on_v is None else on_v + on_x @ self.V)
+
 
 def lag_prediction(model: PredictionModel, steps: int, sample_time_s: float) -> LagPrediction:
     """The LagPrediction of ``steps`` periods: sum_j A^j (B u + E d + P v), P puts Ts v on the angles."""

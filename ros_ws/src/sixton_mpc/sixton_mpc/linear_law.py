@@ -42,8 +42,7 @@ def first_move_gains(controller) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     K_d = -solve(H_uu, qp.c_d[:nu])[:N_U]
     K_u = -solve(H_uu, qp.c_u[:nu])[:N_U]
     if controller.settings.lag_compensation_steps:
-        lag = controller.lag
-        K_x, K_d, K_u = K_x @ lag.A, K_d + K_x @ lag.E, K_u + K_x @ lag.B
+        K_x, K_d, K_u, _ = controller.lag.fold(K_x, K_d, K_u)
     return K_x, K_d, K_u
 
 

@@ -35,9 +35,8 @@ class RecorderNode(Node):
         super().__init__("sixton_recorder")
         self.declare_parameter("output", "", ParameterDescriptor(
             description="bag directory to create (must not exist or be empty)", read_only=True))
-        declare(self, [WAKE_PERIOD])
+        declare(self, [WAKE_PERIOD])   # read in batches by the node's HotLoop (node_runner)
         refuse_unknown_overrides(self)
-        self.wake_period_s = self.get_parameter(WAKE_PERIOD.name).value   # HotLoop's batched reading
         out = self.get_parameter("output").value
         if not out:
             raise ValueError("parameter 'output' (the bag directory) is required")

@@ -41,9 +41,8 @@ class RerunBridge(Node):
             description="viewer/server to connect to (connect)", read_only=True))
         self.declare_parameter("path", "live.rrd", ParameterDescriptor(description="output .rrd (save)",
                                                                        read_only=True))
-        declare(self, [WAKE_PERIOD])
+        declare(self, [WAKE_PERIOD])   # read in batches by the node's HotLoop (node_runner)
         refuse_unknown_overrides(self)
-        self.wake_period_s = self.get_parameter(WAKE_PERIOD.name).value   # HotLoop's batched reading
         mode = self.get_parameter("mode").value
         self.rec = rr.RecordingStream("sixton", recording_id="sixton-live")
         if mode == "spawn":
