@@ -21,30 +21,33 @@ EQ7 = list(EQ7_REFERENCE)
 class Harness:
     """Plays the simulator and the reference shaper for a controller node under test."""
 
-    def __init__(self):
+    def __init__(self, qos=topics.STREAM_QOS):
         rclpy.init()
         self.node = rclpy.create_node("harness")
-        self.state_pub = self.node.create_publisher(VehicleState, topics.STATE, topics.STREAM_QOS)
-        self.ref_pub = self.node.create_publisher(FlightReference, topics.REFERENCE, topics.STREAM_QOS)
+        self.state_pub = self.node.create_publisher(VehicleState, topics.STATE, qos)
+        self.ref_pub = self.node.create_publisher(FlightReference, topics.REFERENCE, qos)
         self.commands, self.statuses = [], []
         self.node.create_subscription(MotorCommand, topics.MOTOR_COMMAND,
-                                      lambda m: self.commands.append((time.monotonic(), m)), topics.STREAM_QOS)
+                                      lambda m: self.commands.append((time.monotonic(), m)), qos)
         self.node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS,
-                                      lambda m: self.statuses.append((time.monotonic(), m)), topics.STREAM_QOS)
+                                      lambda m: self.statuses.append((time.monotonic(), m)), qos)
         self.sequence = 0
 
-    def send_state(self, altitude=0.1, roll=0.0, stamp_offset_s=0.0):
+    def send_state(self, altitude=0.1, roll=0.0, stamp_offset_s=0.0, stamp_s=None):
         msg = VehicleState()
-        topics.set_stamp(msg.header.stamp, self.node.get_clock().now().nanoseconds * 1e-9 + stamp_offset_s)
+        now = self.node.get_clock().now().nanoseconds * 1e-9
+        topics.set_stamp(msg.header.stamp, now + stamp_offset_s if stamp_s is None else stamp_s)
         msg.sequence = self.sequence
         msg.altitude, msg.roll = altitude, roll
         self.sequence += 1
         self.state_pub.publish(msg)
         return msg.sequence
 
-    def send_reference(self, r=EQ7):
+    def send_reference(self, r=EQ7, stamp_s=None):
         msg = FlightReference()
         topics.fill_reference(msg, r)
+        if stamp_s is not None:
+            topics.set_stamp(msg.header.stamp, stamp_s)
         self.ref_pub.publish(msg)
 
     def spin_for(self, seconds):
@@ -168,6 +171,37 @@ def test_nan_and_stale_states_give_the_failsafe(ros_domain):
     finally:
         h.close()
         stop(mpc)
+
+
+def test_states_far_ahead_of_their_references_are_each_answered_with_their_own(ros_domain):
+    # a replayed bag whose recorder lagged on the references: 200 states, then their references
+    # (the pairing once kept 16 waiting states and silently dropped the rest)
+    pid = start(PID, "--ros-args", "--params-file", PID_YAML, "-p", "autostart:=true", "-p", "stale_timeout_s:=30.0",
+                "-p", "use_sim_time:=false", "-p", "sync_reference:=true", "-p", "queue_depth:=1000")
+    h = Harness(topics.PUBLISH_QOS)
+    try:
+        deadline = time.monotonic() + 30
+        while h.node.count_subscribers(topics.STATE) < 1 and time.monotonic() < deadline:
+            h.spin_for(0.1)
+        h.spin_for(0.5)
+        now = h.node.get_clock().now().nanoseconds * 1e-9
+        stamps = [now + 0.01 * k for k in range(200)]
+        for stamp in stamps:
+            h.send_state(stamp_s=stamp)
+        h.spin_for(0.5)
+        assert not h.statuses                         # every state waits for its own reference
+        for k, stamp in enumerate(stamps):
+            h.send_reference([0.0, 0.0, 0.0, 0.1 + 0.01 * k, 0.0, 0.0, 0.0, 0.0], stamp_s=stamp)
+        deadline = time.monotonic() + 20
+        while len(h.statuses) < 200 and time.monotonic() < deadline:
+            h.spin_for(0.1)
+    finally:
+        h.close()
+        out = stop(pid)
+    answered = [m.state_sequence for _, m in h.statuses]
+    assert answered == list(range(200)), (answered[:20], out[-1500:])
+    assert not any(m.failsafe_active for _, m in h.statuses), out[-1500:]
+    assert "latest reference" not in out, out[-1500:]
 
 
 @pytest.mark.parametrize(("param", "message"), [("horizon:=0", "horizon"), ("solver:=cvx", "solver must be"),

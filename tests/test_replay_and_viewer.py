@@ -34,7 +34,8 @@ def test_replayed_states_make_a_fresh_mpc_command_what_was_recorded(flown, ros_d
     try:
         node = rclpy.create_node("replay_test")
         node.create_subscription(MotorCommand, topics.MOTOR_COMMAND,
-                                 lambda m: answers.setdefault(m.state_sequence, np.array(m.mv)), topics.STREAM_QOS)
+                                 lambda m: answers.setdefault(m.state_sequence, np.array(m.mv)),
+                                 topics.RECORD_QOS)  # deep: the node answers a burst at once
         deadline = time.monotonic() + 30
         while node.count_subscribers(topics.STATE) < 1 and time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.1)
@@ -49,10 +50,12 @@ def test_replayed_states_make_a_fresh_mpc_command_what_was_recorded(flown, ros_d
         out = mpc.communicate(timeout=10)[0]
     assert n > 600, out
     common = sorted(set(answers) & set(recorded))
-    assert len(common) >= 250, (len(common), out[-2000:])  # 3 s of 100 Hz states
+    # 3 s of 100 Hz states: those whose references the recorder logged after the 3.5 s cut are not
+    # replayed, nor answered (a lagging recorder delays one topic by up to 20 samples)
+    assert len(common) >= 300, (len(common), out[-2000:])
     diffs = np.array([np.max(np.abs(answers[k] - recorded[k])) for k in common])
     # the same controller on the same inputs: the same commands (to rounding), step after step
-    assert np.mean(diffs < 1e-6) >= 0.98, (np.percentile(diffs, [50, 90, 99]), out[-1500:])
+    assert np.all(diffs < 1e-6), (np.flatnonzero(diffs >= 1e-6)[:10], np.percentile(diffs, [50, 90, 99]), out[-1500:])
 
 
 def test_served_web_viewer_renders_the_runs_plots(flown, tmp_path):

@@ -104,7 +104,11 @@ class ControllerNodeBase(LifecycleNode):
         self.sync_reference = self.get_parameter("sync_reference").value
         self.wait_for_readers = (self.get_parameter("wait_for_command_readers").value,
                                  self.get_parameter("wait_for_status_readers").value)
-        self.pairing = StateReferencePairing(self.sync_reference)
+        # a replay may deliver one stream up to a queue's depth ahead of the other: the pairing
+        # holds as many (sixton_core.pairing), so that no state waits beyond its bound
+        depth = self.get_parameter("queue_depth").value
+        self.pairing = StateReferencePairing(self.sync_reference, max_references=max(64, depth),
+                                             max_waiting=max(16, depth))
         # The recorder needs these writers' deep history to catch up after a stall. A stopped
         # simulator (a reliable reader that no longer acknowledges) can hold such a writer up:
         # the heartbeat period in scripts/fastdds_localhost.xml is chosen so that it does not
@@ -169,8 +173,13 @@ class ControllerNodeBase(LifecycleNode):
         self.last_state = msg
         self.last_state_wall = time.monotonic()
         self._arrival_wall = time.perf_counter()
+        released = self.pairing.released_unpaired
         for state, ref in self.pairing.add_state(topics.stamp_nanoseconds(msg.header.stamp), msg):
             self.answer(state, ref)
+        if self.pairing.released_unpaired > released:
+            self.get_logger().warning(
+                f"{self.pairing.released_unpaired} states answered with the latest reference: more than "
+                f"{self.pairing.max_waiting} waited for their own (queue_depth)", throttle_duration_sec=1.0)
 
     def _readers_matched(self) -> bool:
         if self.wait_for_readers is not None:

@@ -2,9 +2,13 @@
 /sixton/reference, and lockstep's re-sent states.
 
 In lockstep (``sync``) each state is answered with the reference stamped for it, in order: the
-two topics may arrive in either order, so a state waits (a few, ``max_waiting``) for its
-reference, and references are kept by stamp (the newest ``max_references``). Otherwise a state
-is answered at once with the latest reference. A state whose sequence was answered already is a
+two topics may arrive in either order, so a state waits (at most ``max_waiting``) for its
+reference, and references are kept by stamp (the newest ``max_references``). A replay of a bag
+whose recorder lagged on one topic delivers one stream up to a reader's queue depth ahead of the
+other, so the node sizes both bounds from its queue depth. No state is lost: one that overflows
+the waiting bound is released with the latest reference and counted (``released_unpaired``), as
+the watchdog releases states whose reference never comes. Otherwise a state is answered at once
+with the latest reference. A state whose sequence was answered already is a
 re-send (the simulator repeats a state nobody answered in time): the same answer goes out again
 and the law does not step twice.
 
@@ -26,6 +30,7 @@ class StateReferencePairing:
         self._references: OrderedDict[int, object] = OrderedDict()
         self._waiting: list[tuple[int, object]] = []
         self.answered_sequence: int | None = None
+        self.released_unpaired = 0             # states answered with the latest, not their own, reference
 
     def add_reference(self, stamp_ns: int, reference) -> list[tuple[object, object]]:
         """A reference arrived; returns the waiting states it (and those before it) now answer."""
@@ -40,13 +45,13 @@ class StateReferencePairing:
         if not self.sync:
             return [(state, self.latest)]
         self._waiting.append((stamp_ns, state))
-        del self._waiting[:-self.max_waiting]
-        return self._drain()
+        overflow = len(self._waiting) - self.max_waiting
+        released = self._release(overflow) if overflow > 0 else []
+        return released + self._drain()
 
     def take_waiting(self) -> list[tuple[object, object | None]]:
         """The waiting states with the latest reference (their own did not come in time)."""
-        waiting, self._waiting = self._waiting, []
-        return [(state, self.latest) for _, state in waiting]
+        return self._release(len(self._waiting))
 
     @property
     def waiting(self) -> int:
@@ -58,6 +63,11 @@ class StateReferencePairing:
 
     def mark_answered(self, sequence: int) -> None:
         self.answered_sequence = sequence
+
+    def _release(self, count: int) -> list[tuple[object, object | None]]:
+        released, self._waiting = self._waiting[:count], self._waiting[count:]
+        self.released_unpaired += len(released)
+        return [(state, self.latest) for _, state in released]
 
     def _drain(self) -> list[tuple[object, object]]:
         out = []

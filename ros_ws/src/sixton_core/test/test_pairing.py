@@ -35,9 +35,21 @@ def test_history_is_bounded():
     for k in range(10):
         p.add_reference(k, f"r{k}")
     assert p.add_state(0, "old") == []                  # forgotten reference
-    for k in (100, 101, 102):
-        p.add_state(k, f"s{k}")
-    assert p.waiting == 2                               # the oldest waiting state dropped
+    assert p.add_state(100, "s100") == []
+    # the bound overflows: the oldest waiting state is answered with the latest reference, not lost
+    assert p.add_state(101, "s101") == [("old", "r9")]
+    assert p.waiting == 2 and p.released_unpaired == 1
+
+
+def test_a_stream_far_ahead_of_the_other_loses_no_state_within_the_bounds():
+    # a replayed bag whose recorder lagged on the references by 200 samples
+    p = StateReferencePairing(sync=True, max_references=1000, max_waiting=1000)
+    answered = []
+    for k in range(200):
+        answered += p.add_state(k, f"s{k}")
+    for k in range(200):
+        answered += p.add_reference(k, f"r{k}")
+    assert answered == [(f"s{k}", f"r{k}") for k in range(200)] and p.released_unpaired == 0
 
 
 def test_a_resent_sequence_is_recognised_once_answered():
