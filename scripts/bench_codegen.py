@@ -61,7 +61,8 @@ PAPER_MS = {"paper_gpad_float": 1.76, "paper_gpad_float_unshaped": 11.76, "paper
 
 def record(scenario_name: str, overrides: dict, shaper: dict | None = None
            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, object]:
-    """(inputs (steps, 17), Python commands (steps, 6), Python iterations, law) of one flight."""
+    """(inputs (steps, 17), Python commands (steps, 6), the Python solver's work (steps, 2: GPAD
+    iterations, exact-finish row changes), law) of one flight."""
     import dataclasses
 
     from orchestration import inprocess
@@ -82,11 +83,11 @@ def record(scenario_name: str, overrides: dict, shaper: dict | None = None
             result = law.step(x, r, battery_voltage_v=battery_voltage_v)
             rows.append(np.concatenate([x, r, [np.nan if battery_voltage_v is None else battery_voltage_v]]))
             commands.append(result.mv)
-            iterations.append(result.iterations)
+            iterations.append((result.iterations, result.polish_steps))
             return result
 
     inprocess.fly(scenario, vehicle=vehicle, law=Recorder())
-    return np.array(rows), np.array(commands), np.array(iterations), law
+    return np.array(rows), np.array(commands), np.array(iterations, dtype=float).reshape(-1, 2), law
 
 
 def build(source_dir: Path, cc: str, flags: list[str], precision: str, out: Path, extra: list[str]) -> Path:
@@ -104,18 +105,25 @@ def build(source_dir: Path, cc: str, flags: list[str], precision: str, out: Path
     return program
 
 
+# step_replay's output row: mv[6], iterations, status, failsafe, ns, exact-finish row changes
+REPLAY_COLUMNS = 11
+WORK_COLUMNS = [6, 10]
+
+
 def replay(program: Path, passes: int, inputs: np.ndarray, work: Path) -> np.ndarray:
-    """step_replay's output rows (mv[6], iterations, status, failsafe, ns) for ``inputs``."""
+    """step_replay's output rows (mv[6], iterations, status, failsafe, ns, exact-finish row
+    changes) for ``inputs``."""
     (work / "in.bin").write_bytes(np.ascontiguousarray(inputs, dtype=np.float64).tobytes())
     subprocess.run([str(program), str(work / "in.bin"), str(work / "out.bin"), str(passes)], check=True)
-    return np.fromfile(work / "out.bin", dtype=np.float64).reshape(-1, 10)
+    return np.fromfile(work / "out.bin", dtype=np.float64).reshape(-1, REPLAY_COLUMNS)
 
 
-def agreement(out: np.ndarray, commands: np.ndarray, iterations: np.ndarray, half_range: np.ndarray) -> dict:
+def agreement(out: np.ndarray, commands: np.ndarray, work: np.ndarray, half_range: np.ndarray) -> dict:
     gap = np.abs(out[:, :6] - commands) / half_range
+    same = np.all(out[:, WORK_COLUMNS] == work, axis=1)   # iterations and exact-finish row changes
     return {"max_command_difference_rel": float(gap.max()),
-            "iterations_equal_share": float(np.mean(out[:, 6] == iterations)),
-            "iterations_differ_steps": int(np.sum(out[:, 6] != iterations))}
+            "iterations_equal_share": float(np.mean(same)),
+            "iterations_differ_steps": int(np.sum(~same))}
 
 
 def section_sizes(obj: Path) -> dict:
@@ -182,13 +190,13 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
     arm_dir.mkdir(parents=True, exist_ok=True)
     arm = build(source, ARM_CC, ARM_FLAGS, precision, arm_dir, ["-fstack-usage", "-fcallgraph-info=su", "-static"])
     group_of = replay_groups(arm_dir)
-    per_scenario, all_instr, all_fp32, all_fp64, all_time, all_iters, split = {}, [], [], [], [], [], {}
+    per_scenario, all_instr, all_fp32, all_fp64, all_time, all_iters, all_polish, split = {}, [], [], [], [], [], [], {}
     for scenario, (inputs, commands, iterations, flight_law) in flights.items():
         half = flight_law.model.mv_half_range
         t0 = time.time()
         native = replay(host, 5, inputs, host_dir)
         counts = count_steps(arm, [str(host_dir / "in.bin"), str(arm_dir / "out.bin"), "0"], "step_boundary", group_of)
-        target = np.fromfile(arm_dir / "out.bin", dtype=np.float64).reshape(-1, 10)
+        target = np.fromfile(arm_dir / "out.bin", dtype=np.float64).reshape(-1, REPLAY_COLUMNS)
         if len(counts.instructions) != len(inputs) + 1:
             raise RuntimeError(f"{name}/{scenario}: {len(counts.instructions)} counted parts for set-up + "
                                f"{len(inputs)} steps")
@@ -196,7 +204,8 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
         counts = StepCounts(counts.instructions[1:], counts.fp32[1:], counts.fp64[1:], counts.by_group[1:])
         instr = np.array(counts.instructions)
         per_scenario[scenario] = {
-            "steps": len(inputs), "setup_instructions": setup_instructions, "iterations": stats(iterations),
+            "steps": len(inputs), "setup_instructions": setup_instructions, "iterations": stats(iterations[:, 0]),
+            "polish_steps": stats(iterations[:, 1]),
             "instructions": stats(instr), "x86_step_us": stats(native[:, 9] / 1e3),
             **a8_time_range(instr, np.array(counts.fp32) + np.array(counts.fp64)),
             "x86_vs_python": agreement(native, commands, iterations, half),
@@ -206,7 +215,8 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
         all_fp32 += counts.fp32
         all_fp64 += counts.fp64
         all_time += list(native[:, 9] / 1e3)
-        all_iters += list(iterations)
+        all_iters += list(iterations[:, 0])
+        all_polish += list(iterations[:, 1])
         for step in counts.by_group:
             for group, n in step.items():
                 split[group] = split.get(group, 0) + n
@@ -220,7 +230,8 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
     stack, chain = deepest_stack(sorted(arm_dir.glob("*.ci")))
     total = sum(split.values())
     return {"what": what, "overrides": overrides, "precision": precision, "n_var": law.qp.n_var, "n_con": law.qp.n_con,
-            "scenarios": per_scenario, "iterations": stats(all_iters), "instructions": stats(instr),
+            "scenarios": per_scenario, "iterations": stats(all_iters), "polish_steps": stats(all_polish),
+            "instructions": stats(instr),
             "fp32_share": float(fp32.sum() / instr.sum()), "fp64_share": float(fp64.sum() / instr.sum()),
             "instruction_split": {g: n / total for g, n in sorted(split.items())},
             **a8_time_range(instr, fp32 + fp64), "x86_step_us": stats(all_time), "sizes": sizes,

@@ -37,7 +37,7 @@ def channel_table(rows: list[tuple[str, dict]]) -> list[str]:
     out = [
         "| run | "
         + " | ".join(f"{c} overshoot [%] / settling [s] / IAE" for c in CHANNELS)
-        + " | iterations p50/p99/max |",
+        + " | GPAD iterations p50/p99/max; exact-finish row changes max |",
         "|---|" + "---|" * (len(CHANNELS) + 1),
     ]
     for label, m in rows:
@@ -46,7 +46,9 @@ def channel_table(rows: list[tuple[str, dict]]) -> list[str]:
             f"{_num(m['channels'][c]['settling_time_s'])} / {_num(m['channels'][c]['iae'], '{:.3f}')}"
             for c in CHANNELS
         ]
-        its = f"{m['iterations_p50']:.0f}/{m['iterations_p99']:.0f}/{m['iterations_max']:.0f}" if m["solver"] else "-"
+        polish = m.get("polish_steps_max", math.nan)   # nan: a JSON written before the column existed
+        its = (f"{m['iterations_p50']:.0f}/{m['iterations_p99']:.0f}/{m['iterations_max']:.0f}; "
+               f"{_num(polish, '{:.0f}')}" if m["solver"] else "-")
         out.append(f"| {label} | " + " | ".join(cells) + f" | {its} |")
     return out
 
@@ -235,9 +237,11 @@ def codegen_section(cg) -> list[str]:
              f"over 150+ benchmarks), high = {meta['cpi_high_integer']:.0f} per integer/load/store instruction and "
              f"{meta['cycles_high_vfp']:.0f} per VFP arithmetic instruction (an assumption: the A8's VFP is not "
              "pipelined); the mix is in the table. Commands against the Python law's: largest difference relative "
-             "to the rotors' half range, and steps whose iteration count differs. x86: the same sources, "
+             "to the rotors' half range, and steps whose iteration or exact-finish count differs. x86: the same "
+             "sources, "
              f"`{' '.join(meta['host_flags'])}`, whole step, fastest of 5 passes.", "",
-             "| configuration | rows | steps | GPAD iterations p50 / p99 / max | A8 instructions p50 / p99 / max | "
+             "| configuration | rows | steps | GPAD iterations p50 / p99 / max; exact-finish row changes max | "
+             "A8 instructions p50 / p99 / max | "
              "VFP f32 / f64 share | A8 1 GHz [ms] p50 / p99 / max (low-high) | paper [ms] | x86 step [us] p50 / p99 | "
              "A8 vs Python: command diff, iteration diffs |", "|---|---|---|---|---|---|---|---|---|---|"]
     for name, r in cg["configs"].items():
@@ -245,8 +249,10 @@ def codegen_section(cg) -> list[str]:
         steps = sum(s["steps"] for s in r["scenarios"].values())
         diff = max(s["a8_vs_python"]["max_command_difference_rel"] for s in r["scenarios"].values())
         its = sum(s["a8_vs_python"]["iterations_differ_steps"] for s in r["scenarios"].values())
+        polish = r.get("polish_steps", {}).get("max", math.nan)
         lines.append(f"| `{name}`: {r['what']} | {r['n_con']} | {steps} | {it['median']:.0f} / {it['p99']:.0f} / "
-                     f"{it['max']:.0f} | {ins['median']:.0f} / {ins['p99']:.0f} / {ins['max']:.0f} | "
+                     f"{it['max']:.0f}; {_num(polish, '{:.0f}')} | {ins['median']:.0f} / {ins['p99']:.0f} / "
+                     f"{ins['max']:.0f} | "
                      f"{100 * r['fp32_share']:.1f} % / {100 * r['fp64_share']:.1f} % | "
                      f"{lo['median']:.3f}-{hi['median']:.3f} / {lo['p99']:.3f}-{hi['p99']:.3f} / "
                      f"{lo['max']:.2f}-{hi['max']:.2f} | {_num(r['paper_ms'])} | {x86['median']:.2f} / "

@@ -31,8 +31,8 @@ class Shadow:
         a = self.law.step(x, r, battery_voltage_v=battery_voltage_v)
         b = self.generated.step(x, r, battery_voltage_v=battery_voltage_v)
         gap = float(np.max(np.abs(a.mv - b.mv) / self.law.model.mv_half_range))
-        self.rows.append((gap, a.iterations, b.iterations, a.solver_status, b.solver_status,
-                          a.failsafe_reason, b.failsafe_reason))
+        self.rows.append((gap, (a.iterations, a.polish_steps), (b.iterations, b.polish_steps), a.solver_status,
+                          b.solver_status, a.failsafe_reason, b.failsafe_reason))
         return a
 
 
@@ -61,7 +61,7 @@ def assert_same(rows, tolerance):
     gaps = np.array([row[0] for row in rows])
     assert len(rows) == 3001
     assert gaps.max() <= tolerance, (gaps.max(), int(gaps.argmax()))
-    assert [row[1] for row in rows] == [row[2] for row in rows], "iteration counts differ"
+    assert [row[1] for row in rows] == [row[2] for row in rows], "iteration or exact-finish counts differ"
     assert [row[3] for row in rows] == [row[4] for row in rows], "solver statuses differ"
     assert [row[5] for row in rows] == [row[6] for row in rows], "failsafe reasons differ"
 
@@ -71,7 +71,7 @@ def assert_same(rows, tolerance):
 def test_generated_double_step_equals_the_python_law(name, profile):
     rows = shadow_flight(name, {"profile": profile})
     assert_same(rows, 1e-9)
-    assert max(row[1] for row in rows) > 0   # the solver worked on these QPs
+    assert max(sum(row[1]) for row in rows) > 0   # the solver worked on these QPs
 
 
 @pytest.mark.parametrize("profile", ["flight", "paper"])

@@ -41,15 +41,17 @@ def arm_step(tmp_path_factory):
 def test_the_cortex_a8_step_answers_as_the_python_law(arm_step):
     work, _, arm, group_of, commands, iterations, law = arm_step
     counts = qemu_count.count_steps(arm, [str(work / "in.bin"), str(work / "out.bin"), "0"], "step_boundary", group_of)
-    out = np.fromfile(work / "out.bin").reshape(-1, 10)
+    out = np.fromfile(work / "out.bin").reshape(-1, bench_codegen.REPLAY_COLUMNS)
     assert len(out) == STEPS and len(counts.instructions) == STEPS + 1   # the set-up, then one per step
     counts.instructions = counts.instructions[1:]
     assert np.max(np.abs(out[:, :6] - commands) / law.model.mv_half_range) <= 1e-3
-    assert np.array_equal(out[:, 6], iterations)
-    assert iterations.max() > 0                         # GPAD iterated in some of these steps
-    # more iterations cost more instructions: the counter sees the solver's work
-    busy, idle = np.array(counts.instructions)[iterations > 0], np.array(counts.instructions)[iterations == 0]
-    assert busy.min() > np.median(idle)
+    assert np.array_equal(out[:, bench_codegen.WORK_COLUMNS], iterations)   # iterations, exact-finish changes
+    # the cold first step builds its working set row by row, the others reuse the last step's:
+    # more row changes cost more instructions, so the counter sees the solver's work
+    changes = iterations[:, 1]
+    assert changes.max() > 2 * np.median(changes)
+    instructions = np.array(counts.instructions)
+    assert instructions[changes == changes.max()].min() > np.median(instructions)
 
 
 def test_block_counts_equal_single_step_counts(arm_step):

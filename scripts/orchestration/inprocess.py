@@ -200,8 +200,8 @@ class _Recorder:
 
     STATE = ("roll", "pitch", "yaw", "altitude", "roll_rate", "pitch_rate", "yaw_rate", "climb_rate",
              "battery_voltage", "wind_up", "on_ground")
-    STATUS = ("iterations", "solve_time", "solver_status", "cost", "constraint_violation", "slack_attitude",
-              "slack_terminal")
+    STATUS = ("iterations", "polish_steps", "solve_time", "solver_status", "cost", "constraint_violation",
+              "slack_attitude", "slack_terminal")
 
     def __init__(self, n: int):
         self.t = np.zeros(n)
@@ -231,7 +231,8 @@ class _Recorder:
         self.reference[k] = reference
         self.setpoint[k] = target
         self.mv[k] = result.mv
-        for name, value in zip(self.STATUS, (result.iterations, result.solve_time_s, result.solver_status,
+        for name, value in zip(self.STATUS, (result.iterations, result.polish_steps, result.solve_time_s,
+                                             result.solver_status,
                                              result.cost, result.violation, result.slack_stage,
                                              result.slack_terminal), strict=True):
             self.status[name][k] = value

@@ -19,6 +19,8 @@ def gpad_extension(precision: str) -> Extension:
         f"{PACKAGE}._gpad_{precision}",
         sources=[os.path.join(GPAD, "src", "gpad.c"), os.path.join(GPAD, "python", "gpadmodule.c")],
         include_dirs=[os.path.join(GPAD, "include"), numpy.get_include()],
+        # a header change (gpad_config.h's constants) rebuilds the binding
+        depends=[os.path.join(GPAD, "include", h) for h in ("gpad.h", "gpad_config.h")],
         define_macros=[("GPAD_FLOAT", "1")] if precision == "float" else [],
         extra_compile_args=STRICT,
     )

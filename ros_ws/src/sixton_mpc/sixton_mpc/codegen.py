@@ -341,10 +341,12 @@ class GeneratedMpcController(MpcController):
             result = super().failsafe(FAILSAFE_REASONS.get(info.failsafe, "solver failed"))
             if info.solver_status != 0:
                 result.solver_status, result.iterations = status, int(info.iterations)
+                result.polish_steps = int(info.polish_steps)
             return result
         self.u_prev = self.model.normalised_from_mv(mv)
         d = np.array(info.disturbance)
-        return ControlResult(mv=mv, solver_status=status, iterations=int(info.iterations), solve_time_s=elapsed,
+        return ControlResult(mv=mv, solver_status=status, iterations=int(info.iterations),
+                             polish_steps=int(info.polish_steps), solve_time_s=elapsed,
                              cost=info.cost, violation=info.violation, slack_stage=info.slack_stage,
                              slack_terminal=info.slack_terminal, saturated=bool(info.saturated), disturbance=d,
                              within_envelope=self.envelope.contains(np.array(info.state_used),

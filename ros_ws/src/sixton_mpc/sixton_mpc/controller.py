@@ -462,15 +462,16 @@ class MpcController:
             w, info = self._gpad.solve(c, b)
             status = GPAD_STATUS.get(info.status, SOLVER_INVALID_INPUT)
             iterations, elapsed, gap = info.iterations, info.solve_time, float(info.gap)
+            polish_steps = int(info.polish_steps)
         else:
             w, status, iterations, elapsed = self._osqp.solve(c, b)
-            gap = -1.0
+            gap, polish_steps = -1.0, 0
         if self.on_solve is not None:
             self.on_solve(c, b, w, info)
         if status in (SOLVER_INFEASIBLE, SOLVER_INVALID_INPUT) or w is None or not np.all(np.isfinite(w)):
             result = self.failsafe("QP infeasible" if status == SOLVER_INFEASIBLE else "solver failed")
             result.solver_status = status if status != SOLVER_SOLVED else SOLVER_INVALID_INPUT
-            result.iterations = iterations
+            result.iterations, result.polish_steps = iterations, polish_steps
             return result
         w = np.asarray(w, dtype=float)
         u = w[:N_U]
@@ -481,7 +482,8 @@ class MpcController:
         cost = float(0.5 * w @ self.qp.H @ w + c @ w)
         violation = float(max(0.0, np.max(self.qp.G @ w - b)))
         nu = self.qp.n_inputs
-        return ControlResult(mv=mv, solver_status=status, iterations=int(iterations), solve_time_s=float(elapsed),
+        return ControlResult(mv=mv, solver_status=status, iterations=int(iterations), polish_steps=polish_steps,
+                             solve_time_s=float(elapsed),
                              cost=cost, violation=violation, slack_stage=float(max(w[nu], 0.0)),
                              slack_terminal=float(max(w[nu + 1], 0.0)), saturated=saturated, disturbance=d.copy(),
                              within_envelope=self.envelope.contains(x, r, d),

@@ -44,12 +44,14 @@ def test_each_speed_up_can_be_switched_off(switch):
     iterations (or, for merging, the reduced rows; for warm start, a second, nearby solve) differ."""
     changed = 0
     for H, c, G, b, f_star in random_qps(seed=3, count=50):
-        base = {}
+        # the iteration's switches, so with the exact finish off: on these QPs it solves every one
+        # before the first iteration (test_the_exact_finish_solves_from_no_rows_at_all)
+        base = {"polish": False}
         if switch in ("scale_variables", "scale_rows"):
             # with Jacobi on, the dual is invariant to both (G D (D H D)^-1 D G' = G H^-1 G', and
             # Jacobi renormalises the rows): measured, not one iteration changed on these QPs; so
             # they are compared where they act, with Jacobi off
-            base = {"jacobi": False}
+            base["jacobi"] = False
         if switch == "remove_duplicates":
             G, b = np.vstack([G, 3.0 * G[:2]]), np.concatenate([b, 3.0 * b[:2] + 0.1])
             _, f_star = reference_solution(H, c, G, b)
@@ -93,7 +95,7 @@ def test_duplicate_rows_are_merged_and_keep_the_tightest_bound():
 def test_warm_start_cuts_iterations_on_a_repeated_solve():
     rng = np.random.default_rng(11)
     H, c, G, b = paper_random_qp(10, rng)
-    solver = gpad.Solver(H, G, adaptive_restart=False)
+    solver = gpad.Solver(H, G, adaptive_restart=False, polish=False)  # the iteration's warm start
     _, cold = solver.solve(c, b)
     _, warm = solver.solve(c, b + 1e-4)
     assert warm.iterations < cold.iterations / 3
@@ -170,7 +172,7 @@ def test_solved_means_within_tolerance_on_rows_of_mixed_scale_near_equalities_an
 def test_iteration_cap_returns_the_averaged_point_with_its_violation():
     rng = np.random.default_rng(9)
     H, c, G, b = paper_random_qp(15, rng)
-    w, info = gpad.Solver(H, G, max_iter=3, warm_start=False).solve(c, b)
+    w, info = gpad.Solver(H, G, max_iter=3, warm_start=False, polish=False).solve(c, b)
     assert info.status == gpad.MAX_ITERATIONS and info.iterations == 3
     assert np.all(np.isfinite(w))
     assert info.max_violation == pytest.approx(max(0.0, np.max(G @ w - b)), rel=1e-9, abs=1e-12)
@@ -385,6 +387,25 @@ def test_the_exact_finish_ends_steady_steps_without_iterating_and_never_changes_
     assert np.median(iterations[True]) == 0 and np.mean(iterations[True] == 0) > 0.8, iterations[True]
     assert np.median(iterations[False]) >= 1
     assert bounds[True] == bounds[False] > 0
+
+
+def test_the_exact_finish_solves_from_no_rows_at_all():
+    """Cold (no warm start), the exact finish builds the working set row by row (up to 2 n
+    changes) and returns the certified solution before GPAD's first iteration on most QPs with
+    more than four rows active at the optimum (a fixed 4 changes left every one of them to the
+    iteration). Where it cannot (as many active rows as variables: it leaves those to the
+    iteration), GPAD iterates; every QP ends SOLVED either way."""
+    rng = np.random.default_rng(21)
+    finished = []
+    for _ in range(200):
+        H, c, G, b = paper_random_qp(int(rng.integers(6, 13)), rng)
+        w_star, f_star = reference_solution(H, c, G, b)
+        w, info = gpad.Solver(H, G, warm_start=False).solve(c, b)
+        violation, suboptimality = accuracy(H, c, G, b, w, f_star)
+        assert info.status == gpad.SOLVED and violation <= 1e-3 and suboptimality <= 1e-3
+        if np.sum(G @ w_star - b > -1e-7) > 4:
+            finished.append(info.iterations == 0 and 4 < info.polish_steps <= 2 * len(H) * (1 + 3))
+    assert len(finished) >= 100 and np.mean(finished) >= 0.9, (len(finished), np.mean(finished))
 
 
 def test_a_wrong_warm_start_is_refused_by_the_certificate_not_returned():

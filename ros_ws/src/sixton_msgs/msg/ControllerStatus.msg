@@ -17,6 +17,7 @@ uint8 SOLVER_SOLVED_INACCURATE=5  # tests met in the solver's working precision 
 uint8 solver_status
 
 uint32 iterations              # solver iterations of this step [-]
+uint32 polish_steps            # working-row changes of GPAD's exact finish in this step (0: none, OSQP, PID) [-]
 uint32 iteration_limit         # iteration cap in force [-]
 uint32 iteration_bound         # GPAD iterations certified over the operating envelope (0: none, e.g. OSQP, PID, restart on) [-]
 bool within_certified_envelope # this step's state, reference and disturbance lie in that envelope [-]

@@ -40,6 +40,8 @@ class RunMetrics:
     iterations_p50: float
     iterations_p99: float
     iterations_max: float
+    polish_steps_p99: float     # working-row changes of GPAD's exact finish per step (nan: older bags)
+    polish_steps_max: float
     solve_time_p50_us: float
     solve_time_p99_us: float
     solve_time_max_us: float
@@ -146,11 +148,13 @@ def run_metrics(data: RunData, name: str) -> RunMetrics:
                                               np.max(np.abs(st["pitch"])) - math.pi / 4)),
             "altitude_below_0_m": float(max(0.0, -np.min(st["altitude"])))}
     its = data.status["iterations"] if len(data.status) else np.zeros(1)
+    polish = data.status["polish_steps"] if len(data.status) else np.zeros(1)
     us = 1e6 * (data.status["solve_time"] if len(data.status) else np.zeros(1))
     return RunMetrics(run=name, controller=data.controller, solver=data.solver, duration_s=float(st.t[-1] - st.t[0]),
                       channels=channels, soft_limit_violation=soft, hard_limit_violation=hard,
                       iterations_p50=float(np.percentile(its, 50)), iterations_p99=float(np.percentile(its, 99)),
-                      iterations_max=float(np.max(its)), solve_time_p50_us=float(np.percentile(us, 50)),
+                      iterations_max=float(np.max(its)), polish_steps_p99=float(np.percentile(polish, 99)),
+                      polish_steps_max=float(np.max(polish)), solve_time_p50_us=float(np.percentile(us, 50)),
                       solve_time_p99_us=float(np.percentile(us, 99)), solve_time_max_us=float(np.max(us)),
                       failsafe_steps=int(np.sum(data.status["failsafe_active"])) if len(data.status) else 0,
                       envelope=envelope_metrics(data), **certification(data))
@@ -209,16 +213,18 @@ def _table(metrics: list[RunMetrics]) -> str:
                          f"{c['overshoot_pct']:.1f} | {c['steady_state_error']:.4f} | {c['iae']:.3f} | "
                          f"{c['disturbance_deviation']:.4f} |")
     lines += ["", "| run | hard limit violation [(RPS)^2] | tilt beyond pi/4 [rad] | h below 0 [m] | "
-                  "iterations p50/p99/max | cap / certified bound | steps in certified envelope [%] | "
+                  "iterations p50/p99/max | exact-finish row changes p99/max | cap / certified bound | "
+                  "steps in certified envelope [%] | "
                   "solve time p50/p99/max [us] | failsafe steps |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for m in metrics:
         s = m.soft_limit_violation
         bound = f"{m.iteration_limit} / {m.iteration_bound}" if m.iteration_bound else f"{m.iteration_limit} / none"
         inside = "-" if math.isnan(m.certified_steps_pct) else f"{m.certified_steps_pct:.1f}"
         lines.append(f"| {m.run} | {m.hard_limit_violation:.3g} | {s['tilt_beyond_pi_4_rad']:.3g} | "
                      f"{s['altitude_below_0_m']:.3g} | {m.iterations_p50:.0f}/{m.iterations_p99:.0f}/"
-                     f"{m.iterations_max:.0f} | {bound} | {inside} | {m.solve_time_p50_us:.0f}/"
+                     f"{m.iterations_max:.0f} | {m.polish_steps_p99:.0f}/{m.polish_steps_max:.0f} | {bound} | "
+                     f"{inside} | {m.solve_time_p50_us:.0f}/"
                      f"{m.solve_time_p99_us:.0f}/{m.solve_time_max_us:.0f} | {m.failsafe_steps} |")
     lines += ["", "| run | largest tilt beyond pi/4 [rad] | time beyond [s] | beyond + 0.02 rad [s] | "
                   "lowest h after take-off [m] | ground contacts | steps at a hard limit |",

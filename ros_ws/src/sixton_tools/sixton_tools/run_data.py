@@ -126,8 +126,8 @@ def _load_run(bag: Path, recover: bool) -> RunData:
                                                                                       dtype=np.int64)})
     status = Series(np.array([_stamp(s) for s in sts]), {
         k: np.array([getattr(s, k, math.nan) for s in sts], dtype=float)  # nan: a field older bags lack
-        for k in ("iterations", "solve_time", "compute_time", "solver_status", "cost", "constraint_violation",
-                  "slack_attitude", "slack_terminal", "iteration_limit", "iteration_bound")})
+        for k in ("iterations", "polish_steps", "solve_time", "compute_time", "solver_status", "cost",
+                  "constraint_violation", "slack_attitude", "slack_terminal", "iteration_limit", "iteration_bound")})
     status.values["state_sequence"] = np.array([s.state_sequence for s in sts], dtype=np.int64)
     status.values["failsafe_active"] = np.array([s.failsafe_active for s in sts], dtype=bool)
     status.values["saturated"] = np.array([s.saturated for s in sts], dtype=bool)

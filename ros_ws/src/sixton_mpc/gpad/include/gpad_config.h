@@ -36,10 +36,15 @@ typedef double gpad_cert_real;
 #define GPAD_CERT_EPS_MACHINE 2.220446049250313e-16
 #define GPAD_UNCERTIFIED_PATIENCE 25
 
-/* The exact finish (settings.polish): working-row changes per try, tries per solve after the
- * first, and the iterations the active rows must hold before a try. Worst-case cost of a solve:
- * the certified iterations plus (1 + GPAD_POLISH_TRIES) x GPAD_POLISH_STEPS x O(m n + n^3). */
-#define GPAD_POLISH_STEPS 4
+/* The exact finish (settings.polish): working-row changes per try, per variable (a working set
+ * holds at most n rows: 2 n changes let each row join and leave once, so a try from the warm
+ * start's rows reaches the optimal ones even after a set-point change or from none at all; a
+ * fixed 4 left the flight profile's cold start and set-point changes to GPAD's iteration, 222-351
+ * iterations: scripts/bench_flight.py's iteration columns), tries per solve after the first, and
+ * the iterations the active rows must hold before a try. Worst-case cost of a solve: the
+ * certified iterations plus (1 + GPAD_POLISH_TRIES) x GPAD_POLISH_STEPS_PER_VARIABLE x n row
+ * changes, each O(m n + n^3). */
+#define GPAD_POLISH_STEPS_PER_VARIABLE 2
 #define GPAD_POLISH_TRIES 3
 #define GPAD_POLISH_SETTLED 3
 

@@ -1040,11 +1040,11 @@ static int polish_accept(gpad_solver *s, const gpad_real *c, const gpad_real *b,
  * taken as equalities: the equality-constrained QP's duals solve M_AA y = G~_A w0 - b~_A
  * (M = G~ H~^-1 G~', at most n x n, its factor and inverse kept while the rows stay the same),
  * w = w0 + P_A y. A negative dual leaves the working rows, else the most violated row joins
- * them (one change per step, at most GPAD_POLISH_STEPS steps, each O(mr n)); a point with every
- * dual >= 0 goes to the exact certificate (polish_accept: first, when the rows held before;
- * else once no row is violated) and is returned only if that holds. Returns 1 then (w, info
- * set, y kept as the next warm start), else 0 and leaves the iteration's state untouched
- * (scratch: w_z, res_z, the polish arrays). */
+ * them (one change per step, at most GPAD_POLISH_STEPS_PER_VARIABLE x n steps, each O(mr n));
+ * a point with every dual >= 0 goes to the exact certificate (polish_accept: first, when the
+ * rows held before; else once no row is violated) and is returned only if that holds. Returns
+ * 1 then (w, info set, y kept as the next warm start), else 0 and leaves the iteration's state
+ * untouched (scratch: w_z, res_z, the polish arrays). */
 static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *c, const gpad_real *b,
                         gpad_real *w, gpad_info *info) {
     gpad_int n = s->n, mr = s->mr, na = 0, r, i, k, j, step;
@@ -1053,7 +1053,7 @@ static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *
             if (na == n) return 0; /* more than n rows active: degenerate, leave it to the iteration */
             s->act[na++] = r;
         }
-    for (step = 0; step < GPAD_POLISH_STEPS; ++step) {
+    for (step = 0; step < GPAD_POLISH_STEPS_PER_VARIABLE * n; ++step) {
         gpad_real worst = 0, dual_min = 0;
         gpad_int worst_row = -1, dual_min_at = -1;
         int kept = 1; /* the factor of these rows was kept: they are likely the optimal ones */

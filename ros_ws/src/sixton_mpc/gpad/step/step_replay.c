@@ -16,7 +16,7 @@
 #include "sixton_mpc_step.h"
 
 #define IN_DOUBLES 17
-#define OUT_DOUBLES 10
+#define OUT_DOUBLES 11
 
 /* An out-of-line call between steps: its name in qemu's execution log splits the log into steps
  * (noipa: GCC treats its body as unknown, so it neither inlines nor drops the call). */
@@ -80,6 +80,7 @@ int main(int argc, char **argv) {
             o[7] = info.solver_status;
             o[8] = info.failsafe;
             if (pass == 0 || t1 - t0 < o[9]) o[9] = t1 - t0;
+            o[10] = info.polish_steps;
         }
     }
     step_boundary(steps);
