@@ -143,3 +143,42 @@ def test_realtime_mode_waits_for_a_matched_commander(ros_domain):
     assert len(at_commander_start) == 1 and at_commander_start[0] <= 0, (at_commander_start, out)
     assert "0/1 motor command writers matched" in out
     assert max(sequences) == 100  # then it flew its 1 s
+
+
+def test_sigusr1_prints_the_nodes_stacks_and_it_runs_on(ros_domain):
+    # what the orchestrator sends a node that did not stop on SIGINT in time (its log then says
+    # where it hung), before SIGTERM: the node's threads' Python stacks on stderr, no stop
+    sim = subprocess.Popen([SIM, "--ros-args", "-p", "duration_s:=0.0"], env=child_env(), stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True)
+    try:
+        time.sleep(3.0)
+        assert sim.poll() is None
+        sim.send_signal(signal.SIGUSR1)
+        time.sleep(1.0)
+        assert sim.poll() is None                       # it runs on
+        sim.send_signal(signal.SIGINT)
+        out = sim.communicate(timeout=20)[0]
+    finally:
+        if sim.poll() is None:
+            sim.kill()
+            sim.communicate()
+    assert sim.returncode == 0, out
+    assert "Current thread" in out and "node_runner.py" in out, out[-2000:]
+
+
+def test_the_orchestrator_logs_the_stacks_of_a_node_still_running_after_sigint(ros_domain, tmp_path):
+    import sys
+
+    from testenv import REPO
+
+    sys.path.insert(0, str(REPO / "scripts"))
+    from orchestration.processes import NodeSpec, ProcessGroup
+
+    group = ProcessGroup(tmp_path / "logs", child_env())
+    group.start(NodeSpec("sim", "sixton_sim", "sim_node", parameters={"duration_s": 0.0}))
+    time.sleep(3.0)
+    group._dump_stacks(["sim"], 5.0)    # what stop_all does for a node SIGINT did not stop in time
+    codes = group.stop_all()
+    log = (tmp_path / "logs" / "sim.log").read_text()
+    assert codes == {"sim": 0}, log[-2000:]
+    assert "still running 5 s after SIGINT" in log and "Current thread" in log, log[-2000:]

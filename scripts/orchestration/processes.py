@@ -112,7 +112,11 @@ class ProcessGroup:
         command = command_for(spec)
         log_path = self.log_dir / f"{spec.label}.log"
         previous = self.nodes.get(spec.label)
-        log = open(log_path, "a" if previous else "w")
+        if not previous:
+            log_path.write_text("")
+        # appending (O_APPEND): the orchestrator's own lines go to the end of the file while the
+        # node writes to it too, instead of being overwritten at the node's offset
+        log = open(log_path, "a")
         log.write(f"$ {' '.join(command)}\n")
         log.flush()
         scheduled = spec.niceness or spec.fifo_priority or spec.cpus
@@ -141,6 +145,19 @@ class ProcessGroup:
         if node.process.poll() is None:
             os.killpg(node.process.pid, sig)
 
+    def _dump_stacks(self, labels: list[str], waited_s: float) -> None:
+        """Every thread's Python stack of each node still running after SIGINT, into its log
+        (sixton_core.node_runner registers SIGUSR1 for that), before the next signal."""
+        for label in labels:
+            with open(self.nodes[label].log_path, "a") as log:
+                log.write(f"[orchestrator] still running {waited_s:.0f} s after SIGINT: its threads' stacks\n")
+            try:
+                self.signal(label, signal.SIGUSR1)
+            except ProcessLookupError:
+                pass
+        if labels:
+            time.sleep(0.5)   # faulthandler writes from the signal handler: little to wait for
+
     def stop_all(self, order: list[str] | None = None, grace_s: float = 5.0) -> dict[str, int]:
         """SIGINT, then SIGTERM, then SIGKILL; returns each node's exit code (negative: signal)."""
         labels = order or list(self.nodes)
@@ -161,7 +178,9 @@ class ProcessGroup:
             deadline = time.monotonic() + wait_s
             while time.monotonic() < deadline and any(self.nodes[lb].process.poll() is None for lb in alive):
                 time.sleep(0.02)
-            if sig != signal.SIGINT:
+            if sig == signal.SIGINT:
+                self._dump_stacks([lb for lb in alive if self.nodes[lb].process.poll() is None], grace_s)
+            else:
                 for label in alive:
                     if self.nodes[label].process.poll() is None:
                         continue

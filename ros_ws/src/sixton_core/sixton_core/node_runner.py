@@ -1,10 +1,14 @@
 """The one ``main()`` of every Sixton node: init, build the node, spin, and a clean end.
 
 A configuration error (a bad parameter, constant or profile) ends the process with exit code 2
-and one line naming it, never a traceback; SIGINT/SIGTERM end it with 0.
+and one line naming it, never a traceback; SIGINT/SIGTERM end it with 0. SIGUSR1 prints every
+thread's Python stack to stderr and the node runs on: the orchestrator sends it to a node that
+did not stop on SIGINT in time, before SIGTERM, so that its log says where it hung.
 """
 from __future__ import annotations
 
+import faulthandler
+import signal
 import sys
 from collections.abc import Callable
 
@@ -24,6 +28,7 @@ def run_node(make_node: Callable, label: str, config_errors: tuple = (), spin: C
     """Run ``make_node()`` until shut down; ``spin(node, loop)`` replaces spinning until shutdown
     (``loop``: the node's HotLoop) and may return an exit code; ``on_exit(node)`` runs before the
     node is destroyed."""
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     rclpy.init(**(init_kwargs or {}))
     node, code = None, 0
     try:
