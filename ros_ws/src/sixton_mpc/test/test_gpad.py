@@ -408,6 +408,24 @@ def test_the_exact_finish_solves_from_no_rows_at_all():
     assert len(finished) >= 100 and np.mean(finished) >= 0.9, (len(finished), np.mean(finished))
 
 
+@pytest.mark.parametrize("seed", [[1, 1, 1, 0, 0], [1, 1, 1, 1, 1]], ids=["dependent rows", "more rows than n"])
+def test_a_degenerate_warm_start_makes_the_finish_start_from_no_rows(seed):
+    """Warm-start duals that hold rows active which cannot all be a working set (three rows
+    through one point of which the third is the mean of the first two; or more rows than
+    variables): the finish builds its working set from none instead of leaving the step to the
+    iteration (a lift-limited vehicle's saturated rotor rows on both moves did this:
+    docs/guide.md)."""
+    n = 4
+    e = np.eye(n)
+    G = np.array([e[0], e[1], (e[0] + e[1]) / 2, e[2], -e[3]])
+    H, b, c = np.eye(n), np.zeros(5), -np.array([1.0, 1.0, 1.0, 0.0])   # optimum at w = 0
+    solver = gpad.Solver(H, G)
+    solver.set_duals(np.array(seed, dtype=float))
+    w, info = solver.solve(c, b)
+    assert info.status == gpad.SOLVED and info.iterations == 0 and info.polish_steps > 0, info
+    assert np.allclose(w, 0.0, atol=1e-9)
+
+
 def test_a_wrong_warm_start_is_refused_by_the_certificate_not_returned():
     """Duals that hold the wrong rows active (every row, none, four at random) seed the exact finish with a
     wrong working set: the result is still the QP's solution (the finish repairs the set or the

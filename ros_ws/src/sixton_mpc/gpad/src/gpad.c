@@ -1039,7 +1039,8 @@ static int polish_accept(gpad_solver *s, const gpad_real *c, const gpad_real *b,
 /* Phase 8 (the exact finish, settings.polish): the rows that `seed` holds active (duals > 0)
  * taken as equalities: the equality-constrained QP's duals solve M_AA y = G~_A w0 - b~_A
  * (M = G~ H~^-1 G~', at most n x n, its factor and inverse kept while the rows stay the same),
- * w = w0 + P_A y. A negative dual leaves the working rows, else the most violated row joins
+ * w = w0 + P_A y (a degenerate seed, more than n rows or dependent ones, starts the try again
+ * from no rows, once). A negative dual leaves the working rows, else the most violated row joins
  * them (one change per step, at most GPAD_POLISH_STEPS_PER_VARIABLE x n steps, each O(mr n));
  * a point with every dual >= 0 goes to the exact certificate (polish_accept: first, when the
  * rows held before; else once no row is violated) and is returned only if that holds. Returns
@@ -1048,9 +1049,14 @@ static int polish_accept(gpad_solver *s, const gpad_real *c, const gpad_real *b,
 static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *c, const gpad_real *b,
                         gpad_real *w, gpad_info *info) {
     gpad_int n = s->n, mr = s->mr, na = 0, r, i, k, j, step;
+    int from_none = 0; /* the try started again from no working rows (a degenerate seed) */
     for (r = 0; r < mr; ++r)
         if (seed[r] > 0) {
-            if (na == n) return 0; /* more than n rows active: degenerate, leave it to the iteration */
+            if (na == n) { /* more than n rows active: degenerate, build the working set from none */
+                na = 0;
+                from_none = 1;
+                break;
+            }
             s->act[na++] = r;
         }
     for (step = 0; step < GPAD_POLISH_STEPS_PER_VARIABLE * n; ++step) {
@@ -1068,7 +1074,16 @@ static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *
                 for (k = 0; k <= i; ++k)
                     s->kkt[(size_t)i * na + k] = s->kkt[(size_t)k * na + i] = -dot(gi, s->p_t + (size_t)s->act[k] * n, n);
             }
-            if (na > 0 && !cholesky(s->kkt, na)) return 0; /* dependent working rows */
+            if (na > 0 && !cholesky(s->kkt, na)) {
+                /* dependent working rows (rows that coincide at this point, e.g. one rotor's limit
+                 * on both moves, held active by the warm start): once per try, start again from
+                 * none, adding the most violated row at a time; a second time, leave it to the
+                 * iteration */
+                if (from_none) return 0;
+                from_none = 1;
+                na = 0;
+                continue;
+            }
             inverse(s->kkt, s->kkt_inv, na);
             memcpy(s->kkt_rows, s->act, (size_t)na * sizeof(gpad_int));
             s->kkt_count = na;
