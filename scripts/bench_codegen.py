@@ -73,7 +73,7 @@ def record(scenario_name: str, overrides: dict, shaper: dict | None = None
     if shaper:
         scenario = dataclasses.replace(scenario, shaper={**scenario.shaper, **shaper})
     law = inprocess.build_law(scenario, vehicle, overrides)
-    rows, commands, iterations = [], [], []
+    rows, commands, solver_work = [], [], []
 
     class Recorder:
         def __getattr__(self, name):
@@ -83,11 +83,11 @@ def record(scenario_name: str, overrides: dict, shaper: dict | None = None
             result = law.step(x, r, battery_voltage_v=battery_voltage_v)
             rows.append(np.concatenate([x, r, [np.nan if battery_voltage_v is None else battery_voltage_v]]))
             commands.append(result.mv)
-            iterations.append((result.iterations, result.polish_steps))
+            solver_work.append((result.iterations, result.polish_steps))
             return result
 
     inprocess.fly(scenario, vehicle=vehicle, law=Recorder())
-    return np.array(rows), np.array(commands), np.array(iterations, dtype=float).reshape(-1, 2), law
+    return np.array(rows), np.array(commands), np.array(solver_work, dtype=float).reshape(-1, 2), law
 
 
 def build(source_dir: Path, cc: str, flags: list[str], precision: str, out: Path, extra: list[str]) -> Path:
@@ -118,9 +118,9 @@ def replay(program: Path, passes: int, inputs: np.ndarray, work: Path) -> np.nda
     return np.fromfile(work / "out.bin", dtype=np.float64).reshape(-1, REPLAY_COLUMNS)
 
 
-def agreement(out: np.ndarray, commands: np.ndarray, work: np.ndarray, half_range: np.ndarray) -> dict:
+def agreement(out: np.ndarray, commands: np.ndarray, solver_work: np.ndarray, half_range: np.ndarray) -> dict:
     gap = np.abs(out[:, :6] - commands) / half_range
-    same = np.all(out[:, WORK_COLUMNS] == work, axis=1)   # iterations and exact-finish row changes
+    same = np.all(out[:, WORK_COLUMNS] == solver_work, axis=1)   # iterations and exact-finish row changes
     return {"max_command_difference_rel": float(gap.max()),
             "iterations_equal_share": float(np.mean(same)),
             "iterations_differ_steps": int(np.sum(~same))}
@@ -191,7 +191,7 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
     arm = build(source, ARM_CC, ARM_FLAGS, precision, arm_dir, ["-fstack-usage", "-fcallgraph-info=su", "-static"])
     group_of = replay_groups(arm_dir)
     per_scenario, all_instr, all_fp32, all_fp64, all_time, all_iters, all_polish, split = {}, [], [], [], [], [], [], {}
-    for scenario, (inputs, commands, iterations, flight_law) in flights.items():
+    for scenario, (inputs, commands, solver_work, flight_law) in flights.items():
         half = flight_law.model.mv_half_range
         t0 = time.time()
         native = replay(host, 5, inputs, host_dir)
@@ -204,19 +204,19 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
         counts = StepCounts(counts.instructions[1:], counts.fp32[1:], counts.fp64[1:], counts.by_group[1:])
         instr = np.array(counts.instructions)
         per_scenario[scenario] = {
-            "steps": len(inputs), "setup_instructions": setup_instructions, "iterations": stats(iterations[:, 0]),
-            "polish_steps": stats(iterations[:, 1]),
+            "steps": len(inputs), "setup_instructions": setup_instructions, "iterations": stats(solver_work[:, 0]),
+            "polish_steps": stats(solver_work[:, 1]),
             "instructions": stats(instr), "x86_step_us": stats(native[:, 9] / 1e3),
             **a8_time_range(instr, np.array(counts.fp32) + np.array(counts.fp64)),
-            "x86_vs_python": agreement(native, commands, iterations, half),
-            "a8_vs_python": agreement(target, commands, iterations, half),
+            "x86_vs_python": agreement(native, commands, solver_work, half),
+            "a8_vs_python": agreement(target, commands, solver_work, half),
         }
         all_instr += counts.instructions
         all_fp32 += counts.fp32
         all_fp64 += counts.fp64
         all_time += list(native[:, 9] / 1e3)
-        all_iters += list(iterations[:, 0])
-        all_polish += list(iterations[:, 1])
+        all_iters += list(solver_work[:, 0])
+        all_polish += list(solver_work[:, 1])
         for step in counts.by_group:
             for group, n in step.items():
                 split[group] = split.get(group, 0) + n

@@ -27,7 +27,7 @@ def arm_step(tmp_path_factory):
     from sixton_mpc.codegen import generate
 
     work = tmp_path_factory.mktemp("codegen_target")
-    inputs, commands, iterations, law = bench_codegen.record("aggressive_wind_mpc", {"precision": "float"})
+    inputs, commands, solver_work, law = bench_codegen.record("aggressive_wind_mpc", {"precision": "float"})
     source = generate(law, work / "src")
     build_dir = work / "arm"
     build_dir.mkdir()
@@ -35,20 +35,20 @@ def arm_step(tmp_path_factory):
                               ["-fcallgraph-info=su", "-static"])
     (work / "in.bin").write_bytes(np.ascontiguousarray(inputs[:STEPS]).tobytes())
     group_of = qemu_count.replay_groups(build_dir)
-    return work, source, arm, group_of, commands[:STEPS], iterations[:STEPS], law
+    return work, source, arm, group_of, commands[:STEPS], solver_work[:STEPS], law
 
 
 def test_the_cortex_a8_step_answers_as_the_python_law(arm_step):
-    work, _, arm, group_of, commands, iterations, law = arm_step
+    work, _, arm, group_of, commands, solver_work, law = arm_step
     counts = qemu_count.count_steps(arm, [str(work / "in.bin"), str(work / "out.bin"), "0"], "step_boundary", group_of)
     out = np.fromfile(work / "out.bin").reshape(-1, bench_codegen.REPLAY_COLUMNS)
     assert len(out) == STEPS and len(counts.instructions) == STEPS + 1   # the set-up, then one per step
     counts.instructions = counts.instructions[1:]
     assert np.max(np.abs(out[:, :6] - commands) / law.model.mv_half_range) <= 1e-3
-    assert np.array_equal(out[:, bench_codegen.WORK_COLUMNS], iterations)   # iterations, exact-finish changes
+    assert np.array_equal(out[:, bench_codegen.WORK_COLUMNS], solver_work)   # iterations, exact-finish changes
     # the cold first step builds its working set row by row, the others reuse the last step's:
     # more row changes cost more instructions, so the counter sees the solver's work
-    changes = iterations[:, 1]
+    changes = solver_work[:, 1]
     assert changes.max() > 2 * np.median(changes)
     instructions = np.array(counts.instructions)
     assert instructions[changes == changes.max()].min() > np.median(instructions)

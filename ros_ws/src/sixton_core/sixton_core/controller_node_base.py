@@ -104,11 +104,9 @@ class ControllerNodeBase(LifecycleNode):
         self.sync_reference = self.get_parameter("sync_reference").value
         self.wait_for_readers = (self.get_parameter("wait_for_command_readers").value,
                                  self.get_parameter("wait_for_status_readers").value)
-        # a replay may deliver one stream up to a queue's depth ahead of the other: the pairing
-        # holds as many (sixton_core.pairing), so that no state waits beyond its bound
-        depth = self.get_parameter("queue_depth").value
-        self.pairing = StateReferencePairing(self.sync_reference, max_references=max(64, depth),
-                                             max_waiting=max(16, depth))
+        # a replay may deliver one stream up to a queue's depth ahead of the other
+        self.pairing = StateReferencePairing.for_queue_depth(self.sync_reference,
+                                                             self.get_parameter("queue_depth").value)
         # The recorder needs these writers' deep history to catch up after a stall. A stopped
         # simulator (a reliable reader that no longer acknowledges) can hold such a writer up:
         # the heartbeat period in scripts/fastdds_localhost.xml is chosen so that it does not

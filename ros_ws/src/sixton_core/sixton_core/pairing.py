@@ -23,7 +23,9 @@ from collections import OrderedDict
 class StateReferencePairing:
     """Feed it states and references; it says which (state, reference) pairs to answer now."""
 
-    def __init__(self, sync: bool, max_references: int = 64, max_waiting: int = 16):
+    MIN_REFERENCES, MIN_WAITING = 64, 16
+
+    def __init__(self, sync: bool, max_references: int = MIN_REFERENCES, max_waiting: int = MIN_WAITING):
         self.sync = sync
         self.max_references, self.max_waiting = max_references, max_waiting
         self.latest = None                     # the newest reference, whatever its stamp
@@ -31,6 +33,13 @@ class StateReferencePairing:
         self._waiting: list[tuple[int, object]] = []
         self.answered_sequence: int | None = None
         self.released_unpaired = 0             # states answered with the latest, not their own, reference
+
+    @classmethod
+    def for_queue_depth(cls, sync: bool, queue_depth: int) -> StateReferencePairing:
+        """Bounds that hold what a reader queue of ``queue_depth`` can deliver ahead (at least the
+        defaults): a replayed stream may run that far ahead of the other."""
+        return cls(sync, max_references=max(cls.MIN_REFERENCES, queue_depth),
+                   max_waiting=max(cls.MIN_WAITING, queue_depth))
 
     def add_reference(self, stamp_ns: int, reference) -> list[tuple[object, object]]:
         """A reference arrived; returns the waiting states it (and those before it) now answer."""

@@ -43,7 +43,7 @@ def test_history_is_bounded():
 
 def test_a_stream_far_ahead_of_the_other_loses_no_state_within_the_bounds():
     # a replayed bag whose recorder lagged on the references by 200 samples
-    p = StateReferencePairing(sync=True, max_references=1000, max_waiting=1000)
+    p = StateReferencePairing.for_queue_depth(sync=True, queue_depth=1000)
     answered = []
     for k in range(200):
         answered += p.add_state(k, f"s{k}")
