@@ -14,6 +14,15 @@ SOLVER_MAX_ITERATIONS = ControllerStatus.SOLVER_MAX_ITERATIONS
 SOLVER_INFEASIBLE = ControllerStatus.SOLVER_INFEASIBLE
 SOLVER_INVALID_INPUT = ControllerStatus.SOLVER_INVALID_INPUT
 SOLVER_SOLVED_INACCURATE = ControllerStatus.SOLVER_SOLVED_INACCURATE
+ITERATION_BOUND_SATURATED = ControllerStatus.ITERATION_BOUND_SATURATED
+
+
+def iteration_bound_text(bound: int) -> str:
+    """ControllerStatus.iteration_bound as a reader should take it: "none", the number, or
+    "> 2000000000 (saturated)" where the certificate exceeds what the field holds."""
+    if not bound:
+        return "none"
+    return f"> {ITERATION_BOUND_SATURATED} (saturated)" if bound >= ITERATION_BOUND_SATURATED else str(int(bound))
 
 
 

@@ -22,6 +22,7 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
 
 from . import topics
+from .control_result import iteration_bound_text
 from .messages import fill_command, fill_status
 from .node_runner import run_node
 from .pairing import StateReferencePairing
@@ -124,7 +125,8 @@ class ControllerNodeBase(LifecycleNode):
         if self.law.iteration_bound:
             # GPAD's complexity estimate over the operating envelope, beside the cap actually used
             self.get_logger().info(
-                f"certified iteration bound {self.law.iteration_bound} over the operating envelope "
+                f"certified iteration bound {iteration_bound_text(self.law.iteration_bound)} over the "
+                f"operating envelope "
                 f"(dual bound {self.law.dual_bound:.4g}); iteration cap {self.law.iteration_limit}"
                 + (": the cap is below the certified bound, so a solve may stop before the theory "
                    "guarantees eps" if self.law.iteration_limit < self.law.iteration_bound else ""))
@@ -171,12 +173,12 @@ class ControllerNodeBase(LifecycleNode):
         self.last_state = msg
         self.last_state_wall = time.monotonic()
         self._arrival_wall = time.perf_counter()
-        released = self.pairing.released_unpaired
+        released = self.pairing.released_on_overflow
         for state, ref in self.pairing.add_state(topics.stamp_nanoseconds(msg.header.stamp), msg):
             self.answer(state, ref)
-        if self.pairing.released_unpaired > released:
+        if self.pairing.released_on_overflow > released:
             self.get_logger().warning(
-                f"{self.pairing.released_unpaired} states answered with the latest reference: more than "
+                f"{self.pairing.released_on_overflow} states answered with the latest reference: more than "
                 f"{self.pairing.max_waiting} waited for their own (queue_depth)", throttle_duration_sec=1.0)
 
     def _readers_matched(self) -> bool:

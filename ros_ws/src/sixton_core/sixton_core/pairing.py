@@ -6,10 +6,10 @@ two topics may arrive in either order, so a state waits (at most ``max_waiting``
 reference, and references are kept by stamp (the newest ``max_references``). A replay of a bag
 whose recorder lagged on one topic delivers one stream up to a reader's queue depth ahead of the
 other, so the node sizes both bounds from its queue depth. No state is lost: one that overflows
-the waiting bound is released with the latest reference and counted (``released_unpaired``), as
-the watchdog releases states whose reference never comes. Otherwise a state is answered at once
-with the latest reference. A state whose sequence was answered already is a
-re-send (the simulator repeats a state nobody answered in time): the same answer goes out again
+the waiting bound is released with the latest reference and counted (``released_on_overflow``),
+as the watchdog releases states whose reference never comes (``released_on_timeout``).
+Otherwise a state is answered at once with the latest reference. A state whose sequence was
+answered already is a re-send (the simulator repeats a state nobody answered in time): the same answer goes out again
 and the law does not step twice.
 
 Stamps are integer nanoseconds, states and references opaque objects (messages in the nodes,
@@ -32,7 +32,10 @@ class StateReferencePairing:
         self._references: OrderedDict[int, object] = OrderedDict()
         self._waiting: list[tuple[int, object]] = []
         self.answered_sequence: int | None = None
-        self.released_unpaired = 0             # states answered with the latest, not their own, reference
+        # states answered with the latest, not their own, reference: beyond max_waiting, and
+        # taken by the watchdog (take_waiting)
+        self.released_on_overflow = 0
+        self.released_on_timeout = 0
 
     @classmethod
     def for_queue_depth(cls, sync: bool, queue_depth: int) -> StateReferencePairing:
@@ -56,11 +59,19 @@ class StateReferencePairing:
         self._waiting.append((stamp_ns, state))
         overflow = len(self._waiting) - self.max_waiting
         released = self._release(overflow) if overflow > 0 else []
+        self.released_on_overflow += len(released)
         return released + self._drain()
 
     def take_waiting(self) -> list[tuple[object, object | None]]:
         """The waiting states with the latest reference (their own did not come in time)."""
-        return self._release(len(self._waiting))
+        released = self._release(len(self._waiting))
+        self.released_on_timeout += len(released)
+        return released
+
+    @property
+    def released_unpaired(self) -> int:
+        """Every state answered with the latest, not its own, reference."""
+        return self.released_on_overflow + self.released_on_timeout
 
     @property
     def waiting(self) -> int:
@@ -75,7 +86,6 @@ class StateReferencePairing:
 
     def _release(self, count: int) -> list[tuple[object, object | None]]:
         released, self._waiting = self._waiting[:count], self._waiting[count:]
-        self.released_unpaired += len(released)
         return [(state, self.latest) for _, state in released]
 
     def _drain(self) -> list[tuple[object, object]]:

@@ -38,7 +38,10 @@ def test_history_is_bounded():
     assert p.add_state(100, "s100") == []
     # the bound overflows: the oldest waiting state is answered with the latest reference, not lost
     assert p.add_state(101, "s101") == [("old", "r9")]
-    assert p.waiting == 2 and p.released_unpaired == 1
+    assert p.waiting == 2 and p.released_on_overflow == 1 and p.released_on_timeout == 0
+    # the watchdog's release is counted apart: the node's overflow warning counts only overflows
+    assert p.take_waiting() == [("s100", "r9"), ("s101", "r9")]
+    assert (p.released_on_overflow, p.released_on_timeout, p.released_unpaired) == (1, 2, 3)
 
 
 def test_a_stream_far_ahead_of_the_other_loses_no_state_within_the_bounds():

@@ -27,6 +27,8 @@ MAX_ITERATIONS = _gpad_double.MAX_ITERATIONS
 PRIMAL_INFEASIBLE = _gpad_double.PRIMAL_INFEASIBLE
 INVALID_INPUT = _gpad_double.INVALID_INPUT
 SOLVED_INACCURATE = _gpad_double.SOLVED_INACCURATE
+# iteration_bound's value when the certified bound exceeds it (no usable guarantee; gpad.h)
+ITERATION_BOUND_SATURATED = _gpad_double.ITERATION_BOUND_SATURATED
 InvalidInputError = (_gpad_double.InvalidInputError, _gpad_float.InvalidInputError)
 
 

@@ -148,3 +148,24 @@ def test_a_bad_envelope_is_refused_by_name(field, value, text):
     with pytest.raises(MpcConfigError, match=text):
         MpcController(VEHICLE, MpcSettings(), SolverSettings(), envelope=OperatingEnvelope(**{field: value}))
 
+
+
+def test_a_bound_beyond_what_the_status_field_holds_is_reported_as_saturated():
+    """The flight profile's theorem count is beyond 2e9 iterations (L x dual bound^2 / eps): the
+    solver returns the message's saturation value, and the status text says so rather than
+    print it as a count (the node's log, the run report's "cap / certified bound")."""
+    from sixton_core.control_result import ITERATION_BOUND_SATURATED, iteration_bound_text
+    from sixton_mpc import gpad
+    from sixton_mpc.controller import PROFILES
+
+    assert gpad.ITERATION_BOUND_SATURATED == ITERATION_BOUND_SATURATED  # one contract, C and message
+    flight = MpcController(VEHICLE, *PROFILES["flight"])
+    solver = flight.gpad_solver
+    need_v = 2 * solver.lipschitz * (2 * flight.dual_bound) ** 2 / flight.solver_settings.eps
+    assert math.sqrt(need_v) > ITERATION_BOUND_SATURATED  # the theorem's count does not fit
+    assert flight.iteration_bound == ITERATION_BOUND_SATURATED
+    assert iteration_bound_text(flight.iteration_bound) == f"> {ITERATION_BOUND_SATURATED} (saturated)"
+    paper = MpcController(VEHICLE, *PROFILES["paper"])
+    assert 0 < paper.iteration_bound < ITERATION_BOUND_SATURATED
+    assert iteration_bound_text(paper.iteration_bound) == str(paper.iteration_bound)
+    assert iteration_bound_text(0) == "none"

@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+from sixton_core.control_result import iteration_bound_text
 
 from .run_data import RunData, load_run
 
@@ -219,7 +220,7 @@ def _table(metrics: list[RunMetrics]) -> str:
               "|---|---|---|---|---|---|---|---|---|---|"]
     for m in metrics:
         s = m.soft_limit_violation
-        bound = f"{m.iteration_limit} / {m.iteration_bound}" if m.iteration_bound else f"{m.iteration_limit} / none"
+        bound = f"{m.iteration_limit} / {iteration_bound_text(m.iteration_bound)}"
         inside = "-" if math.isnan(m.certified_steps_pct) else f"{m.certified_steps_pct:.1f}"
         lines.append(f"| {m.run} | {m.hard_limit_violation:.3g} | {s['tilt_beyond_pi_4_rad']:.3g} | "
                      f"{s['altitude_below_0_m']:.3g} | {m.iterations_p50:.0f}/{m.iterations_p99:.0f}/"

@@ -165,6 +165,9 @@ void gpad_reset_duals(gpad_solver *solver);
 gpad_real gpad_lipschitz(const gpad_solver *solver);      /* L of the scaled, merged dual */
 gpad_int gpad_reduced_rows(const gpad_solver *solver);    /* rows left after merging */
 gpad_int gpad_iteration_bound(const gpad_solver *solver); /* certified bound, 0 if none */
+/* gpad_iteration_bound() returns this when the certified bound exceeds it: the theorem then gives
+ * no usable real-time guarantee (the iteration cap, far below, is what bounds a solve). */
+#define GPAD_ITERATION_BOUND_SATURATED 2000000000
 gpad_real gpad_dual_bound(const gpad_solver *solver);     /* settings.dual_bound in force */
 
 /* Text of an error code or a status. */

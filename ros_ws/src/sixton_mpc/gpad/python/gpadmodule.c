@@ -487,6 +487,7 @@ PyMODINIT_FUNC MODULE_INIT(void) {
         PyModule_AddStringConstant(m, "PRECISION", GPAD_PRECISION_NAME) < 0 ||
         PyModule_AddIntConstant(m, "SOLVED", GPAD_SOLVED) < 0 ||
         PyModule_AddIntConstant(m, "MAX_ITERATIONS", GPAD_MAX_ITERATIONS) < 0 ||
+        PyModule_AddIntConstant(m, "ITERATION_BOUND_SATURATED", GPAD_ITERATION_BOUND_SATURATED) < 0 ||
         PyModule_AddIntConstant(m, "PRIMAL_INFEASIBLE", GPAD_PRIMAL_INFEASIBLE) < 0 ||
         PyModule_AddIntConstant(m, "INVALID_INPUT", GPAD_INVALID_INPUT) < 0 ||
         PyModule_AddIntConstant(m, "SOLVED_INACCURATE", GPAD_SOLVED_INACCURATE) < 0) {

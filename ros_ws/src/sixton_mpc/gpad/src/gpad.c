@@ -646,7 +646,8 @@ int gpad_update_settings(gpad_solver *s, const gpad_settings *settings) {
         double need_g = 8.0 * lip * dual / eg, need_v = 2.0 * lip * dual * dual / ev;
         double need = need_g > need_v ? need_g : need_v;
         double iterations = ceil(sqrt(need)) - 1; /* nu + 1 iterates with (nu + 2)^2 >= need */
-        s->iteration_bound = iterations < 1 ? 1 : iterations > 2e9 ? 2000000000 : (gpad_int)iterations;
+        s->iteration_bound = iterations < 1 ? 1 : iterations > (double)GPAD_ITERATION_BOUND_SATURATED
+            ? GPAD_ITERATION_BOUND_SATURATED : (gpad_int)iterations;
     }
     return GPAD_OK;
 }
