@@ -9,8 +9,8 @@ other, so the node sizes both bounds from its queue depth. No state is lost: one
 the waiting bound is released with the latest reference and counted (``released_on_overflow``),
 as the watchdog releases states whose reference never comes (``released_on_timeout``).
 Otherwise a state is answered at once with the latest reference. A state whose sequence was
-answered already is a re-send (the simulator repeats a state nobody answered in time): the same answer goes out again
-and the law does not step twice.
+answered already is a re-send (the simulator repeats a state nobody answered in time): the same
+answer goes out again and the law does not step twice.
 
 Stamps are integer nanoseconds, states and references opaque objects (messages in the nodes,
 anything in tests).
