@@ -99,8 +99,20 @@ def read_timing(path: Path) -> np.ndarray:
     return np.loadtxt(path, delimiter=",", comments="#", skiprows=2, ndmin=2)
 
 
+def read_timing_origin(path: Path) -> float:
+    """The time.perf_counter value [s] the timing log's wall_s counts from (its first line)."""
+    first = path.read_text().splitlines()[0]
+    try:
+        return float(first.split("wall origin ")[1].split()[0])
+    except (IndexError, ValueError):
+        raise RunError(f"{path}: its first line names no wall origin (a simulator older than this "
+                       "benchmark?)") from None
+
+
 def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path, rerun: bool,
         scheduling: Scheduling | None = None, tag: str = "", mpc: dict | None = None):
+    """One orchestrated flight; in real time with the floor probe running beside it (FloorBeside).
+    Returns (result, wall [s], timing rows, per-node samples, RunData, floor beside or None)."""
     scenario = load(name).with_overrides(controller=controller, mode=mode, duration_s=duration_s)
     if mpc:
         import dataclasses
@@ -114,7 +126,10 @@ def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path,
     timing = run_dir / "sim_timing.csv"
     live = {"mode": "save", "path": str(run_dir / "live.rrd")} if rerun else None
     sampler = ProcessSampler()
+    beside = FloorBeside(run_dir / "floor_beside.npy") if mode == "realtime" else None
     sampler.start()
+    if beside:
+        beside.start()
     started = time.monotonic()
     try:
         result = Orchestrator(scenario, run_dir, progress=lambda line: print("   ", line, flush=True),
@@ -122,7 +137,11 @@ def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path,
                               scheduling=scheduling).run()
     finally:
         sampler.stop()
-    return result, time.monotonic() - started, read_timing(timing), sampler.per_label(), load_run(result.bag_dir)
+        floor = beside.stop() if beside else None
+    rows = read_timing(timing)
+    if floor is not None:
+        floor = floor_beside_flight(*floor, rows, read_timing_origin(timing))
+    return result, time.monotonic() - started, rows, sampler.per_label(), load_run(result.bag_dir), floor
 
 
 def machine_floor(duration_s: float) -> dict:
@@ -136,7 +155,95 @@ def machine_floor(duration_s: float) -> dict:
         if delay > 0:
             time.sleep(delay)
         wakes[k] = time.perf_counter()
-    late = wakes - (start + PERIOD_S * np.arange(1, ticks + 1))
+    return floor_figures(start, wakes)
+
+
+FLOOR_PROBE_FIFO_PRIORITY = 60   # above the control path's 50 / 51: the stack cannot delay the probe
+
+
+def _floor_loop(stop, path: str) -> None:
+    """FloorBeside's process: machine_floor's loop until ``stop`` is set, under SCHED_FIFO where
+    permitted; [fifo (1/0), start, wakes...] to path."""
+    import os
+
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(FLOOR_PROBE_FIFO_PRIORITY))
+        fifo = 1.0
+    except (PermissionError, OSError):
+        fifo = 0.0
+    start = time.perf_counter()
+    wakes = []
+    while not stop.is_set():
+        delay = start + (len(wakes) + 1) * PERIOD_S - time.perf_counter()
+        if delay > 0:
+            time.sleep(delay)
+        wakes.append(time.perf_counter())
+    np.save(path, np.array([fifo, start, *wakes]))
+
+
+class FloorBeside:
+    """The bare 100 Hz loop in its own process for the whole of a run (start() ... stop()): the
+    floor of the same window, so a host stall during the run is not missed between probes
+    before and after it. Under SCHED_FIFO above the control path where permitted, so that what
+    delays it is the host, not the stack (else it says so: ``fifo`` False). It is one more
+    process waking at 100 Hz (tens of microseconds a tick)."""
+
+    def __init__(self, path: Path):
+        import multiprocessing
+
+        ctx = multiprocessing.get_context("spawn")
+        self.path = path
+        self._stop = ctx.Event()
+        self._process = ctx.Process(target=_floor_loop, args=(self._stop, str(path)), daemon=True)
+
+    def start(self) -> None:
+        self._process.start()
+
+    def stop(self) -> tuple[float, np.ndarray, bool]:
+        """The probe's start and wake times [perf_counter s] (floor_figures reads them), and
+        whether it ran under SCHED_FIFO."""
+        self._stop.set()
+        self._process.join(timeout=10.0)
+        if self._process.exitcode != 0 or not self.path.exists():
+            raise RunError(f"the floor probe beside the run failed (exit code {self._process.exitcode})")
+        data = np.load(self.path)
+        return float(data[1]), data[2:], bool(data[0])
+
+
+def floor_beside_flight(start: float, wakes: np.ndarray, fifo: bool, timing: np.ndarray, origin_s: float) -> dict:
+    """The floor probe's figures over the flight's measured window (its first answered step to its
+    last: the nodes' start-up and shutdown, which the stack's figures leave out, are left out
+    here too), and the stack's misses set beside the probe's stalls."""
+    wall, latency = timing[:, 1] + origin_s, timing[:, 2]
+    first_answer = int(np.argmax(np.isfinite(latency)))
+    figures = floor_figures(start, wakes, (wall[first_answer], wall[-1]))
+    due = start + PERIOD_S * np.arange(1, len(wakes) + 1)
+    stalls = wakes[(wakes - due > PERIOD_S) & (due >= wall[first_answer]) & (due <= wall[-1])]
+    return {**figures, "fifo": fifo, **stack_misses_at_floor_stalls(timing, origin_s, stalls)}
+
+
+def stack_misses_at_floor_stalls(timing: np.ndarray, origin_s: float, stall_times: np.ndarray,
+                                 window_s: float = 2 * PERIOD_S) -> dict:
+    """How many of the stack's deadline misses (steps without a fresh command) fall within
+    window_s of a stall of the floor probe beside it: misses the host explains."""
+    wall, latency = timing[:, 1] + origin_s, timing[:, 2]
+    first_answer = int(np.argmax(np.isfinite(latency)))
+    missed = wall[first_answer:][~np.isfinite(latency[first_answer:])]
+    near = [bool(stall_times.size) and float(np.min(np.abs(stall_times - t))) <= window_s for t in missed]
+    return {"stack_misses": int(missed.size), "stack_misses_at_floor_stalls": int(sum(near))}
+
+
+def floor_figures(start: float, wakes: np.ndarray, window: tuple[float, float] | None = None) -> dict:
+    """machine_floor's figures from a loop's start and wake times [perf_counter s]; with
+    ``window`` (t0, t1) [perf_counter s], of the ticks due within it only."""
+    due = start + PERIOD_S * np.arange(1, len(wakes) + 1)
+    if window is not None:
+        inside = (due >= window[0]) & (due <= window[1])
+        due, wakes = due[inside], wakes[inside]
+    ticks = len(wakes)
+    if ticks < 2:
+        raise RunError(f"the floor probe has {ticks} ticks in the window {window}: it did not run beside the flight")
+    late = wakes - due
     period = np.diff(wakes)
     return {"controller": "bare loop", "steps": ticks, "period_p50_ms": pct(period, 50) * 1e3,
             "period_p99_ms": pct(period, 99) * 1e3, "period_max_ms": float(np.max(period)) * 1e3,
@@ -229,16 +336,17 @@ def bench_realtime(args, out_dir: Path) -> None:
     rows, plots = [], {}
     for controller in args.controllers:
         print(f"[bench] real time, nominal, {controller}, {args.duration:.0f} s (recorder + Rerun on)", flush=True)
-        _, _, timing, procs, _ = fly(f"nominal_{controller}", controller, "realtime", args.duration, out_dir,
-                                     rerun=True)
-        rows.append(realtime_rows(controller, timing, procs))
+        _, _, timing, procs, _, beside = fly(f"nominal_{controller}", controller, "realtime", args.duration,
+                                             out_dir, rerun=True)
+        rows.append({**realtime_rows(controller, timing, procs), **beside_columns(beside)})
         plots[controller] = (timing, procs)
     print_table("Real time, 100 Hz (targets: 0 deadline misses, latency p99 < 2 ms, controller CPU < 25 %)", rows, [
         ("controller", "ctl", "s"), ("steps", "steps", "d"), ("period_p50_ms", "T p50 ms", ".2f"),
         ("period_p99_ms", "T p99 ms", ".2f"), ("period_max_ms", "T max ms", ".1f"),
         ("jitter_p99_ms", "jit p99 ms", ".2f"), ("latency_p50_ms", "lat p50 ms", ".2f"),
         ("latency_p99_ms", "lat p99 ms", ".2f"), ("latency_max_ms", "lat max ms", ".1f"),
-        ("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f")])
+        ("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f"),
+        ("floor_beside_misses", "floor miss", "d"), ("misses_at_floor_stalls", "at stalls", "d")])
     print(f"  (the bare loop, for comparison: a period or more late {floor['deadline_misses']} of {floor['steps']} "
           f"ticks, {floor['miss_rate_pct']:.2f} %; "
           f"period p99 {floor['period_p99_ms']:.2f} ms)")
@@ -301,7 +409,18 @@ def worse_floor(before: dict, after: dict) -> dict:
     return before if before["miss_rate_pct"] >= after["miss_rate_pct"] else after
 
 
+def beside_columns(beside: dict) -> dict:
+    """A run's columns from the floor probed beside it (FloorBeside, stack_misses_at_floor_stalls)."""
+    if not beside["fifo"]:
+        print("  (the floor probe beside this run could not take SCHED_FIFO: a stack under SCHED_FIFO can "
+              "delay it, so its misses are an upper bound on the host's)", flush=True)
+    return {"floor_beside": beside, "floor_beside_misses": beside["deadline_misses"],
+            "floor_beside_rate_pct": beside["miss_rate_pct"],
+            "misses_at_floor_stalls": beside["stack_misses_at_floor_stalls"]}
+
+
 LEVER_COLUMNS = [("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f"),
+                 ("floor_beside_misses", "floor miss", "d"), ("misses_at_floor_stalls", "at stalls", "d"),
                  ("latency_p50_ms", "lat p50 ms", ".2f"), ("latency_p99_ms", "lat p99 ms", ".2f"),
                  ("latency_max_ms", "lat max ms", ".1f"), ("compute_p99_ms", "ctl p99 ms", ".2f"),
                  ("transport_wake_p99_ms", "rest p99 ms", ".2f"), ("period_p99_ms", "T p99 ms", ".2f")]
@@ -316,18 +435,18 @@ def bench_levers(args, out_dir: Path) -> int:
     for k, (name, scheduling, rerun, mpc) in enumerate(LEVERS):
         print(f"[bench] lever {k}: {name} (MPC, real time, {args.duration:.0f} s)", flush=True)
         try:
-            _, _, timing, procs, data = fly("nominal_mpc", "mpc", "realtime", args.duration, out_dir, rerun=rerun,
-                                            scheduling=scheduling, tag=f"_lever{k}", mpc=mpc)
+            _, _, timing, procs, data, beside = fly("nominal_mpc", "mpc", "realtime", args.duration, out_dir,
+                                                    rerun=rerun, scheduling=scheduling, tag=f"_lever{k}", mpc=mpc)
         except RunError as exc:
             print(f"  lever {k} could not run: {exc}", flush=True)
             rows.append({"lever": name, "error": str(exc)})
             continue
         row = {"lever": name, "scheduling": vars(scheduling), "rerun_bridge": rerun, "mpc": mpc,
-               **realtime_rows("mpc", timing, procs), **latency_split(timing, data)}
+               **realtime_rows("mpc", timing, procs), **latency_split(timing, data), **beside_columns(beside)}
         rows.append(row)
     after = probe_floor(args.floor_duration)
-    floor_rate = worse_floor(before, after)["miss_rate_pct"]
-    verdicts = ["error" if "error" in row else judge(row, floor_rate) for row in rows]
+    # each row against the floor probed beside it (the same window), never a quieter one
+    verdicts = ["error" if "error" in row else judge(row, row["floor_beside_rate_pct"]) for row in rows]
     print_table("Real-time levers, MPC, 100 Hz, recorder on (targets: misses as the floor's, latency p99 < 2 ms, "
                 "max < 5 ms)", [r for r in rows if "error" not in r], LEVER_COLUMNS)
     for k, (row, verdict) in enumerate(zip(rows, verdicts, strict=True)):
@@ -343,7 +462,7 @@ def bench_lockstep(args, out_dir: Path) -> None:
     rows = []
     for controller in args.controllers:
         print(f"[bench] lockstep, nominal, {controller}, 30 s", flush=True)
-        _, total_s, timing, _, run = fly(f"nominal_{controller}", controller, "lockstep", 30.0, out_dir,
+        _, total_s, timing, _, run, _ = fly(f"nominal_{controller}", controller, "lockstep", 30.0, out_dir,
                                          rerun=False)
         # the first state waits for the whole bring-up (controller activation): not a step's time
         wall, latency, compute = timing[1:, 1], timing[1:, 2], timing[1:, 3]
@@ -383,12 +502,12 @@ def bench_soak(args, out_dir: Path) -> int:
     before = probe_floor(args.floor_duration)
     print(f"[bench] soak: real time, nominal, mpc, {duration:.0f} s (recorder + Rerun on; {vars(scheduling)}, "
           f"MPC {mpc or 'as the node defaults'})", flush=True)
-    _, _, timing, procs, data = fly("nominal_mpc", "mpc", "realtime", duration, out_dir, rerun=True,
-                                    scheduling=scheduling, mpc=mpc)
+    _, _, timing, procs, data, beside = fly("nominal_mpc", "mpc", "realtime", duration, out_dir, rerun=True,
+                                            scheduling=scheduling, mpc=mpc)
     after = probe_floor(args.floor_duration)
-    row = {**realtime_rows("mpc", timing, procs), **latency_split(timing, data)}
+    row = {**realtime_rows("mpc", timing, procs), **latency_split(timing, data), **beside_columns(beside)}
     floor = worse_floor(before, after)
-    verdict = judge(row, floor["miss_rate_pct"])
+    verdict = judge(row, row["floor_beside_rate_pct"])
     print_table(f"Soak, {duration:.0f} s, MPC, 100 Hz, recorder and Rerun on", [row], LEVER_COLUMNS)
     print(f"  targets (misses as the floor's, latency p99 < 2 ms, max < 5 ms): {verdict}")
     print(f"  floor (bare loop) before: {before['deadline_misses']} of {before['steps']} ticks late by a period; "

@@ -388,19 +388,24 @@ def levers_section(lv) -> list[str]:
     fb, fa = lv["floor_before"], lv["floor_after"]
     lines += [f"MPC, nominal, real time, {lv['duration_s']:.0f} s per lever, recorder on; the first "
               "four rows add up, the rest are as labelled. The machine's floor in the same run (a bare 100 Hz "
-              "loop, before and after the levers): "
+              "loop, before and after the levers, and beside each row for its whole run): "
               f"a period or more late at {fb['deadline_misses']} of {fb['steps']} and {fa['deadline_misses']} of "
               f"{fa['steps']} ticks (period p99 {fb['period_p99_ms']:.2f} / {fa['period_p99_ms']:.2f} ms). Targets: "
-              "no misses where the floor has none (else no higher a rate than the floor's), latency p99 < 2 ms, "
-              "max < 5 ms. Latency = state published -> its command at the simulator; ctl = the controller's "
-              "compute (state arrival -> command published); rest = the two DDS legs and the wake-ups.", "",
-              "| lever | misses (rate) | latency p50 / p99 / max [ms] | ctl p50 / p99 [ms] | rest p50 / p99 [ms] | "
-              "period p99 [ms] | targets |", "|---|---|---|---|---|---|---|"]
+              "no misses where the floor beside the row has none (else no higher a rate than its), latency "
+              "p99 < 2 ms, max < 5 ms; \"at its stalls\": the row's misses within 20 ms of a tick the floor "
+              "beside it woke a period late (the host's). Latency = state published -> its command at the "
+              "simulator; ctl = the controller's compute (state arrival -> command published); rest = the two "
+              "DDS legs and the wake-ups.", "",
+              "| lever | misses (rate) | floor beside: misses / the row's at its stalls | latency p50 / p99 / max "
+              "[ms] | ctl p50 / p99 [ms] | rest p50 / p99 [ms] | period p99 [ms] | targets |",
+              "|---|---|---|---|---|---|---|---|"]
     for r, met in _lever_verdicts(lv):
         if met is None:
-            lines.append(f"| {r['lever']} | could not run: {r['error']} | | | | | |")
+            lines.append(f"| {r['lever']} | could not run: {r['error']} | | | | | | |")
             continue
-        lines.append(f"| {r['lever']} | {r['deadline_misses']} ({r['miss_rate_pct']:.2f} %) | "
+        beside = (f"{r['floor_beside_misses']} of {r['floor_beside']['steps']} / {r['misses_at_floor_stalls']}"
+                  if "floor_beside" in r else "-")
+        lines.append(f"| {r['lever']} | {r['deadline_misses']} ({r['miss_rate_pct']:.2f} %) | {beside} | "
                      f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} | "
                      f"{r['compute_p50_ms']:.2f} / {r['compute_p99_ms']:.2f} | "
                      f"{r['transport_wake_p50_ms']:.2f} / {r['transport_wake_p99_ms']:.2f} | "
@@ -616,13 +621,18 @@ def readme_realtime_block(lv, soak=None) -> str:
         return "(run scripts/bench_realtime.py --levers, then scripts/results.py)"
     fb, fa = lv["floor_before"], lv["floor_after"]
     late = fb["deadline_misses"] + fa["deadline_misses"]
+    beside = [r["floor_beside"] for r in lv["levers"] if "floor_beside" in r]
     rows = [f"This VM in that run: a bare 100 Hz loop woke a period late {late} times in {fb['steps'] + fa['steps']} "
-            "ticks.", "",
-            "| scheduling (MPC, recorder on) | misses | latency p99 / max [ms] | targets |", "|---|---|---|---|"]
+            "ticks before and after the levers"
+            + (f", {sum(b['deadline_misses'] for b in beside)} times in {sum(b['steps'] for b in beside)} beside them"
+               if beside else "") + ".", "",
+            "| scheduling (MPC, recorder on) | misses | floor beside | latency p99 / max [ms] | targets |",
+            "|---|---|---|---|---|"]
     met_by = []
     for r, met in _lever_verdicts(lv):
-        rows.append(f"| {r['lever']} | could not run | | |" if met is None else
-                    f"| {r['lever']} | {r['deadline_misses']} of {r['steps']} | {r['latency_p99_ms']:.2f} / "
+        rows.append(f"| {r['lever']} | could not run | | | |" if met is None else
+                    f"| {r['lever']} | {r['deadline_misses']} of {r['steps']} | {r.get('floor_beside_misses', '-')} | "
+                    f"{r['latency_p99_ms']:.2f} / "
                     f"{r['latency_max_ms']:.1f} | {met} |")
         if met == "met":
             met_by.append(r["lever"])

@@ -73,6 +73,11 @@ def test_lockstep_steps_once_per_answer_and_counts_bad_commands(ros_domain, tmp_
     observe_sim(["mode:=lockstep", "duration_s:=2.0", f"timing_log_file:={timing}"],
                 [*HOVER_14V, "--bad-every", "10"], states.append, statuses.append)
     rows = np.loadtxt(timing, delimiter=",", comments="#", skiprows=2, ndmin=2)
+    # the origin of wall_s on this machine's monotonic clock, so a benchmark's floor probe in
+    # another process can be set beside the steps (scripts/bench_realtime.py FloorBeside)
+    header = timing.read_text().splitlines()[0]
+    origin = float(header.split("wall origin ")[1].split()[0])
+    assert 0 < origin < time.perf_counter() - rows[-1, 1]
     assert rows[:, 0].tolist() == list(range(200))  # one timing row per step, in order
     assert np.all(np.diff(rows[:, 1]) > 0) and np.all(rows[:, 3] > 0)
     by_seq = {s.sequence: s for s in states}

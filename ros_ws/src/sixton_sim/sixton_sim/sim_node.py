@@ -101,11 +101,13 @@ class SimNode(Node):
             self.timing_log = open(self.timing_log_file, "w") if self.timing_log_file else None
         except OSError as exc:
             raise SimParameterError(f"parameter 'timing_log_file': cannot write it ({exc})") from None
-        if self.timing_log:
-            self.timing_log.write("# sequence [-], step start [s wall since start], latency of the command applied"
-                                  " [s] (nan: none fresh), step + publish compute time [s]\n"
-                                  "sequence,wall_s,command_latency_s,compute_s\n")
         self.wall_origin = self.first_step_wall = time.perf_counter()  # the latter: reset at step 0
+        if self.timing_log:
+            # the origin lets other processes' monotonic times (a benchmark's floor probe) be set beside it
+            self.timing_log.write("# sequence [-], step start [s wall since start], latency of the command applied"
+                                  " [s] (nan: none fresh), step + publish compute time [s]; wall origin "
+                                  f"{self.wall_origin:.6f} s of time.perf_counter (CLOCK_MONOTONIC)\n"
+                                  "sequence,wall_s,command_latency_s,compute_s\n")
         self.clock_msg = Clock()
         self.finished = False
         if self.mode == "realtime":

@@ -1,0 +1,76 @@
+"""The real-time benchmark's floor probe beside a run (scripts/bench_realtime.py): the probe
+process reports its ticks and stalls, and the stack's misses are set beside its stalls on the
+same monotonic clock."""
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from testenv import REPO
+
+sys.path.insert(0, str(REPO / "scripts"))
+import bench_realtime
+
+
+def timing_rows(latencies_s, period_s=0.01):
+    """Simulator timing rows (sequence, wall_s, latency_s, compute_s): one step per period."""
+    n = len(latencies_s)
+    return np.column_stack([np.arange(n), period_s * np.arange(n), latencies_s, np.full(n, 1e-4)])
+
+
+def test_misses_are_set_beside_the_probes_stalls_on_the_shared_clock():
+    latency = np.full(1000, 0.002)
+    latency[:3] = np.nan            # before the first answer: not misses
+    latency[[100, 500, 900]] = np.nan
+    origin = 1000.0                 # wall_s counts from here on the monotonic clock
+    # the probe stalled 15 ms after step 100 and 200 ms after step 900; nothing near step 500
+    stalls = np.array([origin + 1.015, origin + 9.2])
+    out = bench_realtime.stack_misses_at_floor_stalls(timing_rows(latency), origin, stalls)
+    assert out == {"stack_misses": 3, "stack_misses_at_floor_stalls": 1}
+    # the same stalls on another clock origin explain nothing
+    assert bench_realtime.stack_misses_at_floor_stalls(timing_rows(latency), 0.0, stalls)[
+        "stack_misses_at_floor_stalls"] == 0
+    assert bench_realtime.stack_misses_at_floor_stalls(timing_rows(latency), origin, np.zeros(0))[
+        "stack_misses_at_floor_stalls"] == 0
+
+
+def test_the_probe_beside_a_run_counts_its_ticks_in_its_own_process(tmp_path):
+    probe = bench_realtime.FloorBeside(tmp_path / "floor.npy")
+    started = time.perf_counter()
+    probe.start()
+    time.sleep(1.0)
+    start, wakes, fifo = probe.stop()
+    stopped = time.perf_counter()
+    # every period of its life is a tick (late ones too); the process start takes part of the second
+    assert 20 <= len(wakes) <= (stopped - started) / bench_realtime.PERIOD_S + 1
+    assert started <= start and np.all(np.diff(wakes) > 0) and wakes[-1] <= stopped
+    out = bench_realtime.floor_figures(start, wakes)
+    # under SCHED_FIFO exactly where this machine permits it
+    permitted = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, os.SCHED_FIFO, "
+                                f"os.sched_param({bench_realtime.FLOOR_PROBE_FIFO_PRIORITY}))"]).returncode == 0
+    assert fifo == permitted
+    assert out["steps"] == len(wakes) and out["period_p50_ms"] == pytest.approx(10.0, abs=2.0)
+
+
+def test_the_floor_beside_a_flight_counts_only_the_flights_window():
+    # a probe 30 s long whose ticks stalled (30 ms late) in its first second, when the nodes start
+    start = 500.0
+    due = start + 0.01 * np.arange(1, 3001)
+    wakes = due + 1e-4
+    wakes[50:53] = due[52] + 0.030
+    origin = start + 2.0                     # the flight's steps start 2 s into the probe
+    latency = np.full(2000, 0.002)
+    latency[1000] = np.nan                   # one miss, 12 s into the probe: the probe stalled there too
+    wakes[1199] = due[1199] + 0.015
+    out = bench_realtime.floor_beside_flight(start, wakes, True, timing_rows(latency), origin)
+    assert out["deadline_misses"] == 1 and out["steps"] == 2000 and out["fifo"]
+    assert out["stack_misses"] == 1 and out["stack_misses_at_floor_stalls"] == 1
+    whole = bench_realtime.floor_figures(start, wakes)
+    assert whole["deadline_misses"] == 4      # what the start-up's stall would have added
+
+
+def test_a_run_is_judged_against_the_floor_beside_it():
+    row = {"deadline_misses": 2, "miss_rate_pct": 0.05, "latency_p99_ms": 1.5, "latency_max_ms": 4.0}
+    assert bench_realtime.judge(dict(row), 0.0).startswith("WORSE")   # a quiet floor: misses are the stack's
+    assert bench_realtime.judge(dict(row), 0.05) == "met"
