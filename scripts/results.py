@@ -363,6 +363,8 @@ def realtime_section(rt, ls, soak) -> list[str]:
         growth = ", ".join(f"{k} {v:+.1f}" for k, v in sorted(soak.get("rss_growth_mb", {}).items()))
         levers = soak.get("scheduling")
         held = f" ({scheduling_words(levers, soak.get('mpc'))})" if levers else ""
+        if "floor_beside" in r:
+            fl = r["floor_beside"]
         lines += [f"Soak, real time, MPC, {r['steps'] / 100:.0f} s{held}: deadline misses {r['deadline_misses']} "
                   f"({r['miss_rate_pct']:.2f} %; floor {fl['miss_rate_pct']:.2f} %), latency p50 / p99 / max "
                   f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms"
@@ -641,10 +643,14 @@ def readme_realtime_block(lv, soak=None) -> str:
                 + ("; ".join(f"\"{m}\"" for m in met_by) if met_by else "none of these levers") + ".")
     if soak is not None and "targets" in soak:
         r = soak["run"]
+        fl = r.get("floor_beside", soak["floor"])   # beside the run where the soak probed it so
+        where = "beside it" if "floor_beside" in r else "before and after it"
         rows.append(f"The long run ({r['steps'] / 100:.0f} s; {scheduling_words(soak['scheduling'], soak.get('mpc'))}; "
                     f"recorder and Rerun on): {r['deadline_misses']} "
-                    f"misses of {r['steps']} (the floor probe {soak['floor']['deadline_misses']} of "
-                    f"{soak['floor']['steps']}, its longest period {soak['floor']['period_max_ms']:.1f} ms), "
+                    f"misses of {r['steps']} (the floor probe {where} {fl['deadline_misses']} of "
+                    f"{fl['steps']}, its longest period {fl['period_max_ms']:.1f} ms"
+                    + (f"; {r['misses_at_floor_stalls']} of the misses at its stalls" if "floor_beside" in r else "")
+                    + "), "
                     f"latency p99 / max {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms: targets "
                     f"{soak['targets'] if soak['targets'] == 'met' else '**not met**'}.")
     return "\n".join(rows)
