@@ -178,3 +178,24 @@ def test_a_run_over_its_time_budget_is_a_row_with_its_reason(tmp_path):
 def test_bad_engine_mode_or_record_is_an_error_naming_it(tmp_path, kwargs, message):
     with pytest.raises(campaigns.CampaignError, match=message):
         campaigns.run_campaign(_campaign_file(tmp_path), tmp_path / "o", progress=lambda _: None, **kwargs)
+
+
+def test_the_lift_limited_corner_is_solved_by_the_exact_finish_without_iterating():
+    """The robustness campaign's three vehicles whose steps iterated (heavy, weak rotors, low
+    battery: rotors at their limits for 10-17 s; 71-303 GPAD iterations a step). Their QPs hold 26
+    rows active at rank 10, so the finish's joining row often depends on the working rows; it now
+    takes the place of the row Goldfarb and Idnani's ratio test picks (GPAD_POLISH_DEPENDENT_TOL)
+    instead of ending the try, and no step iterates."""
+    from orchestration import inprocess
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    robustness = campaigns.load("robustness")
+    nominal = VehicleParams.from_yaml(default_params_path())
+    for index in (96, 696, 736):
+        params = robustness.sample(index)
+        assert params["vehicle.mass_scale"] > 1.1 and params["environment.battery_v"] < 12.5  # the corner
+        sc = campaigns.run_scenario(robustness, params, "mpc", index)
+        data = inprocess.fly(sc, vehicle=campaigns.perturbed_vehicle(nominal, params),
+                             law=inprocess.build_law(sc, nominal))
+        assert data.status["iterations"].max() == 0, index
+        assert data.status["polish_steps"].max() > 2   # the finish did change rows

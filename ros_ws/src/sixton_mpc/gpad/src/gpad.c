@@ -1037,12 +1037,35 @@ static int polish_accept(gpad_solver *s, const gpad_real *c, const gpad_real *b,
     return 1;
 }
 
+/* The exact finish's dependent case: the row that joined last (act[na - 1]) depends on the
+ * rows before it, whose factor (kkt_inv) and duals (kkt_y) are still the last ones. Its
+ * combination alpha = M_AA^-1 M_Ar; the row to leave is the one with the smallest y_i / alpha_i
+ * among alpha_i > 0 (the first whose dual the new row's would drive to zero: Goldfarb & Idnani).
+ * Returns its position, or -1 if no alpha_i is positive (scratch: kkt_rhs, w_z). */
+static gpad_int polish_dependent_leaver(gpad_solver *s, gpad_int na) {
+    gpad_int n = s->n, i, best = -1;
+    gpad_real alpha_max = 0, best_ratio = 0;
+    const gpad_real *p_new = s->p_t + (size_t)s->act[na - 1] * n;
+    for (i = 0; i + 1 < na; ++i) s->kkt_rhs[i] = -dot(s->g_red + (size_t)s->act[i] * n, p_new, n);
+    matvec(s->kkt_inv, s->kkt_rhs, s->w_z, na - 1);
+    for (i = 0; i + 1 < na; ++i)
+        if (s->w_z[i] > alpha_max) alpha_max = s->w_z[i];
+    for (i = 0; i + 1 < na; ++i)
+        if (s->w_z[i] > (gpad_real)GPAD_POLISH_DEPENDENT_TOL * alpha_max) {
+            gpad_real ratio = s->kkt_y[i] / s->w_z[i];
+            if (best < 0 || ratio < best_ratio) best = i, best_ratio = ratio;
+        }
+    return best;
+}
+
 /* Phase 8 (the exact finish, settings.polish): the rows that `seed` holds active (duals > 0)
  * taken as equalities: the equality-constrained QP's duals solve M_AA y = G~_A w0 - b~_A
  * (M = G~ H~^-1 G~', at most n x n, its factor and inverse kept while the rows stay the same),
  * w = w0 + P_A y (a degenerate seed, more than n rows or dependent ones, starts the try again
  * from no rows, once). A negative dual leaves the working rows, else the most violated row joins
  * them (one change per step, at most GPAD_POLISH_STEPS_PER_VARIABLE x n steps, each O(mr n));
+ * a joining row that depends on the working rows takes the place of one of them
+ * (polish_dependent_leaver);
  * a point with every dual >= 0 goes to the exact certificate (polish_accept: first, when the
  * rows held before; else once no row is violated) and is returned only if that holds. Returns
  * 1 then (w, info set, y kept as the next warm start), else 0 and leaves the iteration's state
@@ -1051,6 +1074,7 @@ static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *
                         gpad_real *w, gpad_info *info) {
     gpad_int n = s->n, mr = s->mr, na = 0, r, i, k, j, step;
     int from_none = 0; /* the try started again from no working rows (a degenerate seed) */
+    int joined = 0;    /* the last step added act[na - 1] to rows whose factor is kkt_inv */
     for (r = 0; r < mr; ++r)
         if (seed[r] > 0) {
             if (na == n) { /* more than n rows active: degenerate, build the working set from none */
@@ -1068,6 +1092,8 @@ static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *
         /* M_AA's factor: kept from the last step or solve while the working rows are the same
          * (in a steady flight they are: the factor is then no work at all) */
         if (na != s->kkt_count || memcmp(s->act, s->kkt_rows, (size_t)na * sizeof(gpad_int)) != 0) {
+            int grew = joined && s->kkt_count == na - 1; /* kkt_inv, kkt_y: the rows before the new one */
+            joined = 0;
             s->kkt_count = -1;
             kept = 0;
             for (i = 0; i < na; ++i) {
@@ -1076,6 +1102,12 @@ static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *
                     s->kkt[(size_t)i * na + k] = s->kkt[(size_t)k * na + i] = -dot(gi, s->p_t + (size_t)s->act[k] * n, n);
             }
             if (na > 0 && !cholesky(s->kkt, na)) {
+                gpad_int leaver = grew ? polish_dependent_leaver(s, na) : -1;
+                if (leaver >= 0) { /* it leaves, the new row stays */
+                    for (i = leaver; i + 1 < na; ++i) s->act[i] = s->act[i + 1];
+                    --na;
+                    continue;
+                }
                 /* dependent working rows (rows that coincide at this point, e.g. one rotor's limit
                  * on both moves, held active by the warm start): once per try, start again from
                  * none, adding the most violated row at a time; a second time, leave it to the
@@ -1115,6 +1147,7 @@ static int solve_polish(gpad_solver *s, const gpad_real *seed, const gpad_real *
         } else
             return 1;
         s->act[na++] = worst_row; /* the most violated row joins */
+        joined = 1;
     }
     return 0;
 }
