@@ -38,11 +38,14 @@ TOLERANCE = 0.02
 ABLATION = {
     "flight": {},
     "without terminal cost": {"terminal_cost": "none"},
-    "with reference extrapolation (so without yaw preview)": {"reference_extrapolation": True, "yaw_preview": False},
-    "hover kinematics (Euler rates as states)": {"kinematics": "hover"},
+    "with reference extrapolation (so without yaw preview)": {"reference_extrapolation": True, "yaw_preview": False,
+                                                              "yaw_preview_drift": False},
+    "hover kinematics (Euler rates as states)": {"kinematics": "hover", "yaw_preview_drift": False},
     "without acceleration rows": {"acceleration_limits": [0.0, 0.0, 0.0, 0.0]},
-    "without yaw reference limiter": {"yaw_reference_limits": [0.0, 0.0], "yaw_preview": False},
-    "without yaw preview": {"yaw_preview": False},
+    "without yaw reference limiter": {"yaw_reference_limits": [0.0, 0.0], "yaw_preview": False,
+                                      "yaw_preview_drift": False},
+    "without yaw preview": {"yaw_preview": False, "yaw_preview_drift": False},
+    "without the yaw plan's drift": {"yaw_preview_drift": False},
     "without yaw lead limit": {"yaw_reference_lead_rad": 0.0},
     "without lag compensation": {"lag_compensation_steps": 0},
     "control horizon 1": {"control_horizon": 1, "move_block_steps": 1},
@@ -111,14 +114,15 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 
 # Where the flight profile does not (yet) meet a target, measured and stated rather than hidden:
 # (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept.
-# Roll in the 0.5 rad cases (settling 0.92 s against the PID's 0.66 s, IAE 0.229 against 0.214):
-# the yaw turn while tilted moves the Euler roll through W(eta) and takes the lower rotors'
-# range as the tilt arrives (--anatomy takes the set-point apart), and the lag compensation
+# Roll in the 0.5 rad cases (settling 0.87 s against the PID's 0.66 s, IAE 0.222 against 0.214):
+# the yaw turn while tilted moves the Euler roll through W(eta) (yaw_preview_drift predicts the
+# part the limiter's plan brings: 0.92 s / 0.229 without it) while the upper rotors sit at their
+# limit for the climb (--anatomy takes the set-point apart), and the lag compensation
 # (lag_compensation_steps 2) plans the first move for the state two periods ahead, which brakes
 # the tilt earlier: the price of flying with 3 periods of command delay on every sampled vehicle
 # (scripts/campaigns/delay_sweep.yaml). Every pitch figure is at or better than the PID's.
 KNOWN_GAPS = {(case, "roll", metric): bound for case in ("aggressive_wind", "aggressive_battery")
-              for metric, bound in (("settling_time_s", 1.45), ("iae", 1.1))}
+              for metric, bound in (("settling_time_s", 1.35), ("iae", 1.06))}
 
 
 def target_misses(case: str, flight: dict, pid: dict, paper: dict) -> list[dict]:

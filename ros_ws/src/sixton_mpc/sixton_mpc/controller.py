@@ -126,6 +126,10 @@ FLIGHT_SETTINGS = MpcSettings(
     # cannot brake (the 2.6 % yaw overshoot of the last profile; scripts/bench_flight.py --ablation)
     yaw_preview=True,
     yaw_reference_lead_rad=0.1,
+    # and the roll and pitch the plan's yaw rate moves through W(eta) as the turn speeds up: the
+    # 0.5 rad cases' roll settles in 0.87 s instead of 0.92, the nominal's in 0.60 s instead of
+    # 0.67 (scripts/bench_flight.py --ablation)
+    yaw_preview_drift=True,
     # the QP starts from the state two periods ahead (the last command held): the rotors' 20 ms
     # lag as dead time. Without it the two-move law flew with 2 periods of extra command delay on
     # 1.5x slower motors where the PID flies with 3 (scripts/campaigns/delay_sweep.yaml); with it
@@ -357,7 +361,16 @@ class MpcController:
         axis = np.array([0.0, 0.0, 1.0])
         if s.kinematics == "body":
             axis = body_rates(r[0], r[2], axis)
-        return self.qp.c_yaw @ d_heading + self.qp.c_rate @ axis @ d_rate
+        c = self.qp.c_yaw @ d_heading + self.qp.c_rate @ axis @ d_rate
+        if s.yaw_preview_drift:
+            # the QP holds the present angle drift over the horizon; as the planned yaw rate grows,
+            # so does v = eta_dot - w = (e_psi - axis) psi_dot at the reference attitude: stage k's
+            # angles move by Ts sum_{j<k} (psi_dot_j - psi_dot_0) (e_psi - axis), which the cost
+            # sees as its references shifted the other way
+            grown = s.sample_time_s * np.cumsum(np.concatenate([[0.0], np.asarray(rates)[:-1] - self._yaw_state[1]]))
+            drift = np.array([0.0, 0.0, 1.0]) - axis
+            c = c - (self.qp.c_tilt @ drift[:2] + self.qp.c_yaw * drift[2]) @ grown
+        return c
 
     def _takeoff_reference(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
         """Landed phase (as the PID's): below takeoff_altitude_m the gear holds the vehicle, so a

@@ -95,6 +95,11 @@ class MpcSettings:
     # the yaw limiter's planned heading and rate over the horizon as the stage references
     # (preview) instead of its present value held for N steps: the MPC brakes the turn in time
     yaw_preview: bool = False
+    # with yaw_preview and kinematics "body": the angle drift v = eta_dot - w the plan's yaw rate
+    # brings at the reference attitude, as it grows over the horizon (the QP's drift is the present
+    # one, held): a yaw turn starting while tilted moves the Euler roll and pitch, and the MPC
+    # sees it coming
+    yaw_preview_drift: bool = False
     # > 0: the yaw limiter's heading stays within this of the measured heading [rad]
     yaw_reference_lead_rad: float = 0.0
     # > 0: the QP starts from the measured state predicted this many periods ahead with the last
@@ -157,6 +162,8 @@ class MpcSettings:
         need(not self.yaw_preview or (min(self.yaw_reference_limits) > 0 and not self.reference_extrapolation),
              "yaw_preview", "needs yaw_reference_limits > 0 (its plan is the preview) and "
              "reference_extrapolation false")
+        need(not self.yaw_preview_drift or (self.yaw_preview and self.kinematics == "body"), "yaw_preview_drift",
+             "needs yaw_preview true and kinematics body (the drift is the body kinematics' angle drift)")
         need(math.isfinite(self.yaw_reference_lead_rad) and self.yaw_reference_lead_rad >= 0, "yaw_reference_lead_rad",
              "must be >= 0 [rad] (0: off)")
         need(isinstance(self.lag_compensation_steps, int) and not isinstance(self.lag_compensation_steps, bool)
@@ -343,6 +350,7 @@ class CondensedQP:
     # rad/s of its body-rate references p, q, r away from r's
     c_yaw: np.ndarray | None = None
     c_rate: np.ndarray | None = None
+    c_tilt: np.ndarray | None = None  # (n, N, 2) per rad of stage k's roll, pitch reference away from r's
     b_v: np.ndarray | None = None    # (m, 3) b per rad/s of angle drift
     row_kinds: list = field(default_factory=list)  # "hard", "soft", "terminal", "slack" per row
     # prediction pieces, for tests and for reading the plan
@@ -432,6 +440,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
     c_stage = -2 * Gw.T @ Wx          # c per stage reference, stages 1..N
     c_r = c_stage @ R_stack
     c_yaw = c_stage[:, 4::N_X]
+    c_tilt = np.stack([c_stage[:, 0::N_X], c_stage[:, 2::N_X]], axis=2)
     c_rate = np.stack([c_stage[:, 1::N_X], c_stage[:, 3::N_X], c_stage[:, 5::N_X]], axis=2)
     c_u = np.zeros((nvar, N_U))
     c_u[:N_U] = -2 * settings.input_rate_weight**2 * np.eye(N_U)
@@ -551,7 +560,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
         c0[nu_tot:] = settings.slack_linear_weight
     return CondensedQP(H=H, G=np.array(G_rows), c_x=c_x, c_r=c_r, c_d=c_d, c_u=c_u, b0=np.array(b0),
                        b_x=np.array(bx), b_d=np.array(bd), n_inputs=nu_tot, c0=c0, tilt_axis=tilt_axis,
-                       b_lift=b_lift, c_v=c_v_out, b_v=b_v, c_yaw=c_yaw, c_rate=c_rate,
+                       b_lift=b_lift, c_v=c_v_out, b_v=b_v, c_yaw=c_yaw, c_rate=c_rate, c_tilt=c_tilt,
                        climb_rows=np.array(climb, dtype=int),
                        row_kinds=kinds,
                        Phi=Phi, Gam=Gam, Psi=Psi)

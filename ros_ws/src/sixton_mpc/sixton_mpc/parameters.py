@@ -52,6 +52,8 @@ MPC_FIELDS = {
                              "given", None, False),
     "yaw_preview": ("the yaw limiter's plan over the horizon as the stage references (needs "
                     "yaw_reference_limits)", None, False),
+    "yaw_preview_drift": ("with yaw_preview and body kinematics: the angle drift the plan's yaw rate brings, "
+                          "as it grows over the horizon", None, False),
     "yaw_reference_lead_rad": ("the yaw limiter's heading kept within this of the measured heading; 0: off [rad]",
                                (0.0, 10.0), False),
     "lag_compensation_steps": ("the QP starts from the state predicted this many periods ahead with the last "

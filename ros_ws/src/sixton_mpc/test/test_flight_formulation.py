@@ -152,7 +152,7 @@ def test_yaw_preview_is_the_stage_cost_of_the_limiter_plan(vehicle):
 
     from sixton_core.reference_shaper import second_order_plan
 
-    settings = dataclasses.replace(FLIGHT, yaw_preview=True, yaw_reference_lead_rad=0.0,
+    settings = dataclasses.replace(FLIGHT, yaw_preview=True, yaw_preview_drift=False, yaw_reference_lead_rad=0.0,
                                    yaw_reference_limits=(0.8, 1.2), kinematics="body")
     x = np.array([0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 5.0, 0.0])
     r = np.array([0.2, 0.0, -0.1, 0.0, 0.9, 0.0, 5.0, 0.0])
@@ -171,6 +171,37 @@ def test_yaw_preview_is_the_stage_cost_of_the_limiter_plan(vehicle):
     gradient = -2 * np.hstack([qp.Gam, np.zeros((8 * N, 2))]).T @ Wx @ deviation.ravel()
     assert np.abs(gradient).max() > 1e-3   # the plan moves: the test sees the preview
     assert np.allclose(c_preview - c_held, gradient, rtol=1e-9, atol=1e-9 * np.abs(gradient).max())
+
+
+def test_yaw_preview_drift_moves_the_predicted_angles_as_the_planned_yaw_rate_grows(vehicle):
+    """yaw_preview_drift: the QP holds the present angle drift over the horizon; with it, the
+    predicted angles of stage k move by Ts sum_{j<k} (psi_dot_j - psi_dot_0) (e_psi - axis), the
+    drift the limiter's yaw rate brings at the reference attitude (axis = W^-1 e_psi). Against
+    the cost's gradient for that shift of the predicted states, computed here from the
+    prediction matrices."""
+    import dataclasses
+
+    from sixton_core.reference_shaper import second_order_plan
+
+    settings = dataclasses.replace(FLIGHT, yaw_preview=True, yaw_preview_drift=True, yaw_reference_lead_rad=0.0,
+                                   yaw_reference_limits=(0.8, 1.2), kinematics="body")
+    x = np.array([0.2, 0.0, -0.1, 0.0, 0.1, 0.0, 5.0, 0.0])
+    r = np.array([0.2, 0.0, -0.1, 0.0, 0.9, 0.0, 5.0, 0.0])
+    ctl, c_drift = _first_step_c(vehicle, settings, x, r)
+    _, c_plain = _first_step_c(vehicle, dataclasses.replace(settings, yaw_preview_drift=False), x, r)
+    qp, N, Ts = ctl.qp, settings.horizon, settings.sample_time_s
+    value, rate = second_order_plan(0.1, 0.0, 0.9, 0.8, 1.2, Ts, 1)
+    _, rates = second_order_plan(value[0], rate[0], 0.9, 0.8, 1.2, Ts, N)
+    psi_dot = np.concatenate([[rate[0]], rates[:-1]])          # stages 0 .. N-1
+    per_rate = np.array([0.0, 0.0, 1.0]) - body_rates(0.2, -0.1, np.array([0.0, 0.0, 1.0]))
+    shift = np.zeros((N, 8))
+    for k in range(1, N + 1):
+        shift[k - 1, [0, 2, 4]] = Ts * np.sum(psi_dot[:k] - psi_dot[0]) * per_rate
+    Wx = np.diag(np.tile(np.square(settings.state_weights), N))
+    Wx[-8:, -8:] += terminal_weight(ctl.model, settings)
+    gradient = 2 * np.hstack([qp.Gam, np.zeros((8 * N, 2))]).T @ Wx @ shift.ravel()
+    assert np.abs(shift[:, 0]).max() > 1e-4 and np.abs(gradient).max() > 1e-4   # the turn speeds up
+    assert np.allclose(c_drift - c_plain, gradient, rtol=1e-9, atol=1e-9 * np.abs(gradient).max())
 
 
 def test_yaw_reference_waits_for_a_vehicle_that_lags(vehicle):
@@ -200,7 +231,8 @@ def test_linear_law_equals_the_controller_near_hover(vehicle):
     import dataclasses
 
     settings, _, observer = PROFILES["flight"]
-    settings = dataclasses.replace(settings, yaw_reference_limits=(0.0, 0.0), yaw_preview=False)
+    settings = dataclasses.replace(settings, yaw_reference_limits=(0.0, 0.0), yaw_preview=False,
+                                   yaw_preview_drift=False)
     ctl = MpcController(vehicle, settings, SolverSettings(eps=1e-9, max_iter=100000), observer)
     law = mpc_linear_law(ctl)
     rng = np.random.default_rng(7)

@@ -166,21 +166,31 @@ static void euler_to_body(double phi, double theta, const double e[3], double w[
     w[2] = 0.0 * e[0] + -sp * e[1] + cp * ct * e[2];
 }
 
-/* c's part from the limiter's plan over stages 1..N (MpcController._yaw_preview_term). */
+/* c's part from the limiter's plan over stages 1..N (MpcController._yaw_preview_term), with
+ * SMPC_YAW_PREVIEW_DRIFT the angle drift the plan's growing yaw rate brings: stage k's angles
+ * move by Ts sum_{j<k} (psi_dot_j - psi_dot_0) (e_psi - axis). */
 static void yaw_preview(const sixton_mpc_context *ctx, const double r[N_X], double c[N_VAR]) {
     static const double yaw_only[3] = {0, 0, 1};
-    double value = ctx->yaw_value, rate = ctx->yaw_rate, axis[3] = {0, 0, 1};
+    double value = ctx->yaw_value, rate = ctx->yaw_rate, axis[3] = {0, 0, 1}, drift[3], grown = 0;
     int i, k;
     if (SMPC_KINEMATICS_BODY) euler_to_body(r[0], r[2], yaw_only, axis);
+    drift[0] = -axis[0];
+    drift[1] = -axis[1];
+    drift[2] = 1.0 - axis[2];
     for (k = 0; k < SMPC_HORIZON; ++k) {
         double d_heading, d_rate;
+        grown += SMPC_TS * (rate - ctx->yaw_rate); /* rate: stage k's, before the step to k + 1 */
         limiter_step(&value, &rate, ctx->yaw_target);
         d_heading = value - r[4];
         d_rate = rate - ctx->yaw_rate;
         for (i = 0; i < N_VAR; ++i) {
             const double *per_rate = &SMPC_C_RATE[(i * SMPC_HORIZON + k) * 3];
+            const double *per_tilt = &SMPC_C_TILT[(i * SMPC_HORIZON + k) * 2];
             c[i] += SMPC_C_YAW[i * SMPC_HORIZON + k] * d_heading +
                     (per_rate[0] * axis[0] + per_rate[1] * axis[1] + per_rate[2] * axis[2]) * d_rate;
+            if (SMPC_YAW_PREVIEW_DRIFT)
+                c[i] -= (per_tilt[0] * drift[0] + per_tilt[1] * drift[1] + SMPC_C_YAW[i * SMPC_HORIZON + k] * drift[2]) *
+                        grown;
         }
     }
 }
