@@ -143,32 +143,45 @@ def _first_step_c(vehicle, settings, x, r):
     return ctl, seen["c"]
 
 
+YAW_TURN_LIMITS = (0.8, 1.2)      # the limiter of the yaw-turn tests [rad/s, rad/s^2]
+
+
+def _yaw_turn(vehicle, x, drift: bool, change: dict):
+    """The first step's c of a yaw turn from 0.1 to 0.9 rad at 0.2 / -0.1 rad of roll / pitch,
+    with yaw_preview (and yaw_preview_drift as given), and with ``change`` applied; the
+    limiter's plan over the horizon (state after this step, headings, rates); and the cost's
+    gradient w.r.t. the stacked predicted states, for a shift of them."""
+    import dataclasses
+
+    from sixton_core.reference_shaper import second_order_plan
+
+    settings = dataclasses.replace(FLIGHT, yaw_preview=True, yaw_preview_drift=drift, yaw_reference_lead_rad=0.0,
+                                   yaw_reference_limits=YAW_TURN_LIMITS, kinematics="body")
+    r = np.array([0.2, 0.0, -0.1, 0.0, 0.9, 0.0, 5.0, 0.0])
+    ctl, c = _first_step_c(vehicle, settings, x, r)
+    _, c_changed = _first_step_c(vehicle, dataclasses.replace(settings, **change), x, r)
+    N, Ts = settings.horizon, settings.sample_time_s
+    value, rate = second_order_plan(0.1, 0.0, 0.9, *YAW_TURN_LIMITS, Ts, 1)   # the limiter after this step
+    headings, rates = second_order_plan(value[0], rate[0], 0.9, *YAW_TURN_LIMITS, Ts, N)
+    Wx = np.diag(np.tile(np.square(settings.state_weights), N))
+    Wx[-8:, -8:] += terminal_weight(ctl.model, settings)
+    per_state = 2 * np.hstack([ctl.qp.Gam, np.zeros((8 * N, 2))]).T @ Wx
+    axis = body_rates(0.2, -0.1, np.array([0.0, 0.0, 1.0]))
+    return c, c_changed, (value[0], rate[0], np.array(headings), np.array(rates)), axis, per_state
+
+
 def test_yaw_preview_is_the_stage_cost_of_the_limiter_plan(vehicle):
     """With yaw_preview the stage references of c are the yaw limiter's plan: the heading of
     stage k and its rate as body rates at the reference attitude. Against an independent
     computation: the gradient of the stage and terminal cost from the prediction matrices,
     applied to the plan's stage references minus the held ones."""
-    import dataclasses
-
-    from sixton_core.reference_shaper import second_order_plan
-
-    settings = dataclasses.replace(FLIGHT, yaw_preview=True, yaw_preview_drift=False, yaw_reference_lead_rad=0.0,
-                                   yaw_reference_limits=(0.8, 1.2), kinematics="body")
     x = np.array([0.0, 0.0, 0.0, 0.0, 0.1, 0.0, 5.0, 0.0])
-    r = np.array([0.2, 0.0, -0.1, 0.0, 0.9, 0.0, 5.0, 0.0])
-    ctl, c_preview = _first_step_c(vehicle, settings, x, r)
-    _, c_held = _first_step_c(vehicle, dataclasses.replace(settings, yaw_preview=False), x, r)
-    qp, N, Ts = ctl.qp, settings.horizon, settings.sample_time_s
-    # the limiter after this step: one step from (0.1, 0) towards 0.9
-    value, rate = second_order_plan(0.1, 0.0, 0.9, 0.8, 1.2, Ts, 1)
-    headings, rates = second_order_plan(value[0], rate[0], 0.9, 0.8, 1.2, Ts, N)
-    axis = body_rates(0.2, -0.1, np.array([0.0, 0.0, 1.0]))
-    deviation = np.zeros((N, 8))
-    deviation[:, 4] = np.array(headings) - value[0]
-    deviation[:, [1, 3, 5]] = np.outer(np.array(rates) - rate[0], axis)
-    Wx = np.diag(np.tile(np.square(settings.state_weights), N))
-    Wx[-8:, -8:] += terminal_weight(ctl.model, settings)
-    gradient = -2 * np.hstack([qp.Gam, np.zeros((8 * N, 2))]).T @ Wx @ deviation.ravel()
+    c_preview, c_held, (value, rate, headings, rates), axis, per_state = _yaw_turn(
+        vehicle, x, drift=False, change={"yaw_preview": False})
+    deviation = np.zeros((len(rates), 8))
+    deviation[:, 4] = headings - value
+    deviation[:, [1, 3, 5]] = np.outer(rates - rate, axis)
+    gradient = -per_state @ deviation.ravel()
     assert np.abs(gradient).max() > 1e-3   # the plan moves: the test sees the preview
     assert np.allclose(c_preview - c_held, gradient, rtol=1e-9, atol=1e-9 * np.abs(gradient).max())
 
@@ -179,27 +192,16 @@ def test_yaw_preview_drift_moves_the_predicted_angles_as_the_planned_yaw_rate_gr
     drift the limiter's yaw rate brings at the reference attitude (axis = W^-1 e_psi). Against
     the cost's gradient for that shift of the predicted states, computed here from the
     prediction matrices."""
-    import dataclasses
-
-    from sixton_core.reference_shaper import second_order_plan
-
-    settings = dataclasses.replace(FLIGHT, yaw_preview=True, yaw_preview_drift=True, yaw_reference_lead_rad=0.0,
-                                   yaw_reference_limits=(0.8, 1.2), kinematics="body")
     x = np.array([0.2, 0.0, -0.1, 0.0, 0.1, 0.0, 5.0, 0.0])
-    r = np.array([0.2, 0.0, -0.1, 0.0, 0.9, 0.0, 5.0, 0.0])
-    ctl, c_drift = _first_step_c(vehicle, settings, x, r)
-    _, c_plain = _first_step_c(vehicle, dataclasses.replace(settings, yaw_preview_drift=False), x, r)
-    qp, N, Ts = ctl.qp, settings.horizon, settings.sample_time_s
-    value, rate = second_order_plan(0.1, 0.0, 0.9, 0.8, 1.2, Ts, 1)
-    _, rates = second_order_plan(value[0], rate[0], 0.9, 0.8, 1.2, Ts, N)
-    psi_dot = np.concatenate([[rate[0]], rates[:-1]])          # stages 0 .. N-1
-    per_rate = np.array([0.0, 0.0, 1.0]) - body_rates(0.2, -0.1, np.array([0.0, 0.0, 1.0]))
+    c_drift, c_plain, (_, rate, _, rates), axis, per_state = _yaw_turn(
+        vehicle, x, drift=True, change={"yaw_preview_drift": False})
+    N, Ts = len(rates), FLIGHT.sample_time_s
+    psi_dot = np.concatenate([[rate], rates[:-1]])          # stages 0 .. N-1
+    per_rate = np.array([0.0, 0.0, 1.0]) - axis
     shift = np.zeros((N, 8))
     for k in range(1, N + 1):
         shift[k - 1, [0, 2, 4]] = Ts * np.sum(psi_dot[:k] - psi_dot[0]) * per_rate
-    Wx = np.diag(np.tile(np.square(settings.state_weights), N))
-    Wx[-8:, -8:] += terminal_weight(ctl.model, settings)
-    gradient = 2 * np.hstack([qp.Gam, np.zeros((8 * N, 2))]).T @ Wx @ shift.ravel()
+    gradient = per_state @ shift.ravel()
     assert np.abs(shift[:, 0]).max() > 1e-4 and np.abs(gradient).max() > 1e-4   # the turn speeds up
     assert np.allclose(c_drift - c_plain, gradient, rtol=1e-9, atol=1e-9 * np.abs(gradient).max())
 
