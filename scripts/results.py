@@ -448,6 +448,11 @@ def campaigns_section(camp) -> list[str]:
             lines.append(f"| {controller} | {sm['runs']} | {sm['successes']} | {100 * sm['success_rate']:.1f} % | "
                          f"[{100 * lo:.1f}, {100 * hi:.1f}] % | {f['ground_contact']} | {f['tilt_limit_exceeded']} | "
                          f"{f['not_settled']} | {f['errors']} |")
+        mpc = c["summary"].get("mpc", {})
+        if "iterating_runs" in mpc:
+            lines += ["", f"GPAD's worst step: {mpc['iterating_runs']} of {mpc['runs']} MPC runs have a step that "
+                      f"iterates past the exact finish (the most: {mpc['iterations_max']:.0f} iterations; column "
+                      f"`iterations_max` of `bench_out/campaigns/{name}/results.parquet`)."]
         lines += ["", f"Success against each sampled parameter: `bench_out/campaigns/{name}/success_by_parameter.png`.",
                   ""]
     return lines

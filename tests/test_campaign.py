@@ -68,6 +68,12 @@ def test_a_small_campaign_runs_resumes_and_summarises(tmp_path):
     assert len(pq.read_table(results)) == 6
     summary = campaigns.summarise(results)
     assert {c: s["runs"] for c, s in summary.items()} == {"mpc": 3, "pid": 3}
+    # the solver's worst step, from the table's iterations_max: the PID has no solver
+    table = pq.read_table(results).to_pydict()
+    mpc_its = [v for v, c in zip(table["iterations_max"], table["controller"], strict=True) if c == "mpc"]
+    assert summary["pid"]["iterating_runs"] == 0 and summary["pid"]["iterations_max"] == 0
+    assert summary["mpc"]["iterating_runs"] == sum(v > 0 for v in mpc_its)
+    assert summary["mpc"]["iterations_max"] == max(mpc_its)
 
 
 def test_the_command_line_reports_a_bad_file_in_one_line(tmp_path):

@@ -461,7 +461,9 @@ def write_table(parts: Path, result: Path) -> Path:
 
 
 def summarise(results: Path) -> dict:
-    """Per controller: runs, successes, the rate with its 95 % Wilson interval, failed runs."""
+    """Per controller: runs, successes, the rate with its 95 % Wilson interval, failed runs, and
+    the solver's worst step: the runs with a step that iterated (GPAD past its exact finish) and
+    the most iterations of a step."""
     import pyarrow.parquet as pq
 
     t = pq.read_table(results).to_pydict()
@@ -471,8 +473,11 @@ def summarise(results: Path) -> dict:
         ok = sum(bool(t["success"][i]) for i in rows)
         lo, hi = wilson_interval(ok, len(rows))
         errors = sum(1 for i in rows if t["error"][i])
+        its = [float(t["iterations_max"][i]) for i in rows if t.get("iterations_max") and not t["error"][i]]
         out[controller] = {"runs": len(rows), "successes": ok, "success_rate": ok / len(rows),
-                           "wilson95": [lo, hi], "crashed_runs": errors}
+                           "wilson95": [lo, hi], "crashed_runs": errors,
+                           "iterating_runs": sum(1 for v in its if v > 0),
+                           "iterations_max": max(its) if its else 0.0}
     return out
 
 
