@@ -450,9 +450,11 @@ def campaigns_section(camp) -> list[str]:
                          f"{f['not_settled']} | {f['errors']} |")
         mpc = c["summary"].get("mpc", {})
         if "iterating_runs" in mpc:
+            ok = mpc.get("iterating_successful_runs")
             lines += ["", f"GPAD's worst step: {mpc['iterating_runs']} of {mpc['runs']} MPC runs have a step that "
-                      f"iterates past the exact finish (the most: {mpc['iterations_max']:.0f} iterations; column "
-                      f"`iterations_max` of `bench_out/campaigns/{name}/results.parquet`)."]
+                      f"iterates past the exact finish (the most: {mpc['iterations_max']:.0f} iterations"
+                      + ("" if ok is None else f"; of those runs {ok} succeeded, the rest are failed flights")
+                      + f"; column `iterations_max` of `bench_out/campaigns/{name}/results.parquet`)."]
         lines += ["", f"Success against each sampled parameter: `bench_out/campaigns/{name}/success_by_parameter.png`.",
                   ""]
     return lines

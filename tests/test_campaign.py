@@ -73,6 +73,9 @@ def test_a_small_campaign_runs_resumes_and_summarises(tmp_path):
     mpc_its = [v for v, c in zip(table["iterations_max"], table["controller"], strict=True) if c == "mpc"]
     assert summary["pid"]["iterating_runs"] == 0 and summary["pid"]["iterations_max"] == 0
     assert summary["mpc"]["iterating_runs"] == sum(v > 0 for v in mpc_its)
+    assert summary["mpc"]["iterating_successful_runs"] == sum(
+        v > 0 and ok for v, ok, c in zip(table["iterations_max"], table["success"], table["controller"], strict=True)
+        if c == "mpc")
     assert summary["mpc"]["iterations_max"] == max(mpc_its)
 
 

@@ -473,10 +473,13 @@ def summarise(results: Path) -> dict:
         ok = sum(bool(t["success"][i]) for i in rows)
         lo, hi = wilson_interval(ok, len(rows))
         errors = sum(1 for i in rows if t["error"][i])
-        its = [float(t["iterations_max"][i]) for i in rows if t.get("iterations_max") and not t["error"][i]]
+        flown = [i for i in rows if t.get("iterations_max") and not t["error"][i]]
+        its = [float(t["iterations_max"][i]) for i in flown]
         out[controller] = {"runs": len(rows), "successes": ok, "success_rate": ok / len(rows),
                            "wilson95": [lo, hi], "crashed_runs": errors,
                            "iterating_runs": sum(1 for v in its if v > 0),
+                           "iterating_successful_runs": sum(1 for i in flown
+                                                            if t["iterations_max"][i] > 0 and t["success"][i]),
                            "iterations_max": max(its) if its else 0.0}
     return out
 
