@@ -8,7 +8,10 @@ a hung one leaves the simulated ESCs on their fallback; with `--standby` the sim
 the standby's commands once the primary's are late (sim_node, command_arbiter.py). For every
 case, from the bag alone (scripts/orchestration/faults.py): the longest gap between fresh
 commands [periods], the altitude lost and the attitude excursion over the next 5 s, and the
-takeovers. Goals (issue "Trust"): gap <= 3 periods, altitude lost <= 0.05 m, with a standby.
+takeovers. Goals (issue "Trust"): gap <= 3 periods, altitude lost <= 0.05 m, with a standby,
+and no takeover before the fault (a standby that takes over from a healthy primary is a fault of
+its own). A run with a standby that misses them keeps its run directory (logs, bag) in
+bench_out/standby_missed/<run>.
 
   scripts/bench_standby.py [--modes lockstep realtime] [--duration 20] [--at 8]
 
@@ -19,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -51,10 +55,18 @@ def main() -> int:
                     result = faults.fly_with_fault(sc, Path(scratch) / name, fault, args.at, standby,
                                                    progress=lambda _: None)
                     fig = faults.loss_figures(result.bag_dir, faults.fault_time(result))
+                    early = [t for t, _, _ in fig["takeovers"] if t < args.at]
                     fig.update(mode=mode, fault=fault, standby=standby, respawns=result.respawns,
+                               takeover_before_fault=bool(early),
                                meets_goals=bool(fig["gap_periods"] <= GAP_GOAL_PERIODS
-                                                and fig["altitude_lost_m"] <= ALTITUDE_GOAL_M))
+                                                and fig["altitude_lost_m"] <= ALTITUDE_GOAL_M and not early))
                     rows.append(fig)
+                    if standby and not fig["meets_goals"]:
+                        kept = args.out / "standby_missed" / name
+                        shutil.rmtree(kept, ignore_errors=True)
+                        shutil.copytree(Path(scratch) / name, kept)
+                        why = f" (a takeover before the fault, at {early} s)" if early else ""
+                        print(f"  goals missed{why}: the run is kept in {kept}", flush=True)
                     print(f"  gap {fig['gap_periods']} periods, altitude lost {fig['altitude_lost_m']:.3f} m, "
                           f"attitude excursion {fig['attitude_excursion_rad']:.5f} rad, "
                           f"takeovers {[(round(t, 2), a, b) for t, a, b in fig['takeovers']]}", flush=True)
