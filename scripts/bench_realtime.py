@@ -214,12 +214,12 @@ def floor_beside_flight(start: float, wakes: np.ndarray, fifo: bool, timing: np.
     """The floor probe's figures over the flight's measured window (its first answered step to its
     last: the nodes' start-up and shutdown, which the stack's figures leave out, are left out
     here too), and the stack's misses set beside the probe's stalls."""
-    wall, latency = timing[:, 1] + origin_s, timing[:, 2]
-    first_answer = int(np.argmax(np.isfinite(latency)))
-    figures = floor_figures(start, wakes, (wall[first_answer], wall[-1]))
-    due = start + PERIOD_S * np.arange(1, len(wakes) + 1)
-    stalls = wakes[(wakes - due > PERIOD_S) & (due >= wall[first_answer]) & (due <= wall[-1])]
-    return {**figures, "fifo": fifo, **stack_misses_at_floor_stalls(timing, origin_s, stalls)}
+    wall = timing[:, 1] + origin_s
+    window = (wall[int(np.argmax(np.isfinite(timing[:, 2])))], wall[-1])
+    due, woke = _ticks_due(start, wakes, window)
+    stalls = woke[woke - due > PERIOD_S]
+    return {**floor_figures(start, wakes, window), "fifo": fifo,
+            **stack_misses_at_floor_stalls(timing, origin_s, stalls)}
 
 
 def stack_misses_at_floor_stalls(timing: np.ndarray, origin_s: float, stall_times: np.ndarray,
@@ -233,13 +233,19 @@ def stack_misses_at_floor_stalls(timing: np.ndarray, origin_s: float, stall_time
     return {"stack_misses": int(missed.size), "stack_misses_at_floor_stalls": int(sum(near))}
 
 
+def _ticks_due(start: float, wakes: np.ndarray, window: tuple[float, float] | None):
+    """(due, wake) times [perf_counter s] of a loop's ticks, those due within ``window`` only."""
+    due = start + PERIOD_S * np.arange(1, len(wakes) + 1)
+    if window is None:
+        return due, wakes
+    inside = (due >= window[0]) & (due <= window[1])
+    return due[inside], wakes[inside]
+
+
 def floor_figures(start: float, wakes: np.ndarray, window: tuple[float, float] | None = None) -> dict:
     """machine_floor's figures from a loop's start and wake times [perf_counter s]; with
     ``window`` (t0, t1) [perf_counter s], of the ticks due within it only."""
-    due = start + PERIOD_S * np.arange(1, len(wakes) + 1)
-    if window is not None:
-        inside = (due >= window[0]) & (due <= window[1])
-        due, wakes = due[inside], wakes[inside]
+    due, wakes = _ticks_due(start, wakes, window)
     ticks = len(wakes)
     if ticks < 2:
         raise RunError(f"the floor probe has {ticks} ticks in the window {window}: it did not run beside the flight")

@@ -359,12 +359,10 @@ def realtime_section(rt, ls, soak) -> list[str]:
                          f"{r['ctl_ms']:.2f} | {r['solve_ms']:.3f} | {r['transport_ms']:.2f} |")
         lines.append("")
     if soak is not None:
-        r, fl = soak["run"], soak["floor"]
+        r, (fl, _) = soak["run"], soak_floor(soak)
         growth = ", ".join(f"{k} {v:+.1f}" for k, v in sorted(soak.get("rss_growth_mb", {}).items()))
         levers = soak.get("scheduling")
         held = f" ({scheduling_words(levers, soak.get('mpc'))})" if levers else ""
-        if "floor_beside" in r:
-            fl = r["floor_beside"]
         lines += [f"Soak, real time, MPC, {r['steps'] / 100:.0f} s{held}: deadline misses {r['deadline_misses']} "
                   f"({r['miss_rate_pct']:.2f} %; floor {fl['miss_rate_pct']:.2f} %), latency p50 / p99 / max "
                   f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms"
@@ -374,6 +372,13 @@ def realtime_section(rt, ls, soak) -> list[str]:
                   + f"; RSS growth from the second minute to the last [MB]: {growth or '-'}; "
                   f"{'FAILED its bounds' if soak['failed'] else 'within its bounds'}.", ""]
     return lines
+
+
+def soak_floor(soak) -> tuple[dict, str]:
+    """The soak's floor: the probe beside the run where it had one, else the worse of the probes
+    before and after it; and which it is, in words."""
+    beside = soak["run"].get("floor_beside")
+    return (beside, "beside it") if beside else (soak["floor"], "before and after it")
 
 
 def _lever_verdicts(lv):
@@ -650,8 +655,7 @@ def readme_realtime_block(lv, soak=None) -> str:
                 + ("; ".join(f"\"{m}\"" for m in met_by) if met_by else "none of these levers") + ".")
     if soak is not None and "targets" in soak:
         r = soak["run"]
-        fl = r.get("floor_beside", soak["floor"])   # beside the run where the soak probed it so
-        where = "beside it" if "floor_beside" in r else "before and after it"
+        fl, where = soak_floor(soak)
         rows.append(f"The long run ({r['steps'] / 100:.0f} s; {scheduling_words(soak['scheduling'], soak.get('mpc'))}; "
                     f"recorder and Rerun on): {r['deadline_misses']} "
                     f"misses of {r['steps']} (the floor probe {where} {fl['deadline_misses']} of "
