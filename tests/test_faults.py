@@ -221,15 +221,21 @@ def test_stack_is_seen_on_its_own_domain_only_and_binds_no_other_interface(ros_d
     assert ours and all(addr.startswith(("127.", "239.255.0.1:")) for addr in local), ours
 
 
-def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls) -> subprocess.CompletedProcess:
+def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls):
     """Fly nominal_pid in lockstep through the orchestrator, stopping its recorder (SIGSTOP) during
     the flight. stalls: (state sequence to stop at, resume) pairs; resume is a wall time [s] or
-    ("step", k): resume once the simulator has published state k."""
+    ("step", k): resume once the simulator has published state k.
+    Returns (the orchestrator's CompletedProcess, published): published maps /sixton/state and
+    /sixton/motor_command to the state sequence of every sample a reliable bystander received
+    (the lockstep simulator re-sends an unanswered state, so one sequence can be two samples, and
+    DDS counts samples lost, not sequences)."""
     import psutil
     import rclpy
+    from rclpy.event_handler import SubscriptionEventCallbacks
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.qos import qos_profile_sensor_data
-    from sixton_msgs.msg import VehicleState
+    from sixton_core.topics import RECORD_QOS
+    from sixton_msgs.msg import MotorCommand, VehicleState
 
     orchestrator = subprocess.Popen([sys.executable, str(REPO / "scripts" / "sixton_orchestrator.py"), "run",
                                      "nominal_pid", "--mode", "lockstep", "--rerun", "none", "--no-report",
@@ -244,6 +250,15 @@ def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls) -> subprocess.Com
     # best effort, depth 1: a bystander that never holds the loop or the recorder's writers up
     node.create_subscription(VehicleState, "/sixton/state", lambda m: latest.__setitem__(0, m.sequence),
                              qos_profile_sensor_data)
+    # reliable, as deep as the recorder's and never stalled: every sample the writers sent
+    published: dict[str, list[int]] = {"/sixton/state": [], "/sixton/motor_command": []}
+    bystander_lost = []
+    for msg_type, topic, sequence_of in ((VehicleState, "/sixton/state", lambda m: m.sequence),
+                                         (MotorCommand, "/sixton/motor_command", lambda m: m.state_sequence)):
+        events = SubscriptionEventCallbacks(
+            message_lost=lambda info, t=topic: bystander_lost.append((t, info.total_count_change)))
+        node.create_subscription(msg_type, topic, lambda m, t=topic, f=sequence_of: published[t].append(f(m)),
+                                 RECORD_QOS, event_callbacks=events)
     try:
         deadline = time.monotonic() + 120
         for stop_at, resume in stalls:
@@ -262,6 +277,9 @@ def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls) -> subprocess.Com
             print(f"recorder stopped at state {stop_at} for {time.monotonic() - stopped:.2f} s "
                   f"(until state {latest[0]})")
         output = orchestrator.communicate(timeout=120)[0]
+        drained = time.monotonic()
+        while time.monotonic() - drained < 1.0:  # what DDS still holds for the bystander
+            executor.spin_once(timeout_sec=0.05)
     finally:
         if orchestrator.poll() is None:
             orchestrator.kill()
@@ -269,7 +287,8 @@ def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls) -> subprocess.Com
         executor.shutdown()
         node.destroy_node()
         rclpy.shutdown(context=context)
-    return subprocess.CompletedProcess(orchestrator.args, orchestrator.returncode, output)
+    assert not bystander_lost, bystander_lost
+    return subprocess.CompletedProcess(orchestrator.args, orchestrator.returncode, output), published
 
 
 def test_a_recorder_stalled_for_half_the_writers_history_loses_nothing(ros_domain, tmp_path):
@@ -281,7 +300,7 @@ def test_a_recorder_stalled_for_half_the_writers_history_loses_nothing(ros_domai
     stall ending at 905 steps behind lost 2-4 samples per topic while the recorder caught up)."""
     from bag_check import read_topics
 
-    run = fly_with_recorder_stalls(ros_domain, tmp_path / "run", [(300, ("step", 800)), (1500, ("step", 2000))])
+    run, _ = fly_with_recorder_stalls(ros_domain, tmp_path / "run", [(300, ("step", 800)), (1500, ("step", 2000))])
     assert run.returncode == 0, run.stdout[-3000:]
     msgs = read_topics(tmp_path / "run" / "bag", {"/sixton/state", "/sixton/motor_command", "/sixton/reference"})
     assert sorted({m.sequence for m in msgs["/sixton/state"]}) == list(range(3001))
@@ -296,15 +315,23 @@ def test_a_recorder_that_falls_too_far_behind_says_so_and_fails_the_run(ros_doma
 
     from bag_check import read_topics
 
-    run = fly_with_recorder_stalls(ros_domain, tmp_path / "run", [(300, ("step", 2300))])
+    run, published = fly_with_recorder_stalls(ros_domain, tmp_path / "run", [(300, ("step", 2300))])
     assert run.returncode != 0
     assert "recorder" in run.stdout and "LOST" in run.stdout, run.stdout[-3000:]
     summary = run.stdout.split("LOST", 1)[1].splitlines()[0]  # "N messages: /topic n, /topic n, ..."
     reported = {topic: int(n) for topic, n in re.findall(r"(/sixton/\w+) (\d+)", summary)}
     msgs = read_topics(tmp_path / "run" / "bag", {"/sixton/state", "/sixton/motor_command"})
-    missing_states = 3001 - len({m.sequence for m in msgs["/sixton/state"]})
-    missing_commands = 3001 - len({m.state_sequence for m in msgs["/sixton/motor_command"]})
-    # the bag is whole and readable, and what it lacks is exactly what the recorder reported lost
-    # (how many are lost beyond the writers' 1000 depends on what DDS buffered: measured 880-1010)
-    assert missing_states > 0 and reported.get("/sixton/state") == missing_states, (missing_states, reported)
-    assert reported.get("/sixton/motor_command") == missing_commands, (missing_commands, reported)
+    recorded = {"/sixton/state": [m.sequence for m in msgs["/sixton/state"]],
+                "/sixton/motor_command": [m.state_sequence for m in msgs["/sixton/motor_command"]]}
+    # the bag is whole and readable, and lacks states of the stall
+    assert 0 < 3001 - len(set(recorded["/sixton/state"])), len(set(recorded["/sixton/state"]))
+    assert set(range(3001)) - set(recorded["/sixton/state"]) <= set(range(300, 2301))
+    for topic in recorded:
+        # what it lacks is exactly what the recorder reported lost, counted in samples as DDS counts
+        # them (a re-sent state is a second sample of its sequence: in one CI run both copies of
+        # one state were lost, one sequence missing and two samples reported). From state 100 on,
+        # when the bystander has surely matched; the recorder only stalls from 300 on.
+        # (How many are lost beyond the writers' 1000 depends on what DDS buffered: 880-1010.)
+        sent = sum(1 for k in published[topic] if k >= 100)
+        kept = sum(1 for k in recorded[topic] if k >= 100)
+        assert min(published[topic]) < 100 and reported.get(topic) == sent - kept, (topic, sent, kept, reported)
