@@ -380,6 +380,8 @@ LEVERS = [
     ("SCHED_FIFO + generated C step + pinned", Scheduling(fifo_priority=50, pin=True), True, GENERATED),
     ("SCHED_FIFO + generated C step, recorder and Rerun bridge reading every 50 ms",
      Scheduling(fifo_priority=50, logging_wake_period_s=0.05), True, GENERATED),
+    ("every lever: SCHED_FIFO, generated C step, pinned, logging reading every 50 ms",
+     Scheduling(fifo_priority=50, pin=True, logging_wake_period_s=0.05), True, GENERATED),
 ]
 
 
