@@ -221,6 +221,10 @@ def test_stack_is_seen_on_its_own_domain_only_and_binds_no_other_interface(ros_d
     assert ours and all(addr.startswith(("127.", "239.255.0.1:")) for addr in local), ours
 
 
+# the field of each message that names the state it belongs to
+SEQUENCE_FIELD = {"/sixton/state": "sequence", "/sixton/motor_command": "state_sequence"}
+
+
 def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls):
     """Fly nominal_pid in lockstep through the orchestrator, stopping its recorder (SIGSTOP) during
     the flight. stalls: (state sequence to stop at, resume) pairs; resume is a wall time [s] or
@@ -251,14 +255,14 @@ def fly_with_recorder_stalls(ros_domain: int, run_dir, stalls):
     node.create_subscription(VehicleState, "/sixton/state", lambda m: latest.__setitem__(0, m.sequence),
                              qos_profile_sensor_data)
     # reliable, as deep as the recorder's and never stalled: every sample the writers sent
-    published: dict[str, list[int]] = {"/sixton/state": [], "/sixton/motor_command": []}
+    published: dict[str, list[int]] = {topic: [] for topic in SEQUENCE_FIELD}
     bystander_lost = []
-    for msg_type, topic, sequence_of in ((VehicleState, "/sixton/state", lambda m: m.sequence),
-                                         (MotorCommand, "/sixton/motor_command", lambda m: m.state_sequence)):
+    for msg_type, topic in ((VehicleState, "/sixton/state"), (MotorCommand, "/sixton/motor_command")):
         events = SubscriptionEventCallbacks(
             message_lost=lambda info, t=topic: bystander_lost.append((t, info.total_count_change)))
-        node.create_subscription(msg_type, topic, lambda m, t=topic, f=sequence_of: published[t].append(f(m)),
-                                 RECORD_QOS, event_callbacks=events)
+        node.create_subscription(
+            msg_type, topic, lambda m, t=topic: published[t].append(getattr(m, SEQUENCE_FIELD[t])),
+            RECORD_QOS, event_callbacks=events)
     try:
         deadline = time.monotonic() + 120
         for stop_at, resume in stalls:
@@ -320,9 +324,8 @@ def test_a_recorder_that_falls_too_far_behind_says_so_and_fails_the_run(ros_doma
     assert "recorder" in run.stdout and "LOST" in run.stdout, run.stdout[-3000:]
     summary = run.stdout.split("LOST", 1)[1].splitlines()[0]  # "N messages: /topic n, /topic n, ..."
     reported = {topic: int(n) for topic, n in re.findall(r"(/sixton/\w+) (\d+)", summary)}
-    msgs = read_topics(tmp_path / "run" / "bag", {"/sixton/state", "/sixton/motor_command"})
-    recorded = {"/sixton/state": [m.sequence for m in msgs["/sixton/state"]],
-                "/sixton/motor_command": [m.state_sequence for m in msgs["/sixton/motor_command"]]}
+    msgs = read_topics(tmp_path / "run" / "bag", set(SEQUENCE_FIELD))
+    recorded = {topic: [getattr(m, field) for m in msgs[topic]] for topic, field in SEQUENCE_FIELD.items()}
     # the bag is whole and readable, and lacks states of the stall
     assert 0 < 3001 - len(set(recorded["/sixton/state"])), len(set(recorded["/sixton/state"]))
     assert set(range(3001)) - set(recorded["/sixton/state"]) <= set(range(300, 2301))
