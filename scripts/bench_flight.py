@@ -27,6 +27,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
+from sixton_mpc.controller import FLIGHT_SETTINGS
 
 PAPER_CASES = ("nominal", "wind", "battery", "aggressive_wind", "aggressive_battery")
 CHANNELS = ("roll", "pitch", "yaw", "altitude")
@@ -56,6 +57,9 @@ ABLATION = {
     "observer vertical random walk 32x (the last profile's)": {"observer_disturbance_std": [0.5, 0.5, 0.5, 16.0]},
     "paper weights": {"state_weights": [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5], "input_rate_weight": 1.0},
     "paper profile": {"profile": "paper"},
+    # not a cause but the trade-off behind KNOWN_GAPS: a heavier roll weight brings the 0.5 rad roll
+    # closer and loses a period of the delay margin (a roll limit cycle at 3 periods)
+    "what-if: roll weight 14 -> 40": {"state_weights": [40.0, *FLIGHT_SETTINGS.state_weights[1:]]},
 }
 
 
@@ -120,7 +124,11 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 # limit for the climb (--anatomy takes the set-point apart), and the lag compensation
 # (lag_compensation_steps 2) plans the first move for the state two periods ahead, which brakes
 # the tilt earlier: the price of flying with 3 periods of command delay on every sampled vehicle
-# (scripts/campaigns/delay_sweep.yaml). Every pitch figure is at or better than the PID's.
+# (scripts/campaigns/delay_sweep.yaml). Every pitch figure is at or better than the PID's. The
+# roll weight is what the delay margin allows: 40 instead of 14 meets the roll IAE, settles in
+# 0.81 s and flies 2 periods of delay instead of 3 (--ablation's "what-if: roll weight 14 -> 40");
+# scripts/tune_flight.py found no weights, yaw limits or lag steps that meet the roll targets
+# and fly 3 periods.
 KNOWN_GAPS = {(case, "roll", metric): bound for case in ("aggressive_wind", "aggressive_battery")
               for metric, bound in (("settling_time_s", 1.35), ("iae", 1.06))}
 
