@@ -16,7 +16,12 @@ failsafe reports (the node's stale_timeout_s is 30 ms: 3 periods; tests/test_mpc
 it never comes before that, this says how soon after it does).
 Machine floor (before the real-time runs and the soak, --floor-duration s): a bare 100 Hz loop
 sleeping to absolute deadlines, nothing of ours running: how late this machine wakes a process.
-On a VM the host's preemption shows here; the stack's misses cannot go below it.
+On a VM the host's preemption shows here; the stack's misses cannot go below it. A sleeping
+loop is rarely runnable when the host preempts its vCPU, so it under-counts what a busy stack
+meets: the probe beside each run also reads the kernel's steal time per CPU (/proc/stat) at
+every tick, and each run reports the host's steal on the control path's CPU(s) as a share of
+their runnable time, the share of ticks with steal, and how many misses had steal within 20 ms
+before or 10 ms after ("at steal").
 
 The simulator writes its per-step wall timings (parameter timing_log_file); the controller's
 compute and solve times come from the recorded ControllerStatus; CPU/RSS from psutil.
@@ -32,6 +37,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import threading
 import time
@@ -126,7 +132,7 @@ def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path,
     timing = run_dir / "sim_timing.csv"
     live = {"mode": "save", "path": str(run_dir / "live.rrd")} if rerun else None
     sampler = ProcessSampler()
-    beside = FloorBeside(run_dir / "floor_beside.npy") if mode == "realtime" else None
+    beside = FloorBeside(run_dir / "floor_beside.npz") if mode == "realtime" else None
     sampler.start()
     if beside:
         beside.start()
@@ -140,14 +146,60 @@ def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path,
         floor = beside.stop() if beside else None
     rows = read_timing(timing)
     if floor is not None:
-        floor = floor_beside_flight(*floor, rows, read_timing_origin(timing))
+        start, wakes, fifo, cpu_times = floor
+        # pinned, the control path runs on the last CPU (Scheduling.apply); else on any
+        control = [sorted(os.sched_getaffinity(0))[-1]] if scheduling is not None and scheduling.pin else None
+        floor = floor_beside_flight(start, wakes, fifo, rows, read_timing_origin(timing), cpu_times, control)
     return result, time.monotonic() - started, rows, sampler.per_label(), load_run(result.bag_dir), floor
+
+
+def read_cpu_times(path: str = "/proc/stat") -> np.ndarray:
+    """Per CPU [steal, idle] [s] since boot, the kernel's accounting (USER_HZ ticks): steal is time
+    the host ran something else while this vCPU had work, the VM's preemption seen from inside.
+    NaN where the file cannot be read (no /proc)."""
+    rows = []
+    try:
+        with open(path, "rb") as f:
+            f.readline()                                 # the all-CPU line
+            for line in f:
+                if not line.startswith(b"cpu"):
+                    break
+                fields = line.split()
+                rows.append((int(fields[8]) if len(fields) > 8 else 0, int(fields[4])))
+    except OSError:
+        return np.full((os.cpu_count() or 1, 2), np.nan)
+    return np.array(rows, dtype=float) / os.sysconf("SC_CLK_TCK")
+
+
+def host_steal(stamps: np.ndarray, cpu_times: np.ndarray, window: tuple[float, float], cpus: list[int],
+               missed: np.ndarray, before_s: float = 2 * PERIOD_S, after_s: float = PERIOD_S) -> dict:
+    """The host's steal over ``window`` (t0, t1) [perf_counter s] on ``cpus`` from cpu_times
+    (read_cpu_times) sampled at ``stamps``: its share of those CPUs' runnable time (steal + busy),
+    the share of ticks with steal within [t - before_s, t + after_s], and how many of the stack's
+    misses at times ``missed`` have steal there (the host's, or at least not only the stack's)."""
+    inside = (stamps >= window[0]) & (stamps <= window[1])
+    if inside.sum() < 2 or not np.isfinite(cpu_times).all():
+        return {"control_steal_pct": float("nan"), "steal_tick_share_pct": float("nan"), "misses_at_steal": 0}
+    t, times = stamps[inside], cpu_times[inside][:, cpus, :]
+    steal, idle = times[-1, :, 0] - times[0, :, 0], times[-1, :, 1] - times[0, :, 1]
+    runnable = len(cpus) * (t[-1] - t[0]) - float(np.sum(idle))
+    total = times[:, :, 0].sum(axis=1)                   # cumulative steal of those CPUs [s]
+
+    def stolen(at: np.ndarray) -> np.ndarray:
+        lo = np.clip(np.searchsorted(t, at - before_s, side="right") - 1, 0, len(t) - 1)
+        hi = np.clip(np.searchsorted(t, at + after_s), 0, len(t) - 1)
+        return total[hi] - total[lo] > 0
+
+    return {"control_steal_pct": float(100.0 * np.sum(steal) / runnable) if runnable > 0 else 0.0,
+            "steal_tick_share_pct": float(100.0 * np.mean(stolen(t))),
+            "misses_at_steal": int(np.sum(stolen(np.asarray(missed, dtype=float))))}
 
 
 def machine_floor(duration_s: float) -> dict:
     """A bare loop at the simulator's rate, sleeping to absolute deadlines (as the simulator's
     timer does): period and wake-up lateness, and how often it woke a period or more late."""
     ticks = round(duration_s / PERIOD_S)
+    cpu_before = read_cpu_times()
     start = time.perf_counter()
     wakes = np.empty(ticks)
     for k in range(ticks):
@@ -155,7 +207,11 @@ def machine_floor(duration_s: float) -> dict:
         if delay > 0:
             time.sleep(delay)
         wakes[k] = time.perf_counter()
-    return floor_figures(start, wakes)
+    times = np.stack([cpu_before, read_cpu_times()])
+    cpus = list(range(times.shape[1]))
+    return {**floor_figures(start, wakes),
+            "steal_pct": host_steal(np.array([start, wakes[-1]]), times, (start, wakes[-1]), cpus,
+                                    np.zeros(0))["control_steal_pct"]}
 
 
 FLOOR_PROBE_FIFO_PRIORITY = 60   # above the control path's 50 / 51: the stack cannot delay the probe
@@ -163,22 +219,23 @@ FLOOR_PROBE_FIFO_PRIORITY = 60   # above the control path's 50 / 51: the stack c
 
 def _floor_loop(stop, path: str) -> None:
     """FloorBeside's process: machine_floor's loop until ``stop`` is set, under SCHED_FIFO where
-    permitted; [fifo (1/0), start, wakes...] to path."""
-    import os
-
+    permitted, reading the CPUs' steal and idle times (read_cpu_times) at every tick; head [fifo
+    (1/0), start], wakes and cpu_times to path (.npz)."""
     try:
         os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(FLOOR_PROBE_FIFO_PRIORITY))
         fifo = 1.0
     except (PermissionError, OSError):
         fifo = 0.0
     start = time.perf_counter()
-    wakes = []
+    wakes, cpu_times = [], []
     while not stop.is_set():
         delay = start + (len(wakes) + 1) * PERIOD_S - time.perf_counter()
         if delay > 0:
             time.sleep(delay)
         wakes.append(time.perf_counter())
-    np.save(path, np.array([fifo, start, *wakes]))
+        cpu_times.append(read_cpu_times())       # ~20 us a tick
+    with open(path, "wb") as f:                  # exactly at path (np.savez would add .npz to a name)
+        np.savez(f, head=np.array([fifo, start]), wakes=np.array(wakes), cpu_times=np.array(cpu_times))
 
 
 class FloorBeside:
@@ -199,27 +256,36 @@ class FloorBeside:
     def start(self) -> None:
         self._process.start()
 
-    def stop(self) -> tuple[float, np.ndarray, bool]:
-        """The probe's start and wake times [perf_counter s] (floor_figures reads them), and
-        whether it ran under SCHED_FIFO."""
+    def stop(self) -> tuple[float, np.ndarray, bool, np.ndarray]:
+        """The probe's start and wake times [perf_counter s] (floor_figures reads them), whether it
+        ran under SCHED_FIFO, and the CPUs' [steal, idle] times at each wake (read_cpu_times)."""
         self._stop.set()
         self._process.join(timeout=10.0)
         if self._process.exitcode != 0 or not self.path.exists():
             raise RunError(f"the floor probe beside the run failed (exit code {self._process.exitcode})")
-        data = np.load(self.path)
-        return float(data[1]), data[2:], bool(data[0])
+        with np.load(self.path) as data:
+            head, wakes, cpu_times = data["head"], data["wakes"], data["cpu_times"]
+        return float(head[1]), wakes, bool(head[0]), cpu_times
 
 
-def floor_beside_flight(start: float, wakes: np.ndarray, fifo: bool, timing: np.ndarray, origin_s: float) -> dict:
+def floor_beside_flight(start: float, wakes: np.ndarray, fifo: bool, timing: np.ndarray, origin_s: float,
+                        cpu_times: np.ndarray | None = None, control_cpus: list[int] | None = None) -> dict:
     """The floor probe's figures over the flight's measured window (its first answered step to its
     last: the nodes' start-up and shutdown, which the stack's figures leave out, are left out
-    here too), and the stack's misses set beside the probe's stalls."""
+    here too), the stack's misses set beside the probe's stalls, and with cpu_times (one row per
+    wake) the host's steal on control_cpus (default: all) beside the misses (host_steal)."""
     wall = timing[:, 1] + origin_s
-    window = (wall[int(np.argmax(np.isfinite(timing[:, 2])))], wall[-1])
+    first_answer = int(np.argmax(np.isfinite(timing[:, 2])))
+    window = (wall[first_answer], wall[-1])
     due, woke = _ticks_due(start, wakes, window)
     stalls = woke[woke - due > PERIOD_S]
-    return {**floor_figures(start, wakes, window), "fifo": fifo,
-            **stack_misses_at_floor_stalls(timing, origin_s, stalls)}
+    out = {**floor_figures(start, wakes, window), "fifo": fifo,
+           **stack_misses_at_floor_stalls(timing, origin_s, stalls)}
+    if cpu_times is not None:
+        cpus = control_cpus if control_cpus is not None else list(range(cpu_times.shape[1]))
+        missed = wall[first_answer:][~np.isfinite(timing[first_answer:, 2])]
+        out.update(host_steal(wakes, cpu_times, window, cpus, missed), control_cpus=cpus)
+    return out
 
 
 def stack_misses_at_floor_stalls(timing: np.ndarray, origin_s: float, stall_times: np.ndarray,
@@ -352,7 +418,8 @@ def bench_realtime(args, out_dir: Path) -> None:
         ("jitter_p99_ms", "jit p99 ms", ".2f"), ("latency_p50_ms", "lat p50 ms", ".2f"),
         ("latency_p99_ms", "lat p99 ms", ".2f"), ("latency_max_ms", "lat max ms", ".1f"),
         ("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f"),
-        ("floor_beside_misses", "floor miss", "d"), ("misses_at_floor_stalls", "at stalls", "d")])
+        ("floor_beside_misses", "floor miss", "d"), ("misses_at_floor_stalls", "at stalls", "d"),
+        ("control_steal_pct", "steal %", ".1f"), ("misses_at_steal", "at steal", "d")])
     print(f"  (the bare loop, for comparison: a period or more late {floor['deadline_misses']} of {floor['steps']} "
           f"ticks, {floor['miss_rate_pct']:.2f} %; "
           f"period p99 {floor['period_p99_ms']:.2f} ms)")
@@ -422,13 +489,21 @@ def beside_columns(beside: dict) -> dict:
     if not beside["fifo"]:
         print("  (the floor probe beside this run could not take SCHED_FIFO: a stack under SCHED_FIFO can "
               "delay it, so its misses are an upper bound on the host's)", flush=True)
+    if beside.get("control_steal_pct", 0) > 0:
+        print(f"  host steal on the control CPU(s) {beside['control_cpus']}: {beside['control_steal_pct']:.1f} % "
+              f"of their runnable time, at {beside['steal_tick_share_pct']:.0f} % of the ticks; "
+              f"{beside['misses_at_steal']} of {beside['stack_misses']} misses with steal within 20 ms before "
+              "or 10 ms after", flush=True)
     return {"floor_beside": beside, "floor_beside_misses": beside["deadline_misses"],
             "floor_beside_rate_pct": beside["miss_rate_pct"],
-            "misses_at_floor_stalls": beside["stack_misses_at_floor_stalls"]}
+            "misses_at_floor_stalls": beside["stack_misses_at_floor_stalls"],
+            "control_steal_pct": beside.get("control_steal_pct", float("nan")),
+            "misses_at_steal": beside.get("misses_at_steal", 0)}
 
 
 LEVER_COLUMNS = [("deadline_misses", "misses", "d"), ("miss_rate_pct", "miss %", ".2f"),
                  ("floor_beside_misses", "floor miss", "d"), ("misses_at_floor_stalls", "at stalls", "d"),
+                 ("control_steal_pct", "steal %", ".1f"), ("misses_at_steal", "at steal", "d"),
                  ("latency_p50_ms", "lat p50 ms", ".2f"), ("latency_p99_ms", "lat p99 ms", ".2f"),
                  ("latency_max_ms", "lat max ms", ".1f"), ("compute_p99_ms", "ctl p99 ms", ".2f"),
                  ("transport_wake_p99_ms", "rest p99 ms", ".2f"), ("period_p99_ms", "T p99 ms", ".2f")]

@@ -337,15 +337,16 @@ def realtime_section(rt, ls, soak) -> list[str]:
                   f"{fl['steps']} ticks (period p99 {fl['period_p99_ms']:.2f} ms, max {fl['period_max_ms']:.1f} ms): "
                   "this VM's host preempts it, and the stack's misses are to be read against that floor.", "",
                   "| controller | period p50 / p99 / max [ms] | latency state -> command p50 / p99 / max [ms] | "
-                  "deadline misses [%] | misses / floor | CPU controller / sim / shaper / recorder / Rerun "
-                  "[% of a core] |", "|---|---|---|---|---|---|"]
+                  "deadline misses [%] | misses / floor | host steal / misses at steal | CPU controller / sim / "
+                  "shaper / recorder / Rerun [% of a core] |", "|---|---|---|---|---|---|---|"]
         for r in rt["runs"]:
             ratio = r["miss_rate_pct"] / fl["miss_rate_pct"] if fl["miss_rate_pct"] > 0 else float("nan")
             cpu = " / ".join(_num(r.get(f"cpu_{k}"), "{:.0f}") for k in
                              ("controller", "sim", "shaper", "recorder", "rerun_bridge"))
             lines.append(f"| {r['controller']} | {r['period_p50_ms']:.2f} / {r['period_p99_ms']:.1f} / "
                          f"{r['period_max_ms']:.0f} | {r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / "
-                         f"{r['latency_max_ms']:.1f} | {r['miss_rate_pct']:.2f} | {_num(ratio, '{:.2f}')} | {cpu} |")
+                         f"{r['latency_max_ms']:.1f} | {r['miss_rate_pct']:.2f} | {_num(ratio, '{:.2f}')} | "
+                         f"{_steal(r)} | {cpu} |")
         lines.append("")
     if ls is not None:
         lines += [f"Lockstep, {ls['duration_s']:.0f} s nominal through the orchestrator (four processes). Per step, "
@@ -364,7 +365,9 @@ def realtime_section(rt, ls, soak) -> list[str]:
         levers = soak.get("scheduling")
         held = f" ({scheduling_words(levers, soak.get('mpc'))})" if levers else ""
         lines += [f"Soak, real time, MPC, {r['steps'] / 100:.0f} s{held}: deadline misses {r['deadline_misses']} "
-                  f"({r['miss_rate_pct']:.2f} %; floor {fl['miss_rate_pct']:.2f} %), latency p50 / p99 / max "
+                  f"({r['miss_rate_pct']:.2f} %; floor {fl['miss_rate_pct']:.2f} %"
+                  + (f"; host steal / misses at steal {_steal(r)}" if _steal(r) != "-" else "")
+                  + "), latency p50 / p99 / max "
                   f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms"
                   + (f", ctl p99 {r['compute_p99_ms']:.2f} ms, rest p99 {r['transport_wake_p99_ms']:.2f} ms"
                      if "compute_p99_ms" in r else "")
@@ -379,6 +382,13 @@ def soak_floor(soak) -> tuple[dict, str]:
     before and after it; and which it is, in words."""
     beside = soak["run"].get("floor_beside")
     return (beside, "beside it") if beside else (soak["floor"], "before and after it")
+
+
+def _steal(r) -> str:
+    """A run's host steal on the control CPU(s) and its misses at steal (bench_realtime.host_steal)."""
+    if not isinstance(r.get("control_steal_pct"), float) or math.isnan(r["control_steal_pct"]):
+        return "-"
+    return f"{r['control_steal_pct']:.1f} % / {r['misses_at_steal']}"
 
 
 def _lever_verdicts(lv):
@@ -400,19 +410,23 @@ def levers_section(lv) -> list[str]:
               f"{fa['steps']} ticks (period p99 {fb['period_p99_ms']:.2f} / {fa['period_p99_ms']:.2f} ms). Targets: "
               "no misses where the floor beside the row has none (else no higher a rate than its), latency "
               "p99 < 2 ms, max < 5 ms; \"at its stalls\": the row's misses within 20 ms of a tick the floor "
-              "beside it woke a period late (the host's). Latency = state published -> its command at the "
+              "beside it woke a period late (the host's). Host steal: the kernel's steal time on the control "
+              "path's CPU(s) as a share of their runnable time, and the row's misses with steal within 20 ms "
+              "before or 10 ms after (a sleeping probe is rarely runnable when the host preempts, so steal "
+              "shows what a busy stack meets). Latency = state published -> its command at the "
               "simulator; ctl = the controller's compute (state arrival -> command published); rest = the two "
               "DDS legs and the wake-ups.", "",
-              "| lever | misses (rate) | floor beside: misses / the row's at its stalls | latency p50 / p99 / max "
-              "[ms] | ctl p50 / p99 [ms] | rest p50 / p99 [ms] | period p99 [ms] | targets |",
-              "|---|---|---|---|---|---|---|---|"]
+              "| lever | misses (rate) | floor beside: misses / the row's at its stalls | host steal / misses at "
+              "steal | latency p50 / p99 / max [ms] | ctl p50 / p99 [ms] | rest p50 / p99 [ms] | period p99 [ms] "
+              "| targets |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for r, met in _lever_verdicts(lv):
         if met is None:
-            lines.append(f"| {r['lever']} | could not run: {r['error']} | | | | | | |")
+            lines.append(f"| {r['lever']} | could not run: {r['error']} | | | | | | | |")
             continue
         beside = (f"{r['floor_beside_misses']} of {r['floor_beside']['steps']} / {r['misses_at_floor_stalls']}"
                   if "floor_beside" in r else "-")
-        lines.append(f"| {r['lever']} | {r['deadline_misses']} ({r['miss_rate_pct']:.2f} %) | {beside} | "
+        lines.append(f"| {r['lever']} | {r['deadline_misses']} ({r['miss_rate_pct']:.2f} %) | {beside} | {_steal(r)} | "
                      f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} | "
                      f"{r['compute_p50_ms']:.2f} / {r['compute_p99_ms']:.2f} | "
                      f"{r['transport_wake_p50_ms']:.2f} / {r['transport_wake_p99_ms']:.2f} | "
@@ -640,12 +654,14 @@ def readme_realtime_block(lv, soak=None) -> str:
             "ticks before and after the levers"
             + (f", {sum(b['deadline_misses'] for b in beside)} times in {sum(b['steps'] for b in beside)} beside them"
                if beside else "") + ".", "",
-            "| scheduling (MPC, recorder on) | misses | floor beside | latency p99 / max [ms] | targets |",
-            "|---|---|---|---|---|"]
+            "| scheduling (MPC, recorder on) | misses | floor beside | host steal / misses at steal | "
+            "latency p99 / max [ms] | targets |",
+            "|---|---|---|---|---|---|"]
     met_by = []
     for r, met in _lever_verdicts(lv):
-        rows.append(f"| {r['lever']} | could not run | | | |" if met is None else
+        rows.append(f"| {r['lever']} | could not run | | | | |" if met is None else
                     f"| {r['lever']} | {r['deadline_misses']} of {r['steps']} | {r.get('floor_beside_misses', '-')} | "
+                    f"{_steal(r)} | "
                     f"{r['latency_p99_ms']:.2f} / "
                     f"{r['latency_max_ms']:.1f} | {met} |")
         if met == "met":
@@ -661,6 +677,8 @@ def readme_realtime_block(lv, soak=None) -> str:
                     f"misses of {r['steps']} (the floor probe {where} {fl['deadline_misses']} of "
                     f"{fl['steps']}, its longest period {fl['period_max_ms']:.1f} ms"
                     + (f"; {r['misses_at_floor_stalls']} of the misses at its stalls" if "floor_beside" in r else "")
+                    + (f"; host steal on the control CPU {r['control_steal_pct']:.1f} % of its runnable time, "
+                       f"{r['misses_at_steal']} of the misses at steal" if _steal(r) != "-" else "")
                     + "), "
                     f"latency p99 / max {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms: targets "
                     f"{soak['targets'] if soak['targets'] == 'met' else '**not met**'}.")

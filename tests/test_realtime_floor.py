@@ -40,7 +40,7 @@ def test_the_probe_beside_a_run_counts_its_ticks_in_its_own_process(tmp_path):
     started = time.perf_counter()
     probe.start()
     time.sleep(1.0)
-    start, wakes, fifo = probe.stop()
+    start, wakes, fifo, cpu_times = probe.stop()
     stopped = time.perf_counter()
     # every period of its life is a tick (late ones too); the process start takes part of the second
     assert 20 <= len(wakes) <= (stopped - started) / bench_realtime.PERIOD_S + 1
@@ -51,6 +51,9 @@ def test_the_probe_beside_a_run_counts_its_ticks_in_its_own_process(tmp_path):
                                 f"os.sched_param({bench_realtime.FLOOR_PROBE_FIFO_PRIORITY}))"]).returncode == 0
     assert fifo == permitted
     assert out["steps"] == len(wakes) and out["period_p50_ms"] == pytest.approx(10.0, abs=2.0)
+    # the CPUs' steal and idle times at every wake, never decreasing
+    assert cpu_times.shape == (len(wakes), len(bench_realtime.read_cpu_times()), 2)
+    assert np.isfinite(cpu_times).all() and np.all(np.diff(cpu_times, axis=0) >= 0)
 
 
 def test_the_floor_beside_a_flight_counts_only_the_flights_window():
@@ -74,3 +77,26 @@ def test_a_run_is_judged_against_the_floor_beside_it():
     row = {"deadline_misses": 2, "miss_rate_pct": 0.05, "latency_p99_ms": 1.5, "latency_max_ms": 4.0}
     assert bench_realtime.judge(dict(row), 0.0).startswith("WORSE")   # a quiet floor: misses are the stack's
     assert bench_realtime.judge(dict(row), 0.05) == "met"
+
+
+def test_the_hosts_steal_is_set_beside_the_misses_on_the_control_cpu():
+    # two CPUs sampled every 10 ms for 10 s; the host steals 30 ms on CPU 1 at 4.0 s and 20 ms on
+    # CPU 0 at 7.0 s; CPU 1 is busy half the time, CPU 0 idle but for the steal
+    stamps = 100.0 + 0.01 * np.arange(1000)
+    times = np.zeros((1000, 2, 2))
+    times[:, 0, 1] = 0.01 * np.arange(1000)              # CPU 0: idle the whole time...
+    times[700:, 0, 1] -= 0.02                            # ...but for the 20 ms stolen
+    times[700:, 0, 0] = 0.02
+    times[:, 1, 1] = 0.005 * np.arange(1000)             # CPU 1: idle half of each tick
+    times[400:, 1, 0] = 0.03
+    missed = np.array([104.005, 107.0, 109.0])           # at CPU 1's steal, at CPU 0's, at neither
+    on_1 = bench_realtime.host_steal(stamps, times, (100.0, 110.0), [1], missed)
+    assert on_1["misses_at_steal"] == 1
+    assert on_1["control_steal_pct"] == pytest.approx(100 * 0.03 / (9.99 - 0.005 * 999), rel=1e-6)
+    assert 0 < on_1["steal_tick_share_pct"] < 1             # 3-4 ticks of 1000 see that steal
+    both = bench_realtime.host_steal(stamps, times, (100.0, 110.0), [0, 1], missed)
+    assert both["misses_at_steal"] == 2
+    # outside the window nothing is counted; without readable CPU times, no figure
+    assert bench_realtime.host_steal(stamps, times, (100.0, 103.0), [1], missed)["misses_at_steal"] == 0
+    blind = bench_realtime.host_steal(stamps, np.full_like(times, np.nan), (100.0, 110.0), [1], missed)
+    assert np.isnan(blind["control_steal_pct"]) and blind["misses_at_steal"] == 0
