@@ -51,6 +51,7 @@ ABLATION = {
     "without lag compensation": {"lag_compensation_steps": 0},
     "control horizon 1": {"control_horizon": 1, "move_block_steps": 1},
     "without landed phase": {"takeoff_altitude_m": 0.0},
+    "without tilt reference lead": {"tilt_reference_lead_s": 0.0},
     "yawing on the gear": {"takeoff_hold_heading": False},
     "soft rows at the first stages": {"soft_stages": "first"},
     "paper observer": {"observer_disturbance_std": [0.5, 0.5, 0.5, 0.5]},
@@ -118,19 +119,19 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 
 # Where the flight profile does not (yet) meet a target, measured and stated rather than hidden:
 # (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept.
-# Roll in the 0.5 rad cases (settling 0.87 s against the PID's 0.66 s, IAE 0.222 against 0.214):
-# the yaw turn while tilted moves the Euler roll through W(eta) (yaw_preview_drift predicts the
-# part the limiter's plan brings: 0.92 s / 0.229 without it) while the upper rotors sit at their
-# limit for the climb (--anatomy takes the set-point apart), and the lag compensation
+# Roll settling in the 0.5 rad cases (0.80 s against the PID's 0.66 s; the IAE, 0.193 against
+# 0.214, is met since the tilt reference lead): the roll stalls at 0.484-0.488 from 0.6 to 0.75 s,
+# just short of the 2 % band (0.49), while the yaw turn starts, which moves the Euler roll through
+# W(eta) at pitch -0.5 (yaw_preview_drift predicts the part the limiter's plan brings) and the upper rotors sit at
+# their limit for the climb (--anatomy takes the set-point apart). The lag compensation
 # (lag_compensation_steps 2) plans the first move for the state two periods ahead, which brakes
 # the tilt earlier: the price of flying with 3 periods of command delay on every sampled vehicle
 # (scripts/campaigns/delay_sweep.yaml). Every pitch figure is at or better than the PID's. The
-# roll weight is what the delay margin allows: 40 instead of 14 meets the roll IAE, settles in
-# 0.81 s and flies 2 periods of delay instead of 3 (--ablation's "what-if: roll weight 14 -> 40");
-# scripts/tune_flight.py found no weights, yaw limits or lag steps that meet the roll targets
-# and fly 3 periods.
-KNOWN_GAPS = {(case, "roll", metric): bound for case in ("aggressive_wind", "aggressive_battery")
-              for metric, bound in (("settling_time_s", 1.35), ("iae", 1.06))}
+# roll weight is what the delay margin allows: 40 instead of 14 settles sooner and flies 2
+# periods of delay instead of 3 (--ablation's "what-if: roll weight 14 -> 40"); a longer tilt
+# lead or holding the yaw until the tilt arrives puts the roll at the band's edge, where 10 ms
+# of lead moves the settling by 0.2 s, and costs the yaw (docs/guide.md).
+KNOWN_GAPS = {(case, "roll", "settling_time_s"): 1.25 for case in ("aggressive_wind", "aggressive_battery")}
 
 
 def target_misses(case: str, flight: dict, pid: dict, paper: dict) -> list[dict]:

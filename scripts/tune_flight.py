@@ -91,8 +91,8 @@ def mutate(start: dict, rng: random.Random) -> dict:
     out = dict(start)
     for _ in range(rng.choice([1, 2, 3])):
         knob = rng.choice(["state_weights", "state_weights", "input_rate_weight", "yaw_reference_limits",
-                           "yaw_reference_lead_rad", "acceleration_limits", "move_block_steps",
-                           "lag_compensation_steps"])
+                           "yaw_reference_lead_rad", "tilt_reference_lead_s", "acceleration_limits",
+                           "move_block_steps", "lag_compensation_steps"])
         if knob == "state_weights":
             w = list(out.get(knob, o[knob]))
             i = rng.randrange(8)
@@ -104,6 +104,8 @@ def mutate(start: dict, rng: random.Random) -> dict:
             out[knob] = [round(v * rng.choice([0.85, 1.0, 1.2]), 3) for v in out.get(knob, o[knob])]
         elif knob == "yaw_reference_lead_rad":
             out[knob] = rng.choice([0.05, 0.08, 0.1, 0.15, 0.2])
+        elif knob == "tilt_reference_lead_s":
+            out[knob] = rng.choice([0.0, 0.03, 0.05, 0.07, 0.09])
         elif knob == "acceleration_limits":
             out[knob] = [0.0, 0.0, rng.choice([1.75, 2.0, 2.5, 3.0]), rng.choice([2.5, 3.0, 3.5, 4.0])]
         elif knob == "lag_compensation_steps":

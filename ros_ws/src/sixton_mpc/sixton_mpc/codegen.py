@@ -103,6 +103,7 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         "SMPC_TAKEOFF_TILT_RATE": settings.takeoff_tilt_rate_radps,
         "SMPC_TAKEOFF_HOLD_HEADING": int(settings.takeoff_hold_heading),
         "SMPC_TAKEOFF_CLIMB_ACCEL": settings.takeoff_climb_accel_mps2,
+        "SMPC_TILT_LEAD_S": settings.tilt_reference_lead_s,
         "SMPC_CLIMB_ACCEL_LIMIT": settings.acceleration_limits[3],
         "SMPC_YAW_RATE_LIMIT": settings.yaw_reference_limits[0] if yaw_on else 0.0,
         "SMPC_YAW_ACCEL_LIMIT": settings.yaw_reference_limits[1] if yaw_on else 0.0,

@@ -118,8 +118,10 @@ FLIGHT_SETTINGS = MpcSettings(
     # scenario, scripts/bench_flight.py)
     altitude_error_limit_m=6.0,
     # the heading followed within what the drag torques can brake inside the horizon [rad/s,
-    # rad/s^2]; faster limits overshoot the yaw target (scripts/bench_flight.py's yaw figures)
-    yaw_reference_limits=(0.96, 1.224),
+    # rad/s^2]; faster limits overshoot the yaw target (scripts/bench_flight.py's yaw figures). The
+    # acceleration 1.224 -> 1.5 with the tilt lead: the tilt arrives sooner, the turn can start
+    # sooner (yaw settling 2.19 -> 2.13 s in the 0.5 rad cases; the PID's 2.16)
+    yaw_reference_limits=(0.96, 1.5),
     # the limiter's plan over the horizon as the stage references (its braking seen in time), and
     # its heading kept within 0.1 rad of the vehicle's: while the rotors are busy with lift and
     # tilt the limiter waits instead of running ahead and having the vehicle catch up at a rate it
@@ -151,6 +153,10 @@ FLIGHT_SETTINGS = MpcSettings(
     takeoff_altitude_m=0.12,
     takeoff_hold_heading=True,
     takeoff_tilt_rate_radps=3.0,
+    # the tilt references led by 70 ms along their rates (a feedforward: the delay margin stays):
+    # the 0.5 rad cases' roll IAE 0.222 -> 0.193 (the PID's 0.214), settling 0.87 -> 0.80 s; 80 ms
+    # and more slow the yaw past the PID's (scripts/bench_flight.py --ablation, scripts/tune_flight.py)
+    tilt_reference_lead_s=0.07,
     soft_stages="spread",             # the soft rows see the whole horizon, not its first 50 ms
     # the feasible target holds the soft limits in steady state, so the slacks need neither an
     # exact penalty nor the paper's rho = 1e4, which multiply GPAD's p99 on the stress scenarios
@@ -427,6 +433,12 @@ class MpcController:
         x[4] = r[4] + math.remainder(x[4] - r[4], 2 * math.pi)  # yaw error the short way round
         if self.settings.takeoff_altitude_m > 0:
             r = self._takeoff_reference(x, r)
+        lead = self.settings.tilt_reference_lead_s
+        if lead > 0:
+            # where the tilt references are going: the QP holds them over its horizon
+            r = r.copy()
+            r[0] += lead * r[1]
+            r[2] += lead * r[3]
         if self._yaw_limited:
             r = self._feasible_yaw(x, r)
         tilt_limits = np.full(2, self.settings.max_tilt_rad)

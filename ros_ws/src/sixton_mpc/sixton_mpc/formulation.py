@@ -88,6 +88,11 @@ class MpcSettings:
     # while landed the yaw reference is the heading the vehicle has (the gear's friction holds it:
     # a yaw demand on the ground only takes the rotors' range from the lift)
     takeoff_hold_heading: bool = False
+    # > 0: the roll and pitch references the QP aims at lead the given ones along their rates,
+    # r + lead r_dot (after the landed phase's release): a feedforward, so no closed-loop pole and
+    # no margin moves, and at rest (r_dot = 0) nothing changes; it takes out the lag behind a
+    # ramp that the QP's held reference leaves [s]
+    tilt_reference_lead_s: float = 0.0
     # > 0 each: the yaw reference is followed through a rate [rad/s] and acceleration [rad/s^2]
     # limiter matched to what the rotors' drag torques can do (the shaper's 1 rad/s slew asks more
     # than a 1.5 rad/s^2 yaw can brake from within a 0.2 s horizon)
@@ -181,6 +186,8 @@ class MpcSettings:
              "must be >= 0 (0: no landed phase)")
         need(math.isfinite(self.takeoff_tilt_rate_radps) and self.takeoff_tilt_rate_radps > 0,
              "takeoff_tilt_rate_radps", "must be > 0")
+        need(math.isfinite(self.tilt_reference_lead_s) and 0 <= self.tilt_reference_lead_s <= 1.0,
+             "tilt_reference_lead_s", "must be in [0, 1] [s] (0: the references as given)")
         need(math.isfinite(self.takeoff_climb_accel_mps2) and 0 <= self.takeoff_climb_accel_mps2
              and (self.acceleration_limits[3] == 0 or self.takeoff_climb_accel_mps2 <= self.acceleration_limits[3]),
              "takeoff_climb_accel_mps2", "must be in [0, acceleration_limits[3]] (0: no take-off limit)")

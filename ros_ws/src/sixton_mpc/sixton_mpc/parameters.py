@@ -48,6 +48,8 @@ MPC_FIELDS = {
     "takeoff_climb_accel_mps2": ("while landed the climb rows allow only this; 0: no take-off limit [m/s^2]",
                                  (0.0, 100.0), False),
     "takeoff_hold_heading": ("while landed the yaw reference is the heading the vehicle has", None, False),
+    "tilt_reference_lead_s": ("roll and pitch references led along their rates, r + lead r_dot (a feedforward); "
+                              "0: as given [s]", (0.0, 1.0), False),
     "yaw_reference_limits": ("yaw reference followed within [rate [rad/s], acceleration [rad/s^2]]; 0, 0: as "
                              "given", None, False),
     "yaw_preview": ("the yaw limiter's plan over the horizon as the stage references (needs "

@@ -226,6 +226,33 @@ def test_yaw_reference_waits_for_a_vehicle_that_lags(vehicle):
     assert free._yaw_state[0] == pytest.approx(1.5, abs=1e-9)   # 4 s: at up to 0.8 rad/s it arrives
 
 
+def test_tilt_reference_lead_flies_the_reference_ahead_along_its_rates(vehicle):
+    """tilt_reference_lead_s: a roll and pitch reference with rates is flown as the reference
+    lead * rate ahead (the yaw and altitude as given), and a reference at rest as given."""
+    import dataclasses
+
+    led_settings = dataclasses.replace(FLIGHT, tilt_reference_lead_s=0.07)
+    plain_settings = dataclasses.replace(FLIGHT, tilt_reference_lead_s=0.0)
+
+    def first_command(settings, r):
+        ctl = MpcController(vehicle, settings, SolverSettings(), PROFILES["flight"][2])
+        return ctl.step(np.array([0.1, 0.2, -0.05, 0.0, 0.3, 0.1, 5.0, 0.2]), r).mv
+
+    r = np.array([0.3, 1.0, -0.2, -0.5, 0.4, 0.2, 5.5, 0.3])
+    ahead = r.copy()
+    ahead[0] += 0.07 * 1.0
+    ahead[2] += 0.07 * -0.5
+    led = first_command(led_settings, r)
+    assert np.allclose(led, first_command(plain_settings, ahead), rtol=1e-12, atol=1e-9)
+    assert np.abs(led - first_command(plain_settings, r)).max() > 1.0       # [(RPS)^2]: it moved the command
+    at_rest = r.copy()
+    at_rest[[1, 3]] = 0.0
+    assert np.allclose(first_command(led_settings, at_rest), first_command(plain_settings, at_rest),
+                       rtol=1e-12, atol=1e-9)
+    with pytest.raises(ValueError, match="tilt_reference_lead_s"):
+        dataclasses.replace(FLIGHT, tilt_reference_lead_s=-0.01).validate()
+
+
 def test_linear_law_equals_the_controller_near_hover(vehicle):
     """The unconstrained first move closed through the observer (linear_law.py) against the
     controller itself on a small excursion where no row is active. The yaw reference limiter

@@ -328,8 +328,12 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
         r[i] = r_in[i];
     }
     x[4] = r[4] + remainder(x[4] - r[4], TWO_PI);
-    /* phase 2: the reference (landed phase, yaw limiter, lift-limited tilt, target calculation) */
+    /* phase 2: the reference (landed phase, tilt lead, yaw limiter, lift-limited tilt, target calculation) */
     if (SMPC_TAKEOFF_ALTITUDE_M > 0) landed_phase(ctx, x, r);
+    if (SMPC_TILT_LEAD_S > 0) { /* the tilt references led along their rates (a feedforward) */
+        r[0] += SMPC_TILT_LEAD_S * r[1];
+        r[2] += SMPC_TILT_LEAD_S * r[3];
+    }
     if (SMPC_YAW_RATE_LIMIT > 0) yaw_limiter(ctx, x, r);
     limits[0] = limits[1] = SMPC_MAX_TILT_RAD;
     if (SMPC_HAS_LIFT_LIMIT) {
