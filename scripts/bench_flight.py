@@ -58,8 +58,8 @@ ABLATION = {
     "observer vertical random walk 32x (the last profile's)": {"observer_disturbance_std": [0.5, 0.5, 0.5, 16.0]},
     "paper weights": {"state_weights": [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5], "input_rate_weight": 1.0},
     "paper profile": {"profile": "paper"},
-    # not a cause but the trade-off behind KNOWN_GAPS: a heavier roll weight brings the 0.5 rad roll
-    # closer and loses a period of the delay margin (a roll limit cycle at 3 periods)
+    # not a cause but the trade-off behind KNOWN_GAPS: a heavier roll weight loses a period of the
+    # delay margin (a roll limit cycle at 3 periods)
     "what-if: roll weight 14 -> 40": {"state_weights": [40.0, *FLIGHT_SETTINGS.state_weights[1:]]},
 }
 
@@ -127,10 +127,11 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 # (lag_compensation_steps 2) plans the first move for the state two periods ahead, which brakes
 # the tilt earlier: the price of flying with 3 periods of command delay on every sampled vehicle
 # (scripts/campaigns/delay_sweep.yaml). Every pitch figure is at or better than the PID's. The
-# roll weight is what the delay margin allows: 40 instead of 14 settles sooner and flies 2
-# periods of delay instead of 3 (--ablation's "what-if: roll weight 14 -> 40"); a longer tilt
-# lead or holding the yaw until the tilt arrives puts the roll at the band's edge, where 10 ms
-# of lead moves the settling by 0.2 s, and costs the yaw (docs/guide.md).
+# roll weight is what the delay margin allows: 40 instead of 14 flies 2 periods of delay instead
+# of 3 and, with the lead, overshoots the nominal roll 12 % for 0.02 s of settling here
+# (--ablation's "what-if: roll weight 14 -> 40"); a longer tilt lead or holding the yaw until the
+# tilt arrives puts the roll at the band's edge, where 10 ms of lead moves the settling by 0.2 s,
+# and costs the yaw (docs/guide.md).
 KNOWN_GAPS = {(case, "roll", "settling_time_s"): 1.25 for case in ("aggressive_wind", "aggressive_battery")}
 
 

@@ -47,6 +47,7 @@ import numpy as np
 import psutil
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from orchestration.host_steal import host_steal, read_cpu_times, steal_over
 from orchestration.runner import Orchestrator, RunError, Scheduling
 from orchestration.scenario import load
 from sixton_tools.run_data import load_run
@@ -153,48 +154,6 @@ def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path,
     return result, time.monotonic() - started, rows, sampler.per_label(), load_run(result.bag_dir), floor
 
 
-def read_cpu_times(path: str = "/proc/stat") -> np.ndarray:
-    """Per CPU [steal, idle] [s] since boot, the kernel's accounting (USER_HZ ticks): steal is time
-    the host ran something else while this vCPU had work, the VM's preemption seen from inside.
-    NaN where the file cannot be read (no /proc)."""
-    rows = []
-    try:
-        with open(path, "rb") as f:
-            f.readline()                                 # the all-CPU line
-            for line in f:
-                if not line.startswith(b"cpu"):
-                    break
-                fields = line.split()
-                rows.append((int(fields[8]) if len(fields) > 8 else 0, int(fields[4])))
-    except OSError:
-        return np.full((os.cpu_count() or 1, 2), np.nan)
-    return np.array(rows, dtype=float) / os.sysconf("SC_CLK_TCK")
-
-
-def host_steal(stamps: np.ndarray, cpu_times: np.ndarray, window: tuple[float, float], cpus: list[int],
-               missed: np.ndarray, before_s: float = 2 * PERIOD_S, after_s: float = PERIOD_S) -> dict:
-    """The host's steal over ``window`` (t0, t1) [perf_counter s] on ``cpus`` from cpu_times
-    (read_cpu_times) sampled at ``stamps``: its share of those CPUs' runnable time (steal + busy),
-    the share of ticks with steal within [t - before_s, t + after_s], and how many of the stack's
-    misses at times ``missed`` have steal there (the host's, or at least not only the stack's)."""
-    inside = (stamps >= window[0]) & (stamps <= window[1])
-    if inside.sum() < 2 or not np.isfinite(cpu_times).all():
-        return {"control_steal_pct": float("nan"), "steal_tick_share_pct": float("nan"), "misses_at_steal": 0}
-    t, times = stamps[inside], cpu_times[inside][:, cpus, :]
-    steal, idle = times[-1, :, 0] - times[0, :, 0], times[-1, :, 1] - times[0, :, 1]
-    runnable = len(cpus) * (t[-1] - t[0]) - float(np.sum(idle))
-    total = times[:, :, 0].sum(axis=1)                   # cumulative steal of those CPUs [s]
-
-    def stolen(at: np.ndarray) -> np.ndarray:
-        lo = np.clip(np.searchsorted(t, at - before_s, side="right") - 1, 0, len(t) - 1)
-        hi = np.clip(np.searchsorted(t, at + after_s), 0, len(t) - 1)
-        return total[hi] - total[lo] > 0
-
-    return {"control_steal_pct": float(100.0 * np.sum(steal) / runnable) if runnable > 0 else 0.0,
-            "steal_tick_share_pct": float(100.0 * np.mean(stolen(t))),
-            "misses_at_steal": int(np.sum(stolen(np.asarray(missed, dtype=float))))}
-
-
 def machine_floor(duration_s: float) -> dict:
     """A bare loop at the simulator's rate, sleeping to absolute deadlines (as the simulator's
     timer does): period and wake-up lateness, and how often it woke a period or more late."""
@@ -207,11 +166,7 @@ def machine_floor(duration_s: float) -> dict:
         if delay > 0:
             time.sleep(delay)
         wakes[k] = time.perf_counter()
-    times = np.stack([cpu_before, read_cpu_times()])
-    cpus = list(range(times.shape[1]))
-    return {**floor_figures(start, wakes),
-            "steal_pct": host_steal(np.array([start, wakes[-1]]), times, (start, wakes[-1]), cpus,
-                                    np.zeros(0))["control_steal_pct"]}
+    return {**floor_figures(start, wakes), "steal_pct": steal_over(cpu_before, read_cpu_times(), wakes[-1] - start)}
 
 
 FLOOR_PROBE_FIFO_PRIORITY = 60   # above the control path's 50 / 51: the stack cannot delay the probe
@@ -466,16 +421,25 @@ def latency_split(timing: np.ndarray, data, skip_s: float = 2.0) -> dict:
             "transport_wake_p50_ms": pct(rest, 50) * 1e3, "transport_wake_p99_ms": pct(rest, 99) * 1e3}
 
 
+HOST_STEAL_QUIET_PCT = 1.0   # a host stealing less of the control CPU's runnable time is "quiet" here
+
+
 def judge(row: dict, floor_rate_pct: float) -> str:
     """The issue's targets on one run beside the floor of the same run: no misses where the bare
     loop has none (else no higher a rate than its), latency p99 < 2 ms and max < 5 ms. Sets
-    row["misses_met"], row["latency_met"]; returns the verdict as printed."""
+    row["misses_met"], row["latency_met"]; returns the verdict as printed, which names the host's
+    steal where it was not quiet (HOST_STEAL_QUIET_PCT)."""
     row["misses_met"] = bool(row["deadline_misses"] == 0 if floor_rate_pct == 0
                              else row["miss_rate_pct"] <= floor_rate_pct)
     row["latency_met"] = bool(row["latency_p99_ms"] < 2.0 and row["latency_max_ms"] < 5.0)
     if row["misses_met"] and row["latency_met"]:
         return "met"
-    return "WORSE THAN THE TARGETS" + ("" if row["misses_met"] else " (misses above the floor's)")
+    if row["misses_met"]:
+        return "WORSE THAN THE TARGETS"
+    steal = row.get("control_steal_pct", float("nan"))
+    host = (f"; the host stole {steal:.1f} % of the control CPU's runnable time, {row['misses_at_steal']} of the "
+            f"{row['deadline_misses']} misses at steal" if steal >= HOST_STEAL_QUIET_PCT else "")
+    return f"WORSE THAN THE TARGETS (misses above the floor's{host})"
 
 
 def worse_floor(before: dict, after: dict) -> dict:

@@ -11,7 +11,9 @@ commands [periods], the altitude lost and the attitude excursion over the next 5
 takeovers. Goals (issue "Trust"): gap <= 3 periods, altitude lost <= 0.05 m, with a standby,
 and no takeover before the fault (a standby that takes over from a healthy primary is a fault of
 its own). A run with a standby that misses them keeps its run directory (logs, bag) in
-bench_out/standby_missed/<run>.
+bench_out/standby_missed/<run>. Each run also reports the host's steal over it (the kernel's
+steal time as a share of the CPUs' runnable time, orchestration/host_steal.py): a host that
+stalls the primary for 30 ms looks to the standby like a lost primary.
 
   scripts/bench_standby.py [--modes lockstep realtime] [--duration 20] [--at 8]
 
@@ -25,11 +27,13 @@ import json
 import shutil
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import faults
 from orchestration import scenario as scenarios
+from orchestration.host_steal import read_cpu_times, steal_over
 
 GAP_GOAL_PERIODS, ALTITUDE_GOAL_M = 3, 0.05
 
@@ -52,11 +56,13 @@ def main() -> int:
                 for fault in ("kill", "stop"):
                     name = f"{mode}_{fault}_{'standby' if standby else 'alone'}"
                     print(f"[standby] {name} ...", flush=True)
+                    cpu_before, started = read_cpu_times(), time.monotonic()
                     result = faults.fly_with_fault(sc, Path(scratch) / name, fault, args.at, standby,
                                                    progress=lambda _: None)
+                    steal = steal_over(cpu_before, read_cpu_times(), time.monotonic() - started)
                     fig = faults.loss_figures(result.bag_dir, faults.fault_time(result))
                     early = [t for t, _, _ in fig["takeovers"] if t < args.at]
-                    fig.update(mode=mode, fault=fault, standby=standby, respawns=result.respawns,
+                    fig.update(mode=mode, fault=fault, standby=standby, respawns=result.respawns, host_steal_pct=steal,
                                takeover_before_fault=bool(early),
                                meets_goals=bool(fig["gap_periods"] <= GAP_GOAL_PERIODS
                                                 and fig["altitude_lost_m"] <= ALTITUDE_GOAL_M and not early))
@@ -69,16 +75,18 @@ def main() -> int:
                         print(f"  goals missed{why}: the run is kept in {kept}", flush=True)
                     print(f"  gap {fig['gap_periods']} periods, altitude lost {fig['altitude_lost_m']:.3f} m, "
                           f"attitude excursion {fig['attitude_excursion_rad']:.5f} rad, "
-                          f"takeovers {[(round(t, 2), a, b) for t, a, b in fig['takeovers']]}", flush=True)
+                          f"takeovers {[(round(t, 2), a, b) for t, a, b in fig['takeovers']]}, "
+                          f"host steal {steal:.1f} % of the CPUs' runnable time", flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
     report = {"goals": {"gap_periods": GAP_GOAL_PERIODS, "altitude_lost_m": ALTITUDE_GOAL_M},
               "fault_at_s": args.at, "duration_s": args.duration, "window_s": faults.WINDOW_S, "runs": rows}
     (args.out / "standby.json").write_text(json.dumps(report, indent=1))
-    print("\n| mode | fault | standby | gap [periods] | altitude lost [m] | attitude excursion [rad] | goals |")
-    print("|---|---|---|---|---|---|---|")
+    print("\n| mode | fault | standby | gap [periods] | altitude lost [m] | attitude excursion [rad] | "
+          "host steal [%] | goals |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['mode']} | {r['fault']} | {'yes' if r['standby'] else 'no'} | {r['gap_periods']} | "
-              f"{r['altitude_lost_m']:.3f} | {r['attitude_excursion_rad']:.5f} | "
+              f"{r['altitude_lost_m']:.3f} | {r['attitude_excursion_rad']:.5f} | {r['host_steal_pct']:.1f} | "
               f"{'met' if r['meets_goals'] else 'missed'} |")
     print(f"wrote {args.out / 'standby.json'}")
     missed = [r for r in rows if r["standby"] and not r["meets_goals"]]

@@ -391,6 +391,17 @@ def _steal(r) -> str:
     return f"{r['control_steal_pct']:.1f} % / {r['misses_at_steal']}"
 
 
+def _steal_summary(rows) -> str:
+    """The host's steal beside the rows, in words (empty where the rows have no steal figures)."""
+    seen = [r for r in rows if _steal(r) != "-"]
+    if not seen:
+        return ""
+    lo, hi = min(r["control_steal_pct"] for r in seen), max(r["control_steal_pct"] for r in seen)
+    misses, at = sum(r["deadline_misses"] for r in seen), sum(r["misses_at_steal"] for r in seen)
+    return (f" The host stole {lo:.1f}-{hi:.1f} % of the control CPU's runnable time beside the rows (the "
+            f"kernel's steal time); {at} of the rows' {misses} misses had steal within 20 ms before or 10 ms after.")
+
+
 def _lever_verdicts(lv):
     """(lever row, "met" / "**not met**", or None where the lever could not run) per lever."""
     for r in lv["levers"]:
@@ -507,13 +518,15 @@ def standby_section(sb) -> list[str]:
               "gap between fresh commands, the altitude lost and the attitude excursion over the next "
               f"{sb['window_s']:.0f} s. Goals with a standby: gap <= {g['gap_periods']} periods, altitude lost "
               f"<= {g['altitude_lost_m']} m.", "",
+              "Host steal: the kernel's steal time over the run as a share of the CPUs' runnable time (the host "
+              "preempting the VM; a primary stalled 30 ms by it is a lost primary to the standby).", "",
               "| mode | fault | standby | gap [periods] | altitude lost [m] | attitude excursion [rad] | "
-              "takeovers | goals |", "|---|---|---|---|---|---|---|---|"]
+              "takeovers | host steal [%] | goals |", "|---|---|---|---|---|---|---|---|---|"]
     for r in sb["runs"]:
         takes = "; ".join(f"{b} at {t:.2f} s" for t, _, b in r["takeovers"]) or "-"
         lines.append(f"| {r['mode']} | {r['fault']} | {'yes' if r['standby'] else 'no'} | {r['gap_periods']} | "
                      f"{r['altitude_lost_m']:.3f} | {r['attitude_excursion_rad']:.5f} | {takes} | "
-                     f"{'met' if r['meets_goals'] else 'missed'} |")
+                     f"{_num(r.get('host_steal_pct'), '{:.1f}')} | {'met' if r['meets_goals'] else 'missed'} |")
     return [*lines, ""]
 
 
@@ -653,7 +666,7 @@ def readme_realtime_block(lv, soak=None) -> str:
     rows = [f"This VM in that run: a bare 100 Hz loop woke a period late {late} times in {fb['steps'] + fa['steps']} "
             "ticks before and after the levers"
             + (f", {sum(b['deadline_misses'] for b in beside)} times in {sum(b['steps'] for b in beside)} beside them"
-               if beside else "") + ".", "",
+               if beside else "") + "." + _steal_summary(lv["levers"]), "",
             "| scheduling (MPC, recorder on) | misses | floor beside | host steal / misses at steal | "
             "latency p99 / max [ms] | targets |",
             "|---|---|---|---|---|---|"]

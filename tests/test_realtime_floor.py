@@ -77,6 +77,12 @@ def test_a_run_is_judged_against_the_floor_beside_it():
     row = {"deadline_misses": 2, "miss_rate_pct": 0.05, "latency_p99_ms": 1.5, "latency_max_ms": 4.0}
     assert bench_realtime.judge(dict(row), 0.0).startswith("WORSE")   # a quiet floor: misses are the stack's
     assert bench_realtime.judge(dict(row), 0.05) == "met"
+    # a host that steals is named in the verdict, which stays a miss
+    stolen = {**row, "control_steal_pct": 40.0, "misses_at_steal": 2}
+    assert bench_realtime.judge(dict(stolen), 0.0) == ("WORSE THAN THE TARGETS (misses above the floor's; the host "
+                                                       "stole 40.0 % of the control CPU's runnable time, 2 of the 2 "
+                                                       "misses at steal)")
+    assert bench_realtime.judge(dict(stolen), 0.05) == "met"
 
 
 def test_the_hosts_steal_is_set_beside_the_misses_on_the_control_cpu():
@@ -100,3 +106,13 @@ def test_the_hosts_steal_is_set_beside_the_misses_on_the_control_cpu():
     assert bench_realtime.host_steal(stamps, times, (100.0, 103.0), [1], missed)["misses_at_steal"] == 0
     blind = bench_realtime.host_steal(stamps, np.full_like(times, np.nan), (100.0, 110.0), [1], missed)
     assert np.isnan(blind["control_steal_pct"]) and blind["misses_at_steal"] == 0
+
+
+def test_steal_over_a_run_is_a_share_of_the_cpus_runnable_time():
+    from orchestration.host_steal import steal_over
+
+    before = np.array([[1.0, 100.0], [2.0, 200.0]])          # [steal, idle] [s] per CPU
+    after = np.array([[1.5, 108.0], [2.5, 206.0]])           # 10 s later: 1 s stolen, 14 s idle
+    assert steal_over(before, after, 10.0) == pytest.approx(100 * 1.0 / (20.0 - 14.0))
+    assert np.isnan(steal_over(np.full_like(before, np.nan), after, 10.0))
+    assert steal_over(before, before, 10.0) == 0.0

@@ -129,8 +129,8 @@ FLIGHT_SETTINGS = MpcSettings(
     yaw_preview=True,
     yaw_reference_lead_rad=0.1,
     # and the roll and pitch the plan's yaw rate moves through W(eta) as the turn speeds up: the
-    # 0.5 rad cases' roll settles in 0.87 s instead of 0.92, the nominal's in 0.60 s instead of
-    # 0.67 (scripts/bench_flight.py --ablation)
+    # 0.5 rad cases' roll settles in 0.80 s instead of 0.86, the nominal's in 0.46 s instead of
+    # 0.65 (scripts/bench_flight.py --ablation)
     yaw_preview_drift=True,
     # the QP starts from the state two periods ahead (the last command held): the rotors' 20 ms
     # lag as dead time. Without it the two-move law flew with 2 periods of extra command delay on
