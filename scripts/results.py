@@ -398,8 +398,11 @@ def _steal_summary(rows) -> str:
         return ""
     lo, hi = min(r["control_steal_pct"] for r in seen), max(r["control_steal_pct"] for r in seen)
     misses, at = sum(r["deadline_misses"] for r in seen), sum(r["misses_at_steal"] for r in seen)
+    ticks = [r["floor_beside"]["steal_tick_share_pct"] for r in seen if "steal_tick_share_pct" in r["floor_beside"]]
+    share = f" (as were {min(ticks):.0f}-{max(ticks):.0f} % of all ticks)" if ticks else ""
     return (f" The host stole {lo:.1f}-{hi:.1f} % of the control CPU's runnable time beside the rows (the "
-            f"kernel's steal time); {at} of the rows' {misses} misses had steal within 20 ms before or 10 ms after.")
+            f"kernel's steal time); {at} of the rows' {misses} misses had steal within 20 ms before or 10 ms "
+            f"after{share}.")
 
 
 def _lever_verdicts(lv):
