@@ -148,8 +148,7 @@ def fly(name: str, controller: str, mode: str, duration_s: float, out_dir: Path,
     rows = read_timing(timing)
     if floor is not None:
         start, wakes, fifo, cpu_times = floor
-        # pinned, the control path runs on the last CPU (Scheduling.apply); else on any
-        control = [sorted(os.sched_getaffinity(0))[-1]] if scheduling is not None and scheduling.pin else None
+        control = list(scheduling.control_cpus()) if scheduling is not None and scheduling.pin else None
         floor = floor_beside_flight(start, wakes, fifo, rows, read_timing_origin(timing), cpu_times, control)
     return result, time.monotonic() - started, rows, sampler.per_label(), load_run(result.bag_dir), floor
 
@@ -238,18 +237,23 @@ def floor_beside_flight(start: float, wakes: np.ndarray, fifo: bool, timing: np.
            **stack_misses_at_floor_stalls(timing, origin_s, stalls)}
     if cpu_times is not None:
         cpus = control_cpus if control_cpus is not None else list(range(cpu_times.shape[1]))
-        missed = wall[first_answer:][~np.isfinite(timing[first_answer:, 2])]
-        out.update(host_steal(wakes, cpu_times, window, cpus, missed), control_cpus=cpus)
+        out.update(host_steal(wakes, cpu_times, window, cpus, missed_times(timing, origin_s)), control_cpus=cpus)
     return out
+
+
+def missed_times(timing: np.ndarray, origin_s: float) -> np.ndarray:
+    """The wall times [perf_counter s] of the stack's deadline misses: the simulator's steps
+    without a fresh command, from its first answered step on."""
+    wall, latency = timing[:, 1] + origin_s, timing[:, 2]
+    first_answer = int(np.argmax(np.isfinite(latency)))
+    return wall[first_answer:][~np.isfinite(latency[first_answer:])]
 
 
 def stack_misses_at_floor_stalls(timing: np.ndarray, origin_s: float, stall_times: np.ndarray,
                                  window_s: float = 2 * PERIOD_S) -> dict:
     """How many of the stack's deadline misses (steps without a fresh command) fall within
     window_s of a stall of the floor probe beside it: misses the host explains."""
-    wall, latency = timing[:, 1] + origin_s, timing[:, 2]
-    first_answer = int(np.argmax(np.isfinite(latency)))
-    missed = wall[first_answer:][~np.isfinite(latency[first_answer:])]
+    missed = missed_times(timing, origin_s)
     near = [bool(stall_times.size) and float(np.min(np.abs(stall_times - t))) <= window_s for t in missed]
     return {"stack_misses": int(missed.size), "stack_misses_at_floor_stalls": int(sum(near))}
 

@@ -385,7 +385,7 @@ def soak_floor(soak) -> tuple[dict, str]:
 
 
 def _steal(r) -> str:
-    """A run's host steal on the control CPU(s) and its misses at steal (bench_realtime.host_steal)."""
+    """A run's host steal on the control CPU(s) and its misses at steal (orchestration/host_steal.py)."""
     if not isinstance(r.get("control_steal_pct"), float) or math.isnan(r["control_steal_pct"]):
         return "-"
     return f"{r['control_steal_pct']:.1f} % / {r['misses_at_steal']}"

@@ -38,8 +38,6 @@ def host_steal(stamps: np.ndarray, cpu_times: np.ndarray, window: tuple[float, f
     if inside.sum() < 2 or not np.isfinite(cpu_times).all():
         return {"control_steal_pct": float("nan"), "steal_tick_share_pct": float("nan"), "misses_at_steal": 0}
     t, times = stamps[inside], cpu_times[inside][:, cpus, :]
-    steal, idle = times[-1, :, 0] - times[0, :, 0], times[-1, :, 1] - times[0, :, 1]
-    runnable = len(cpus) * (t[-1] - t[0]) - float(np.sum(idle))
     total = times[:, :, 0].sum(axis=1)                   # cumulative steal of those CPUs [s]
 
     def stolen(at: np.ndarray) -> np.ndarray:
@@ -47,7 +45,7 @@ def host_steal(stamps: np.ndarray, cpu_times: np.ndarray, window: tuple[float, f
         hi = np.clip(np.searchsorted(t, at + after_s), 0, len(t) - 1)
         return total[hi] - total[lo] > 0
 
-    return {"control_steal_pct": float(100.0 * np.sum(steal) / runnable) if runnable > 0 else 0.0,
+    return {"control_steal_pct": steal_over(times[0], times[-1], t[-1] - t[0]),
             "steal_tick_share_pct": float(100.0 * np.mean(stolen(t))),
             "misses_at_steal": int(np.sum(stolen(np.asarray(missed, dtype=float))))}
 

@@ -103,6 +103,10 @@ class Scheduling:
         if self.pin and len(os.sched_getaffinity(0)) < 2:
             raise RunError("scheduling pin needs at least 2 CPUs available to this process")
 
+    def control_cpus(self) -> tuple[int, ...]:
+        """The CPUs the control path is pinned to: the last one available; () when not pinned."""
+        return (sorted(os.sched_getaffinity(0))[-1],) if self.pin else ()
+
     def apply(self, spec: NodeSpec) -> NodeSpec:
         """``spec`` with this scheduling (the simulator one priority above the controllers)."""
         from dataclasses import replace
@@ -115,7 +119,7 @@ class Scheduling:
                            parameters={**spec.parameters, **batched})
         if spec.label in CONTROL_PATH:
             priority = self.fifo_priority + (1 if spec.label == "sim" and self.fifo_priority else 0)
-            return replace(spec, fifo_priority=priority, cpus=(cpus[-1],) if self.pin else ())
+            return replace(spec, fifo_priority=priority, cpus=self.control_cpus())
         return spec
 
 
