@@ -54,12 +54,16 @@ ABLATION = {
     "without tilt reference lead": {"tilt_reference_lead_s": 0.0},
     "yawing on the gear": {"takeoff_hold_heading": False},
     "soft rows at the first stages": {"soft_stages": "first"},
-    "paper observer": {"observer_disturbance_std": [0.5, 0.5, 0.5, 0.5]},
-    "observer vertical random walk 32x (the last profile's)": {"observer_disturbance_std": [0.5, 0.5, 0.5, 16.0]},
+    "without the observer's rotor model": {"observer_motor_lag": False},
+    "without the rotor model, vertical random walk 16x (the last profile)": {
+        "observer_motor_lag": False, "observer_disturbance_std": [0.5, 0.5, 0.5, 8.0]},
+    "observer vertical random walk 16x": {"observer_disturbance_std": [0.5, 0.5, 0.5, 8.0]},
+    "paper observer": {"observer_disturbance_std": [0.5, 0.5, 0.5, 0.5], "observer_motor_lag": False},
+    "observer vertical random walk 32x": {"observer_disturbance_std": [0.5, 0.5, 0.5, 16.0]},
     "paper weights": {"state_weights": [10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5], "input_rate_weight": 1.0},
     "paper profile": {"profile": "paper"},
-    # not a cause but the trade-off behind KNOWN_GAPS: a heavier roll weight loses a period of the
-    # delay margin (a roll limit cycle at 3 periods)
+    # not a cause but a trade-off: a heavier roll weight loses a period of the delay margin (a
+    # roll limit cycle at 3 periods)
     "what-if: roll weight 14 -> 40": {"state_weights": [40.0, *FLIGHT_SETTINGS.state_weights[1:]]},
 }
 
@@ -118,21 +122,16 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 
 
 # Where the flight profile does not (yet) meet a target, measured and stated rather than hidden:
-# (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept.
-# Roll settling in the 0.5 rad cases (0.80 s against the PID's 0.66 s; the IAE, 0.193 against
-# 0.214, is met since the tilt reference lead): the roll stalls at 0.484-0.488 from 0.6 to 0.75 s,
-# just short of the 2 % band (0.49), while the yaw turn starts, which moves the Euler roll through
-# W(eta) at pitch -0.5 (yaw_preview_drift predicts the part the limiter's plan brings) and the upper rotors sit at
-# their limit for the climb (--anatomy takes the set-point apart). The lag compensation
-# (lag_compensation_steps 2) plans the first move for the state two periods ahead, which brakes
-# the tilt earlier: the price of flying with 3 periods of command delay on every sampled vehicle
-# (scripts/campaigns/delay_sweep.yaml). Every pitch figure is at or better than the PID's. The
-# roll weight is what the delay margin allows: 40 instead of 14 flies 2 periods of delay instead
-# of 3 and, with the lead, overshoots the nominal roll 12 % for 0.02 s of settling here
-# (--ablation's "what-if: roll weight 14 -> 40"); a longer tilt lead or holding the yaw until the
-# tilt arrives puts the roll at the band's edge, where 10 ms of lead moves the settling by 0.2 s,
-# and costs the yaw (docs/guide.md).
-KNOWN_GAPS = {(case, "roll", "settling_time_s"): 1.25 for case in ("aggressive_wind", "aggressive_battery")}
+# (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept. Empty
+# since the observer's rotor model (observer_motor_lag): the last entry was the roll settling of
+# the 0.5 rad cases (0.80 s against the PID's 0.66 s), where the roll stalled 0.012 rad short of
+# its 2 % band for 0.2 s because the observer had read the rotors' lag while the tilt braked as
+# a disturbance of 0.8 rad/s^2 that the prediction then carried (--ablation's "without the
+# observer's rotor model" row). The trade-offs behind the rest of the profile stay: the roll
+# weight is what the delay margin allows (--ablation's "what-if: roll weight 14 -> 40": 2
+# periods of delay instead of 3), the lag compensation brakes the tilt earlier (the price of 3
+# periods of command delay on every sampled vehicle, scripts/campaigns/delay_sweep.yaml).
+KNOWN_GAPS: dict = {}
 
 
 def target_misses(case: str, flight: dict, pid: dict, paper: dict) -> list[dict]:

@@ -7,9 +7,9 @@ scenario (nominal, wind, battery and the aggressive variants) the flight profile
 most 5 % per channel, settles (2 % band) and integrates its error (IAE) no worse than the PID,
 violates no hard limit and rejects the wind and the battery drop no worse than the paper
 profile. Margins: settling and IAE within 2 % of the PID's (the report's 10 ms grid), the
-disturbance deviation within 2 % (or 1 mm) of the paper profile's. Where the profile misses a
-target today (roll settling and IAE in the 0.5 rad cases) the miss is listed in
-bench_flight.KNOWN_GAPS with the ratio to the PID that is accepted, and asserted against it.
+disturbance deviation within 2 % (or 1 mm) of the paper profile's. A target the profile missed
+would be listed in bench_flight.KNOWN_GAPS with the ratio to the PID that is accepted, and
+asserted against it; none is listed today.
 
 On the stress scenarios (envelope_*) the MPC never touches the ground after take-off and holds
 |roll|, |pitch| <= pi/4 + 0.02 rad while the set-point asks for more.
@@ -48,6 +48,32 @@ def test_flight_profile_meets_its_targets_against_the_pid(vehicle, case):
         assert m["value"] <= m["known_gap"] * m["bound"], m
     assert flight["hard_limit_violation"] == 0
     assert flight["envelope"]["ground_contacts"] == 0
+
+
+def test_the_observers_rotor_model_keeps_the_motor_lag_out_of_the_disturbance(vehicle):
+    """observer_motor_lag (the flight profile's): while the 0.5 rad tilt starts and brakes, the
+    disturbance estimate of roll and pitch stays small; without the rotor model the observer
+    reads the rotors' lag as a disturbance of +-0.8 rad/s^2 (the stall that made the roll settle
+    in 0.80 s, bench_flight.py --ablation)."""
+    import dataclasses
+
+    from orchestration import inprocess
+
+    scenario = dataclasses.replace(scenarios.load("aggressive_wind_mpc"), duration_s=1.2)
+    largest = {}
+    for motor_lag in (True, False):
+        law = inprocess.build_law(scenario, vehicle, {"observer_motor_lag": motor_lag})
+        step, seen = law.step, []
+
+        def recording(x, r, battery_voltage_v=None, step=step, seen=seen):
+            result = step(x, r, battery_voltage_v=battery_voltage_v)
+            seen.append(abs(result.disturbance[:2]).max())
+            return result
+
+        law.step = recording
+        inprocess.fly(scenario, vehicle=vehicle, law=law)
+        largest[motor_lag] = max(seen)
+    assert largest[True] < 0.3 < 0.5 < largest[False], largest
 
 
 def test_the_paper_profile_still_flies_the_papers_formulation(vehicle):

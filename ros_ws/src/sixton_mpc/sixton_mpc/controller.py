@@ -90,6 +90,19 @@ class ObserverSettings:
     enabled: bool = True
     disturbance_std: tuple = (0.5, 0.5, 0.5, 0.5)    # per step [rad/s^2 or m/s^2]
     measurement_std: float = 0.01                     # per state [rad, rad/s, m, m/s]
+    # predict with the thrust the rotors deliver, not the one commanded: each rotor's speed follows
+    # its command with the vehicle's motor time constant (motor_lag_weights). Off, the observer
+    # reads the lag of every fast command change as a disturbance and the prediction carries it
+    motor_lag: bool = False
+
+
+def motor_lag_weights(time_constant_s: float, sample_time_s: float) -> tuple[float, float, float]:
+    """(a, w1, w2) of a rotor speed s that follows a held command c with the time constant tau
+    (the simulator's and the ESC's first-order lag, on the speed): over one period Ts from s0,
+    s(Ts) = c + a (s0 - c), and the period's mean of s^2 (the thrust) is c^2 + 2 w1 c e + w2 e^2
+    with e = s0 - c. Dimensionless; speeds in any one unit (sqrt of MV here)."""
+    a = math.exp(-sample_time_s / time_constant_s)
+    return a, time_constant_s / sample_time_s * (1 - a), time_constant_s / (2 * sample_time_s) * (1 - a * a)
 
 
 # The two named profiles (README, "MPC profiles"; scripts/bench_flight.py measures each change).
@@ -171,11 +184,16 @@ FLIGHT_SETTINGS = MpcSettings(
     feasible_target=True,             # and aim at that tilt, not beyond it
     descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
 )
-# the observer's vertical disturbance random walk 16x the paper profile's: the wind gust's
-# altitude error near the paper profile's (scripts/bench_flight.py, disturbance window); 32x
-# made the altitude loop the first to lose stability under command delay (a 4 Hz h_dot mode,
-# scripts/bench_margins.py)
-FLIGHT_OBSERVER = ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 8.0))
+# the observer predicts with the rotors' lag (motor_lag): without it the 0.5 rad cases' roll
+# disturbance estimate swings +-0.8 rad/s^2 while the tilt starts and brakes, the prediction
+# carries that after the lag is over and the roll stalls 0.012 rad short of its band for 0.2 s
+# (settling 0.80 s against 0.61 s with it; scripts/bench_flight.py --ablation). Its vertical
+# disturbance random walk is 20x the paper profile's: the wind gust's altitude error near the
+# paper profile's (scripts/bench_flight.py, disturbance window; with the lag modelled the observer
+# no longer takes the collective's lag for a disturbance, which had sped its response: 16x left
+# 2.6 mm against 1.4 mm); 32x (without the lag model) made the altitude loop the first to lose
+# stability under command delay (a 4 Hz h_dot mode, scripts/bench_margins.py)
+FLIGHT_OBSERVER = ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 10.0), motor_lag=True)
 PROFILES = {"paper": (MpcSettings(), SolverSettings(), ObserverSettings()),
             # variable scaling on: with the flight profile's rows it lowers GPAD's p99 on the stress
             # scenarios (scripts/bench_flight.py's iteration columns)
@@ -289,6 +307,25 @@ class MpcController:
         self._L = P @ C.T @ np.linalg.inv(C @ P @ C.T + R)
         self._C = C
         assert self._L.shape == (n, N_X)
+        self._motor_lag = (motor_lag_weights(self._vehicle.motor_time_constant_s, self.settings.sample_time_s)
+                           if self._observer.motor_lag else None)
+
+    @property
+    def motor_lag(self) -> tuple[float, float, float] | None:
+        """motor_lag_weights of the observer's rotor model (ObserverSettings.motor_lag), or None."""
+        return self._motor_lag
+
+    def _acting_input(self) -> np.ndarray:
+        """The normalised input the plant got over the last period: u_prev itself, or with
+        ObserverSettings.motor_lag the mean thrust of rotors whose speed (sqrt(MV) here: the
+        battery's gain cancels) follows u_prev's from where the model left it."""
+        if self._motor_lag is None:
+            return self.u_prev
+        a, w1, w2 = self._motor_lag
+        command = np.sqrt(self.model.mv_from_normalised(self.u_prev))   # u_prev is within the hard limits
+        e = self._rotor_speed - command
+        self._rotor_speed = command + a * e
+        return self.model.normalised_from_mv(command * command + 2 * w1 * command * e + w2 * e * e)
 
     @property
     def gpad_solver(self):
@@ -328,8 +365,10 @@ class MpcController:
             return known.copy()
         if self._xa is None:
             self._xa = np.concatenate([x, np.zeros(4)])
+            # the rotors at the last command's speed [sqrt(MV)]
+            self._rotor_speed = np.sqrt(self.model.mv_from_normalised(self.u_prev))
         else:
-            pred = self._Aa @ self._xa + self._Ba @ self.u_prev
+            pred = self._Aa @ self._xa + self._Ba @ self._acting_input()
             pred[:N_X] += self.model.E @ known_prev
             pred[[0, 2, 4]] += self.settings.sample_time_s * drift_prev
             self._xa = pred + self._L @ (x - self._C @ pred)

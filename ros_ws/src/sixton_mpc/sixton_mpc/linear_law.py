@@ -22,7 +22,9 @@ from .formulation import N_U, N_X
 @dataclass(frozen=True)
 class LinearLaw:
     """q+ = A q + B y, u = C q + D y (y: the measured state, u: the command, positive feedback
-    convention: u = K(z) y). q = [observer state (12); previous input (6)] with the observer on."""
+    convention: u = K(z) y). q = [observer state (12); previous input (6)] with the observer on,
+    and [...; the observer's rotor model (6)] with its motor lag (linearised: the rotor's mean
+    thrust over a period (1 - w1) u_prev + w1 rho, then rho+ = a rho + (1 - a) u_prev)."""
 
     A: np.ndarray
     B: np.ndarray
@@ -59,10 +61,17 @@ def mpc_linear_law(controller) -> LinearLaw:
     S = np.zeros((4, n))
     S[:, N_X:] = np.eye(4)
     KdS = K_d @ S
-    A = np.block([[M, N], [KdS @ M, KdS @ N + K_u]])
-    B = np.vstack([L, K_x + KdS @ L])
-    Cq = np.hstack([KdS @ M, KdS @ N + K_u])
     D = K_x + KdS @ L
+    if controller.motor_lag is None:
+        A = np.block([[M, N], [KdS @ M, KdS @ N + K_u]])
+        B = np.vstack([L, D])
+        Cq = np.hstack([KdS @ M, KdS @ N + K_u])
+        return LinearLaw(A=A, B=B, C=Cq, D=D, sample_time_s=ts)
+    a, w1, _ = controller.motor_lag   # w2 multiplies a second-order term
+    N_u, N_rho, eye = N * (1 - w1), N * w1, np.eye(N_U)
+    Cq = np.hstack([KdS @ M, KdS @ N_u + K_u, KdS @ N_rho])
+    A = np.vstack([np.hstack([M, N_u, N_rho]), Cq, np.hstack([np.zeros((N_U, n)), (1 - a) * eye, a * eye])])
+    B = np.vstack([L, D, np.zeros((N_U, D.shape[1]))])
     return LinearLaw(A=A, B=B, C=Cq, D=D, sample_time_s=ts)
 
 

@@ -95,6 +95,8 @@ OBSERVER_FIELDS = {
                                  "vertical [m/s^2]", None, False),
     "observer_measurement_std": ("observer: measurement noise std per state [rad, rad/s, m, m/s]", (1e-9, 10.0),
                                  False),
+    "observer_motor_lag": ("observer predicts with the rotors' speed lag (the vehicle's motor time constant [s])",
+                           None, False),
 }
 _UNITS = "[rad, rad/s, rad, rad/s, rad, rad/s, m, m/s]"
 ENVELOPE_FIELDS = {

@@ -268,7 +268,7 @@ def test_linear_law_equals_the_controller_near_hover(vehicle):
     r = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])
     q = None
     for _ in range(40):
-        y = r + rng.normal(size=8) * 1e-5   # small: the kinematics' terms are of second order
+        y = r + rng.normal(size=8) * 1e-6   # small: the kinematics' and the rotor model's terms are of second order
         u_ctl = ctl.model.normalised_from_mv(ctl.step(y, r).mv)
         if q is None:  # the observer starts at the first state with d = 0, u_prev = 0
             q = np.concatenate([y, np.zeros(4), np.zeros(6)])
@@ -278,7 +278,9 @@ def test_linear_law_equals_the_controller_near_hover(vehicle):
 
             K_x, _, _ = first_move_gains(ctl)
             u_lin = K_x @ (y - r)
-            q = np.concatenate([xa, u_lin])
+            # and the observer's rotor model (the flight profile's motor_lag) where u_prev was: 0
+            assert ctl.motor_lag is not None
+            q = np.concatenate([xa, u_lin, np.zeros(6)])
         else:
             dev = y - r
             q_dev = q.copy()

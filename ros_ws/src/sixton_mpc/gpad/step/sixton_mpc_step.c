@@ -265,9 +265,23 @@ static void body_terms(double x[N_X], double r[N_X], double known[4], double dri
 
 /* ---- Disturbance observer (MpcController._observe) ----------------------------------------- */
 
+/* The normalised input the plant got over the last period (MpcController._acting_input): u_prev,
+ * or with the rotor model the mean thrust of rotors whose speed follows u_prev's. */
+static void acting_input(sixton_mpc_context *ctx, double u[N_U]) {
+    int i;
+    for (i = 0; i < N_U; ++i) {
+        const double command = sqrt(max2(0.0, SMPC_MV_TRIM[i] + SMPC_MV_HALF[i] * ctx->u_prev[i]));
+        const double e = ctx->rotor_speed[i] - command;
+        ctx->rotor_speed[i] = command + SMPC_MOTOR_A * e;
+        u[i] = SMPC_MOTOR_LAG ? (command * command + 2 * SMPC_MOTOR_W1 * command * e + SMPC_MOTOR_W2 * e * e -
+                                 SMPC_MV_TRIM[i]) / SMPC_MV_HALF[i]
+                              : ctx->u_prev[i];
+    }
+}
+
 static void observe(sixton_mpc_context *ctx, const double x[N_X], const double known[4], const double drift[3],
                     double d[4]) {
-    double known_prev[4], drift_prev[3], pred[N_A], innovation[N_X];
+    double known_prev[4], drift_prev[3], pred[N_A], innovation[N_X], u[N_U];
     int i;
     for (i = 0; i < 4; ++i) known_prev[i] = ctx->known[i];
     for (i = 0; i < 3; ++i) drift_prev[i] = ctx->angle_drift[i];
@@ -280,11 +294,14 @@ static void observe(sixton_mpc_context *ctx, const double x[N_X], const double k
     if (!ctx->xa_valid) {
         for (i = 0; i < N_X; ++i) ctx->xa[i] = x[i];
         for (i = N_X; i < N_A; ++i) ctx->xa[i] = 0;
+        for (i = 0; i < N_U; ++i) /* the rotors at the last command's speed */
+            ctx->rotor_speed[i] = sqrt(max2(0.0, SMPC_MV_TRIM[i] + SMPC_MV_HALF[i] * ctx->u_prev[i]));
         ctx->xa_valid = 1;
     } else {
+        acting_input(ctx, u);
         for (i = 0; i < N_A; ++i) pred[i] = 0;
         add_mat_vec(pred, SMPC_OBS_A, ctx->xa, N_A, N_A);
-        add_mat_vec(pred, SMPC_OBS_B, ctx->u_prev, N_A, N_U);
+        add_mat_vec(pred, SMPC_OBS_B, u, N_A, N_U);
         add_mat_vec(pred, SMPC_MODEL_E, known_prev, N_X, 4);
         pred[0] += SMPC_TS * drift_prev[0];
         pred[2] += SMPC_TS * drift_prev[1];

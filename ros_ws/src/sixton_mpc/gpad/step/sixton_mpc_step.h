@@ -68,6 +68,7 @@ typedef struct {
     double u_prev[SIXTON_MPC_N_MV];  /* normalised command applied in the last step */
     double xa[SIXTON_MPC_N_AUG];     /* observer estimate [x; d] */
     int xa_valid;                    /* 0: the next step starts the observer at the measured state */
+    double rotor_speed[SIXTON_MPC_N_MV]; /* the observer's rotor model: speeds [sqrt(MV)] */
     double known[4];                 /* eq. 4's acceleration drift of the last step */
     double angle_drift[3];           /* and its angle drift [rad/s] */
     double released_tilt[2];         /* tilt references returning after lift-off [rad] */
