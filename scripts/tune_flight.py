@@ -107,7 +107,8 @@ def mutate(start: dict, rng: random.Random) -> dict:
         elif knob == "tilt_reference_lead_s":
             out[knob] = rng.choice([0.0, 0.03, 0.05, 0.07, 0.09])
         elif knob == "acceleration_limits":
-            out[knob] = [0.0, 0.0, rng.choice([1.75, 2.0, 2.5, 3.0]), rng.choice([2.5, 3.0, 3.5, 4.0])]
+            # yaw: the rotors give at most 1.65 / 2.23 rad/s^2 (condense refuses a limit that cannot bind)
+            out[knob] = [0.0, 0.0, rng.choice([0.0, 1.0, 1.2, 1.4]), rng.choice([2.5, 3.0, 3.5, 4.0])]
         elif knob == "lag_compensation_steps":
             out[knob] = rng.choice([0, 1, 2, 3])
         else:

@@ -123,9 +123,12 @@ FLIGHT_SETTINGS = MpcSettings(
     # body rates as the rate states, the rest of the rigid-body kinematics as eq. 4's f: a yaw turn
     # while tilted moves roll and pitch, pitching while rolled moves the heading
     kinematics="body",
-    # priorities under saturation: yaw and climb may take only part of the rotors' range, the rest
-    # stays for roll and pitch (a climb or a yaw turn with every rotor at a limit cannot tilt)
-    acceleration_limits=(0.0, 0.0, 2.5, 3.5),
+    # priority under saturation: the climb may take only part of the rotors' range, the rest stays
+    # for roll and pitch (a climb with every rotor at its upper limit cannot tilt). No yaw rows:
+    # the rotors give yaw at most 1.65 / 2.23 rad/s^2 (one way / the other; condense refuses a
+    # limit that cannot bind: the last profile's 2.5 never did), and a row that binds costs the
+    # yaw turn its braking (1.2 rad/s^2: nominal yaw overshoot 0.4 -> 5.4 %, issue #13's notes)
+    acceleration_limits=(0.0, 0.0, 0.0, 3.5),
     # target calculation: the altitude aimed at is at most 6 m away (a long climb while tilted
     # otherwise holds the collective at its limit until the vehicle rolls over: the envelope_climb
     # scenario, scripts/bench_flight.py)
@@ -142,14 +145,14 @@ FLIGHT_SETTINGS = MpcSettings(
     yaw_preview=True,
     yaw_reference_lead_rad=0.1,
     # and the roll and pitch the plan's yaw rate moves through W(eta) as the turn speeds up: the
-    # 0.5 rad cases' roll settles in 0.80 s instead of 0.86, the nominal's in 0.46 s instead of
-    # 0.65 (scripts/bench_flight.py --ablation)
+    # 0.5 rad cases' roll settles in 0.61 s instead of 0.86, the nominal's in 0.45 s instead of
+    # 0.49 (scripts/bench_flight.py --ablation)
     yaw_preview_drift=True,
     # the QP starts from the state two periods ahead (the last command held): the rotors' 20 ms
     # lag as dead time. Without it the two-move law flew with 2 periods of extra command delay on
     # 1.5x slower motors where the PID flies with 3 (scripts/campaigns/delay_sweep.yaml); with it
-    # the MPC flies every sampled vehicle at 3 and some at 4, for a slower 0.5 rad roll
-    # (bench_flight's KNOWN_GAPS; scripts/bench_margins.py)
+    # the MPC flies every sampled vehicle at 3 and some at 4, for a slower 0.5 rad roll (0.61 s
+    # against 0.57 s without it; scripts/bench_flight.py --ablation, scripts/bench_margins.py)
     lag_compensation_steps=2,
     # weights found by scripts/tune_flight.py on scripts/bench_flight.py's targets (the altitude
     # error otherwise dominates the cost at take-off; pitch moves the heavier arm B), re-tuned

@@ -501,6 +501,19 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
             if i < 4:
                 axes[len(G_rows) - 1] = i // 2
 
+    channel_names = ("roll [rad/s^2]", "pitch [rad/s^2]", "yaw [rad/s^2]", "vertical [m/s^2]")
+    for row_axis, (accel, row_limit) in enumerate(zip(model.B_accel, settings.acceleration_limits, strict=True)):
+        # the most the rotors can give the channel within their hard limits, each way: a limit at or
+        # above both could never bind (a yaw limit of 2.5 rad/s^2 on this coaxial's 1.65 / 2.23
+        # looks like a priority and is none)
+        up = np.maximum(accel * u_lo, accel * u_hi).sum()
+        down = -np.minimum(accel * u_lo, accel * u_hi).sum()
+        if row_limit > 0 and row_limit >= max(up, down):
+            raise MpcConfigError(
+                f"MPC setting 'acceleration_limits' [{row_axis}] = {row_limit:g} is at or above what the rotors can "
+                f"give the {channel_names[row_axis]} channel within their hard limits ({up:.3g} one way, "
+                f"{down:.3g} the other): its rows could never bind; 0 leaves them out")
+
     def acceleration_rows(block: int) -> None:
         # the channel's eq. 3 acceleration of the input block within +-limit: hard, like the rotor
         # rows. Upwards the limit is on the net acceleration: the lift a tilt costs (the coupling

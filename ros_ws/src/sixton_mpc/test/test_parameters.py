@@ -59,6 +59,9 @@ def test_the_paper_profile_is_the_papers_formulation():
     ({"eps": float("nan")}, "parameter 'eps' must be a finite number"),
     ({"profile": "race"}, r"parameter 'profile' must be one of \['flight', 'paper'\]"),
     ({"acceleration_limits": [0.0, 0.0, -1.0, 0.0]}, "acceleration_limits"),
+    # a yaw limit the rotors cannot reach either way (1.65 / 2.23 rad/s^2): rows that never bind
+    ({"acceleration_limits": [0.0, 0.0, 2.5, 3.5]},
+     r"'acceleration_limits' \[2\] = 2.5 is at or above what the rotors can give the yaw .* never bind"),
 ])
 def test_bad_parameters_name_the_field(vehicle, params, message):
     with pytest.raises(MpcConfigError, match=message):
