@@ -68,8 +68,10 @@ ABLATION = {
 }
 
 
-# The aggressive cases' roll and pitch settling gap taken apart (--anatomy): the same 0.5 rad
-# set-points with the yaw turn left out, with a 1 m climb instead of 5 m, and both, for both laws
+# The aggressive cases' 0.5 rad set-point taken apart (--anatomy): the same roll and pitch with
+# the yaw turn left out, with a 1 m climb instead of 5 m, and both, for both laws. Not shipped
+# scenarios; results.py says where the MPC settles slower than the PID there (without the yaw
+# turn the 5 m climb holds every rotor at its upper limit while the tilt brakes)
 ANATOMY = {"as shipped (0.785 rad yaw turn, 5 m climb)": {}, "without the yaw turn": {"yaw": 0.0},
            "1 m climb": {"altitude": 1.0}, "neither": {"yaw": 0.0, "altitude": 1.0}}
 

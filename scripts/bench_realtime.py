@@ -47,7 +47,7 @@ import numpy as np
 import psutil
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration.host_steal import host_steal, read_cpu_times, steal_over
+from orchestration.host_steal import QUIET_STEAL_PCT, host_steal, read_cpu_times, steal_over
 from orchestration.runner import Orchestrator, RunError, Scheduling
 from orchestration.scenario import load
 from sixton_tools.run_data import load_run
@@ -425,14 +425,11 @@ def latency_split(timing: np.ndarray, data, skip_s: float = 2.0) -> dict:
             "transport_wake_p50_ms": pct(rest, 50) * 1e3, "transport_wake_p99_ms": pct(rest, 99) * 1e3}
 
 
-HOST_STEAL_QUIET_PCT = 1.0   # a host stealing less of the control CPU's runnable time is "quiet" here
-
-
 def judge(row: dict, floor_rate_pct: float) -> str:
     """The issue's targets on one run beside the floor of the same run: no misses where the bare
     loop has none (else no higher a rate than its), latency p99 < 2 ms and max < 5 ms. Sets
     row["misses_met"], row["latency_met"]; returns the verdict as printed, which names the host's
-    steal where it was not quiet (HOST_STEAL_QUIET_PCT)."""
+    steal where it was not quiet (QUIET_STEAL_PCT)."""
     row["misses_met"] = bool(row["deadline_misses"] == 0 if floor_rate_pct == 0
                              else row["miss_rate_pct"] <= floor_rate_pct)
     row["latency_met"] = bool(row["latency_p99_ms"] < 2.0 and row["latency_max_ms"] < 5.0)
@@ -442,7 +439,7 @@ def judge(row: dict, floor_rate_pct: float) -> str:
         return "WORSE THAN THE TARGETS"
     steal = row.get("control_steal_pct", float("nan"))
     host = (f"; the host stole {steal:.1f} % of the control CPU's runnable time, {row['misses_at_steal']} of the "
-            f"{row['deadline_misses']} misses at steal" if steal >= HOST_STEAL_QUIET_PCT else "")
+            f"{row['deadline_misses']} misses at steal" if steal >= QUIET_STEAL_PCT else "")
     return f"WORSE THAN THE TARGETS (misses above the floor's{host})"
 
 

@@ -20,6 +20,8 @@ import math
 import re
 from pathlib import Path
 
+from orchestration.host_steal import QUIET_STEAL_PCT
+
 REPO = Path(__file__).resolve().parents[1]
 CHANNELS = ("roll", "pitch", "yaw", "altitude")
 
@@ -100,9 +102,16 @@ def flight_section(flight) -> list[str]:
         for case, rows in flight["ablation"].items():
             lines += [f"{case}:", "", *channel_table(list(rows.items())), ""]
     if flight.get("gap_anatomy"):
-        lines += ["### The 0.5 rad cases' roll and pitch gap taken apart (`--anatomy`)", "",
+        slower = [f"{label} ({ch} {laws['mpc']['channels'][ch]['settling_time_s']:.2f} s against "
+                  f"{laws['pid']['channels'][ch]['settling_time_s']:.2f} s)"
+                  for label, laws in flight["gap_anatomy"].items() for ch in ("roll", "pitch")
+                  if laws["mpc"]["channels"][ch]["settling_time_s"] > laws["pid"]["channels"][ch]["settling_time_s"]]
+        lines += ["### The 0.5 rad set-point taken apart (`--anatomy`)", "",
                   "aggressive_wind's set-point with the yaw turn left out and/or a 1 m climb instead of 5 m; "
-                  "2 % settling [s] / IAE of roll and pitch, both laws.", "",
+                  "2 % settling [s] / IAE of roll and pitch, both laws. These set-points are not shipped "
+                  "scenarios and the targets are not checked on them: "
+                  + ("the MPC settles slower than the PID in " + "; ".join(slower) + "." if slower
+                     else "the MPC settles no slower than the PID in any of them."), "",
                   "| set-point | MPC roll | PID roll | MPC pitch | PID pitch |", "|---|---|---|---|---|"]
         for label, laws in flight["gap_anatomy"].items():
             cells = [f"{laws[c]['channels'][ch]['settling_time_s']:.2f} / {laws[c]['channels'][ch]['iae']:.3f}"
@@ -411,6 +420,20 @@ def _lever_verdicts(lv):
         yield r, None if "error" in r else ("met" if r["misses_met"] and r["latency_met"] else "**not met**")
 
 
+def _quiet_rows_summary(rows) -> str:
+    """What the rows measured while the host was quiet (steal under QUIET_STEAL_PCT) held, in words."""
+    quiet = [r for r in rows if "error" not in r and _steal(r) != "-" and r["control_steal_pct"] < QUIET_STEAL_PCT]
+    if not quiet:
+        return ""
+    misses = [r["deadline_misses"] for r in quiet]
+    p99, peak = [r["latency_p99_ms"] for r in quiet], [r["latency_max_ms"] for r in quiet]
+    return (f" On the {len(quiet)} rows where the host stole under {QUIET_STEAL_PCT:g} % of the control CPU's "
+            f"runnable time: {min(misses)}-{max(misses)} misses of {quiet[0]['steps']} "
+            f"({sum(m == 0 for m in misses)} rows without one), latency p99 {min(p99):.2f}-{max(p99):.2f} ms and "
+            f"max {min(peak):.1f}-{max(peak):.1f} ms against 2 and 5 ms: "
+            f"{sum(r['latency_met'] for r in quiet)} of them meet the latency targets.")
+
+
 def levers_section(lv) -> list[str]:
     """The scheduling levers, one after the other in one run (bench_realtime.py --levers)."""
     lines = ["## Real-time levers (scripts/bench_realtime.py --levers)", ""]
@@ -685,6 +708,7 @@ def readme_realtime_block(lv, soak=None) -> str:
     rows.append("")
     rows.append(f"On a host like this one, {lv['duration_s']:.0f} s per row: the targets hold with "
                 + ("; ".join(f"\"{m}\"" for m in met_by) if met_by else "none of these levers") + ".")
+    rows[-1] += _quiet_rows_summary(lv["levers"])
     if soak is not None and "targets" in soak:
         r = soak["run"]
         fl, where = soak_floor(soak)

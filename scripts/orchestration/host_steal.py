@@ -8,6 +8,9 @@ import os
 import numpy as np
 
 PERIOD_S = 0.01   # the control period the windows around a miss are counted in [s]
+# a host stealing less of the control CPU's runnable time [%] is "quiet": the real-time targets are
+# then the stack's own (README, real time)
+QUIET_STEAL_PCT = 1.0
 
 
 def read_cpu_times(path: str = "/proc/stat") -> np.ndarray:
