@@ -270,12 +270,16 @@ static void body_terms(double x[N_X], double r[N_X], double known[4], double dri
 static void acting_input(sixton_mpc_context *ctx, double u[N_U]) {
     int i;
     for (i = 0; i < N_U; ++i) {
-        const double command = sqrt(max2(0.0, SMPC_MV_TRIM[i] + SMPC_MV_HALF[i] * ctx->u_prev[i]));
-        const double e = ctx->rotor_speed[i] - command;
+        double command, e;
+        if (!SMPC_MOTOR_LAG) {
+            u[i] = ctx->u_prev[i];
+            continue;
+        }
+        command = sqrt(max2(0.0, SMPC_MV_TRIM[i] + SMPC_MV_HALF[i] * ctx->u_prev[i]));
+        e = ctx->rotor_speed[i] - command;
         ctx->rotor_speed[i] = command + SMPC_MOTOR_A * e;
-        u[i] = SMPC_MOTOR_LAG ? (command * command + 2 * SMPC_MOTOR_W1 * command * e + SMPC_MOTOR_W2 * e * e -
-                                 SMPC_MV_TRIM[i]) / SMPC_MV_HALF[i]
-                              : ctx->u_prev[i];
+        u[i] = (command * command + 2 * SMPC_MOTOR_W1 * command * e + SMPC_MOTOR_W2 * e * e - SMPC_MV_TRIM[i]) /
+               SMPC_MV_HALF[i];
     }
 }
 
@@ -294,7 +298,7 @@ static void observe(sixton_mpc_context *ctx, const double x[N_X], const double k
     if (!ctx->xa_valid) {
         for (i = 0; i < N_X; ++i) ctx->xa[i] = x[i];
         for (i = N_X; i < N_A; ++i) ctx->xa[i] = 0;
-        for (i = 0; i < N_U; ++i) /* the rotors at the last command's speed */
+        for (i = 0; i < N_U && SMPC_MOTOR_LAG; ++i) /* the rotors at the last command's speed */
             ctx->rotor_speed[i] = sqrt(max2(0.0, SMPC_MV_TRIM[i] + SMPC_MV_HALF[i] * ctx->u_prev[i]));
         ctx->xa_valid = 1;
     } else {
