@@ -96,7 +96,7 @@ def step_data(controller: MpcController) -> tuple[str, str]:
     cert = controller.certificate
     shrink = 1 - 8 * float(np.finfo(controller._gpad.dtype).eps)   # as certification.certify_solver
     yaw_on = max(settings.yaw_reference_limits) > 0
-    motor_lag = controller.motor_lag
+    motor_a, motor_w1, motor_w2 = controller.motor_lag or (0.0, 0.0, 0.0)
     (v_low, v_nom), (a_low, a_nom) = vehicle.battery_voltage_points_v, vehicle.battery_gain_points
     scalars = {
         "SMPC_N_INPUTS": qp.n_inputs, "SMPC_TS": settings.sample_time_s, "SMPC_MAX_TILT_RAD": settings.max_tilt_rad,
@@ -116,9 +116,8 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         "SMPC_ALTITUDE_ERROR_LIMIT_M": settings.altitude_error_limit_m,
         "SMPC_KINEMATICS_BODY": int(settings.kinematics == "body"),
         "SMPC_OBSERVER_ENABLED": int(controller.observer_settings.enabled),
-        "SMPC_MOTOR_LAG": int(motor_lag is not None),
-        "SMPC_MOTOR_A": motor_lag[0] if motor_lag else 0.0, "SMPC_MOTOR_W1": motor_lag[1] if motor_lag else 0.0,
-        "SMPC_MOTOR_W2": motor_lag[2] if motor_lag else 0.0,
+        "SMPC_MOTOR_LAG": int(controller.motor_lag is not None),
+        "SMPC_MOTOR_A": motor_a, "SMPC_MOTOR_W1": motor_w1, "SMPC_MOTOR_W2": motor_w2,
         "SMPC_HAS_LIFT_LIMIT": int(controller._cos_min is not None),
         "SMPC_COS_MIN_DESIGN": controller._cos_min if controller._cos_min is not None else 1.0,
         "SMPC_THRUST_MARGIN": settings.thrust_margin, "SMPC_MASS_KG": vehicle.mass_kg,

@@ -318,6 +318,10 @@ class MpcController:
         """motor_lag_weights of the observer's rotor model (ObserverSettings.motor_lag), or None."""
         return self._motor_lag
 
+    def _commanded_speed(self) -> np.ndarray:
+        """The rotors' speeds [sqrt(MV)] at the command u_prev holds (within the hard limits)."""
+        return np.sqrt(self.model.mv_from_normalised(self.u_prev))
+
     def _acting_input(self) -> np.ndarray:
         """The normalised input the plant got over the last period: u_prev itself, or with
         ObserverSettings.motor_lag the mean thrust of rotors whose speed (sqrt(MV) here: the
@@ -325,7 +329,7 @@ class MpcController:
         if self._motor_lag is None:
             return self.u_prev
         a, w1, w2 = self._motor_lag
-        command = np.sqrt(self.model.mv_from_normalised(self.u_prev))   # u_prev is within the hard limits
+        command = self._commanded_speed()
         e = self._rotor_speed - command
         self._rotor_speed = command + a * e
         return self.model.normalised_from_mv(command * command + 2 * w1 * command * e + w2 * e * e)
@@ -368,8 +372,7 @@ class MpcController:
             return known.copy()
         if self._xa is None:
             self._xa = np.concatenate([x, np.zeros(4)])
-            # the rotors at the last command's speed [sqrt(MV)]
-            self._rotor_speed = np.sqrt(self.model.mv_from_normalised(self.u_prev))
+            self._rotor_speed = self._commanded_speed()   # the rotors at the last command's speed
         else:
             pred = self._Aa @ self._xa + self._Ba @ self._acting_input()
             pred[:N_X] += self.model.E @ known_prev

@@ -265,18 +265,19 @@ static void body_terms(double x[N_X], double r[N_X], double known[4], double dri
 
 /* ---- Disturbance observer (MpcController._observe) ----------------------------------------- */
 
+/* Rotor i's speed [sqrt(MV)] at the command u_prev holds (u_prev is within the hard limits). */
+static double commanded_speed(const sixton_mpc_context *ctx, int i) {
+    return sqrt(max2(0.0, SMPC_MV_TRIM[i] + SMPC_MV_HALF[i] * ctx->u_prev[i]));
+}
+
 /* The normalised input the plant got over the last period (MpcController._acting_input): u_prev,
  * or with the rotor model the mean thrust of rotors whose speed follows u_prev's. */
 static void acting_input(sixton_mpc_context *ctx, double u[N_U]) {
     int i;
+    for (i = 0; i < N_U; ++i) u[i] = ctx->u_prev[i];
+    if (!SMPC_MOTOR_LAG) return;
     for (i = 0; i < N_U; ++i) {
-        double command, e;
-        if (!SMPC_MOTOR_LAG) {
-            u[i] = ctx->u_prev[i];
-            continue;
-        }
-        command = sqrt(max2(0.0, SMPC_MV_TRIM[i] + SMPC_MV_HALF[i] * ctx->u_prev[i]));
-        e = ctx->rotor_speed[i] - command;
+        const double command = commanded_speed(ctx, i), e = ctx->rotor_speed[i] - command;
         ctx->rotor_speed[i] = command + SMPC_MOTOR_A * e;
         u[i] = (command * command + 2 * SMPC_MOTOR_W1 * command * e + SMPC_MOTOR_W2 * e * e - SMPC_MV_TRIM[i]) /
                SMPC_MV_HALF[i];
@@ -298,8 +299,8 @@ static void observe(sixton_mpc_context *ctx, const double x[N_X], const double k
     if (!ctx->xa_valid) {
         for (i = 0; i < N_X; ++i) ctx->xa[i] = x[i];
         for (i = N_X; i < N_A; ++i) ctx->xa[i] = 0;
-        for (i = 0; i < N_U && SMPC_MOTOR_LAG; ++i) /* the rotors at the last command's speed */
-            ctx->rotor_speed[i] = sqrt(max2(0.0, SMPC_MV_TRIM[i] + SMPC_MV_HALF[i] * ctx->u_prev[i]));
+        if (SMPC_MOTOR_LAG) /* the rotors at the last command's speed */
+            for (i = 0; i < N_U; ++i) ctx->rotor_speed[i] = commanded_speed(ctx, i);
         ctx->xa_valid = 1;
     } else {
         acting_input(ctx, u);
