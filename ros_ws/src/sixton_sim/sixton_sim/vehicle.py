@@ -9,6 +9,7 @@ State vector (19): position [m, world], velocity [m/s, world], quaternion body->
 """
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -95,6 +96,54 @@ class VehicleParams:
         """Eq. 1 speed limits as MV bounds [(RPS)^2] through the nominal-voltage battery map."""
         gain = self.battery_gain(self.nominal_voltage_v)
         return self.speed_min_rps**2 / gain, self.speed_max_rps**2 / gain
+
+    def rotor_speed_range_rps(self, voltage_v: float) -> tuple[np.ndarray, np.ndarray]:
+        """(lowest, highest) actual speed [RPS] per rotor the ESCs reach at battery voltage
+        ``voltage_v`` [V]: the MV bounds (mv_limits) through the battery map, within the eq. 1
+        speed limits, as SixtonSimulator.speed_command_rps maps a command (the motors settled)."""
+        _check_voltage(voltage_v)
+        gain = self.battery_gain(voltage_v)
+        return tuple(np.clip(np.sqrt(gain * mv), self.speed_min_rps, self.speed_max_rps) for mv in self.mv_limits())
+
+    def max_thrust_n(self, voltage_v: float, yaw_torque_reserve_nm: float | None = 0.0) -> float:
+        """The largest total thrust [N, body +z] the six rotors give at battery voltage
+        ``voltage_v`` [V] while the attitude is held: zero roll and pitch torque.
+
+        ``yaw_torque_reserve_nm`` [N m]: 0 holds the yaw too (zero yaw torque: the upper rotors'
+        drag torque must cancel the lower ones', which caps the thrust below every rotor at its
+        limit); r > 0 keeps any yaw torque in [-r, r] available with that thrust; None gives
+        the yaw up (any yaw torque: for the Sixton, every rotor at its upper limit). The exact
+        maximum of the linear programme over the six rotors' squared speeds (_max_thrust_allocation).
+        ValueError (naming the field) if the rotors cannot give that yaw torque at all."""
+        return float(self.thrust_coeff @ self.max_thrust_allocation(voltage_v, yaw_torque_reserve_nm) ** 2)
+
+    def max_thrust_allocation(self, voltage_v: float, yaw_torque_reserve_nm: float | None = 0.0) -> np.ndarray:
+        """The rotor speeds [RPS, rotors 1..6] of max_thrust_n (same arguments); with a reserve
+        r > 0, the allocation of the two yaw torques +r and -r that lifts less."""
+        if yaw_torque_reserve_nm is not None and not (
+                isinstance(yaw_torque_reserve_nm, (int, float)) and not isinstance(yaw_torque_reserve_nm, bool)
+                and math.isfinite(yaw_torque_reserve_nm) and yaw_torque_reserve_nm >= 0):
+            raise ValueError(f"'yaw_torque_reserve_nm' must be None or a finite number >= 0 [N m], "
+                             f"got {yaw_torque_reserve_nm!r}")
+        low, high = (w * w for w in self.rotor_speed_range_rps(voltage_v))
+        pos = self.rotor_position_m
+        attitude_rows = np.vstack([pos[:, 1] * self.thrust_coeff, -pos[:, 0] * self.thrust_coeff])
+        if yaw_torque_reserve_nm is None:
+            best = _max_thrust_allocation(self.thrust_coeff, attitude_rows, np.zeros(2), low, high)
+        else:
+            rows = np.vstack([attitude_rows, self.torque_coeff])
+            r = float(yaw_torque_reserve_nm)
+            # the thrust reachable at yaw torque tau is concave in tau: at +r and -r it is
+            # reachable at every torque between them
+            candidates = [_max_thrust_allocation(self.thrust_coeff, rows, np.array([0.0, 0.0, tau]), low, high)
+                          for tau in ((0.0,) if r == 0 else (r, -r))]
+            if any(c is None for c in candidates):
+                raise ValueError(f"'yaw_torque_reserve_nm' = {r} N m: more yaw torque than the rotors can give "
+                                 f"at {voltage_v} V with the attitude held")
+            best = min(candidates, key=lambda s: float(self.thrust_coeff @ s))
+        if best is None:
+            raise ValueError(f"no rotor speeds within their limits hold the attitude at {voltage_v} V")
+        return np.sqrt(best)
 
     def dynamics_vector(self) -> np.ndarray:
         """The constants of the C dynamics (csrc/sixton_dynamics.h, sixton_params), in its order."""
@@ -190,6 +239,75 @@ class VehicleParams:
                    battery_voltage_points_v=(v_low, v_nom), battery_gain_points=np.vstack([a_low, a_nom]),
                    nominal_voltage_v=v_nom, hover_speed_rps=hover, drag_coeff=np.array([k_xy, k_xy, k_z]),
                    altitude_offset_m=offset, rotor_position_m=positions)
+
+
+def _check_voltage(voltage_v) -> None:
+    if isinstance(voltage_v, bool) or not isinstance(voltage_v, (int, float)) or not (
+            math.isfinite(voltage_v) and voltage_v > 0):
+        raise ValueError(f"'voltage_v' must be a finite number > 0 [V], got {voltage_v!r}")
+
+
+def _max_thrust_allocation(thrust_coeff: np.ndarray, rows: np.ndarray, targets: np.ndarray, low: np.ndarray,
+                           high: np.ndarray) -> np.ndarray | None:
+    """argmax of thrust_coeff @ s over low <= s <= high with rows @ s = targets (s: the rotors'
+    squared speeds [(RPS)^2]); None if no s meets them. By enumerating the basic solutions: a
+    bounded feasible linear programme has an optimum at one, where len(targets) rotors are free
+    and the others sit at a bound (at most 20 x 8 of them for six rotors and three rows)."""
+    n, m = len(thrust_coeff), len(targets)
+    scale = high                        # s = scale * z: every z in [low / high, 1], rows of unit size
+    a = rows * scale
+    norm = np.linalg.norm(a, axis=1)
+    a, b = a / norm[:, None], targets / norm
+    z_low, z_high = low / scale, np.ones(n)
+    # every choice of bound for the non-basic rotors at once: one row per choice
+    choices = np.array(list(itertools.product((False, True), repeat=n - m)))
+    best, best_value, tol = None, -math.inf, 1e-9
+    for basic in itertools.combinations(range(n), m):
+        basic = list(basic)
+        rest = [i for i in range(n) if i not in basic]
+        a_basic = a[:, basic]
+        if np.linalg.matrix_rank(a_basic) < m:
+            continue
+        z_rest = np.where(choices, z_high[rest], z_low[rest])                        # (choices, n - m)
+        z_basic = np.linalg.solve(a_basic, (b[:, None] - a[:, rest] @ z_rest.T)).T   # (choices, m)
+        ok = np.all((z_basic >= z_low[basic] - tol) & (z_basic <= z_high[basic] + tol), axis=1)
+        for zb, zr in zip(z_basic[ok], z_rest[ok], strict=True):
+            z = np.empty(n)
+            z[basic], z[rest] = np.clip(zb, z_low[basic], z_high[basic]), zr
+            value = float(thrust_coeff @ (scale * z))
+            if value > best_value:
+                best, best_value = scale * z, value
+    return best
+
+
+def feasible_tilt_rad(vehicle: VehicleParams, voltage_v: float, climb_rate_mps: float = 0.0,
+                      vertical_accel_mps2: float = 0.0, yaw_torque_reserve_nm: float | None = 0.0) -> float | None:
+    """The largest combined tilt [rad] (the thrust axis from the vertical: its cosine is
+    cos(roll) cos(pitch), the thrust's vertical share) at which the rotors within their limits
+    still lift the vehicle.
+
+    The force balance along world z with the attitude held (zero roll and pitch torque; the yaw
+    as ``yaw_torque_reserve_nm`` says, see VehicleParams.max_thrust_n: 0 holds it, None gives it
+    up) at climb rate ``climb_rate_mps`` [m/s, up] and vertical acceleration
+    ``vertical_accel_mps2`` [m/s^2, up; 0: a steady climb]:
+    max thrust x cos(tilt) = m (g + a) + k_z v |v|.
+    Assumes what the simulator models: the drag per world axis against the air-relative
+    velocity (so the horizontal drag of a tilted flight takes none of the lift), no wind (with
+    a vertical wind w, pass v - w), the motors settled at their commands (their lag not
+    modelled), the battery map at ``voltage_v`` [V]. Only the largest tilt: a fast descent also
+    has a smallest one (the rotors' minimum thrust), not computed here.
+
+    Returns None where even level flight cannot give that lift; pi/2 where it needs none.
+    """
+    for name, value in (("climb_rate_mps", climb_rate_mps), ("vertical_accel_mps2", vertical_accel_mps2)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ValueError(f"'{name}' must be a finite number, got {value!r}")
+    lift_n = (vehicle.mass_kg * (vehicle.gravity_mps2 + vertical_accel_mps2)
+              + vehicle.drag_coeff[2] * climb_rate_mps * abs(climb_rate_mps))
+    cos_tilt = lift_n / vehicle.max_thrust_n(voltage_v, yaw_torque_reserve_nm)
+    if cos_tilt > 1.0:
+        return None
+    return math.acos(max(cos_tilt, 0.0))
 
 
 def default_params_path() -> Path:

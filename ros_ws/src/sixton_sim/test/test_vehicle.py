@@ -1,10 +1,11 @@
 """Vehicle constants, calibration to the paper's figures, and eq. 3 signs and linearisation."""
 import copy
+import math
 
 import numpy as np
 import pytest
 import yaml
-from sixton_sim.simulator import SixtonSimulator
+from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
 from sixton_sim.vehicle import (
     QUAT,
     RATES,
@@ -15,8 +16,10 @@ from sixton_sim.vehicle import (
     derivative,
     euler_rates,
     euler_zyx,
+    feasible_tilt_rad,
     linear_model,
     quat_from_euler,
+    rotor_forces,
 )
 
 
@@ -161,3 +164,109 @@ def test_unreadable_file_is_a_clear_error(tmp_path):
     (tmp_path / "bad.yaml").write_text("mass_kg: [unclosed\n")
     with pytest.raises(VehicleConfigError, match="not valid YAML"):
         VehicleParams.from_yaml(tmp_path / "bad.yaml")
+
+
+# --- thrust available and the feasible tilt ---------------------------------------------------
+@pytest.mark.parametrize("voltage", [11.0, 11.9, 12.5, 14.0, 15.0])
+def test_rotor_speed_range_is_what_the_simulator_makes_of_the_mv_limits(params, voltage):
+    sim = SixtonSimulator(params)
+    low, high = params.rotor_speed_range_rps(voltage)
+    mv_low, mv_high = params.mv_limits()
+    assert np.allclose(low, sim.speed_command_rps(mv_low, voltage), rtol=1e-12)
+    assert np.allclose(high, sim.speed_command_rps(mv_high, voltage), rtol=1e-12)
+
+
+@pytest.mark.parametrize("voltage", [11.9, 12.5, 14.0])
+def test_max_thrust_at_zero_yaw_torque_is_below_every_rotor_at_its_limit(params, voltage):
+    high = params.rotor_speed_range_rps(voltage)[1]
+    weight = params.mass_kg * params.gravity_mps2
+    every_rotor_at_limit = float(params.thrust_coeff @ high**2)
+    assert params.max_thrust_n(voltage, None) == pytest.approx(every_rotor_at_limit, rel=1e-9)
+    # zero yaw torque: the drag torques balance at hover, so upper and lower rotors can only be
+    # scaled up from hover alike, until the first reaches its limit
+    scale = (high / params.hover_speed_rps) ** 2
+    zero_yaw = params.max_thrust_n(voltage, 0.0)
+    assert zero_yaw == pytest.approx(weight * scale.min(), rel=1e-9)
+    assert zero_yaw < every_rotor_at_limit - 0.05 * weight
+    thrust, torque = rotor_forces(params, params.max_thrust_allocation(voltage, 0.0))
+    assert thrust == pytest.approx(zero_yaw, rel=1e-12)
+    assert np.allclose(torque, 0.0, atol=1e-9)
+    # a yaw reserve costs more thrust, and the allocation of the worse sign does give it
+    reserve = 0.05
+    speeds = params.max_thrust_allocation(voltage, reserve)
+    thrust, torque = rotor_forces(params, speeds)
+    assert thrust < zero_yaw
+    assert abs(torque[2]) == pytest.approx(reserve, rel=1e-9) and np.allclose(torque[:2], 0.0, atol=1e-9)
+
+
+def combined(roll, pitch):
+    return math.acos(math.cos(roll) * math.cos(pitch))
+
+
+def test_a_full_battery_at_hover_allows_a_large_tilt(params):
+    for reserve in (0.0, None):
+        assert feasible_tilt_rad(params, 14.0, yaw_torque_reserve_nm=reserve) > combined(math.pi / 4, 0.0)
+
+
+def test_roll_and_pitch_0_6_at_11_9_v_need_more_than_the_rotors_give_with_the_yaw_held(params):
+    need = 1.0 / (math.cos(0.6) * math.cos(0.6))            # x the weight: 1.47
+    weight = params.mass_kg * params.gravity_mps2
+    assert params.max_thrust_n(11.9, 0.0) / weight < need < params.max_thrust_n(11.9, None) / weight
+    held = feasible_tilt_rad(params, 11.9, yaw_torque_reserve_nm=0.0)
+    given_up = feasible_tilt_rad(params, 11.9, yaw_torque_reserve_nm=None)
+    assert held < combined(0.6, 0.6) < given_up             # possible only by giving up the yaw torque
+
+
+def test_feasible_tilt_is_monotone_in_voltage_climb_rate_acceleration_and_reserve(params):
+    def tilt(*args, **kw):
+        t = feasible_tilt_rad(params, *args, **kw)
+        return -1.0 if t is None else t                      # None: not even level flight lifts
+
+    for reserve in (0.0, 0.05, None):
+        by_voltage = [tilt(v, 2.0, yaw_torque_reserve_nm=reserve) for v in np.linspace(11.0, 15.0, 17)]
+        assert np.all(np.diff(by_voltage) >= -1e-12) and by_voltage[-1] > by_voltage[0]
+        by_climb = [tilt(12.5, c, yaw_torque_reserve_nm=reserve) for c in np.linspace(-3.0, 10.0, 14)]
+        assert np.all(np.diff(by_climb) <= 1e-12) and by_climb[-1] < by_climb[0]
+        by_accel = [tilt(12.5, 0.0, a, yaw_torque_reserve_nm=reserve) for a in np.linspace(-2.0, 6.0, 9)]
+        assert np.all(np.diff(by_accel) <= 1e-12) and by_accel[-1] < by_accel[0]
+    by_reserve = [tilt(12.5, yaw_torque_reserve_nm=r) for r in (None, 0.0, 0.02, 0.05, 0.1)]
+    assert np.all(np.diff(by_reserve) < 0)
+    assert feasible_tilt_rad(params, 11.9, 10.0, yaw_torque_reserve_nm=None) is None   # the climb needs 14 V
+    assert feasible_tilt_rad(params, 14.0, 0.0, -params.gravity_mps2) == pytest.approx(math.pi / 2)
+
+
+@pytest.mark.parametrize("reserve", [0.0, None])
+@pytest.mark.parametrize(("voltage", "climb"), [(11.9, 0.0), (12.5, 2.0), (13.2, 5.0)])
+def test_the_simulator_at_full_thrust_climbs_inside_the_edge_and_sinks_outside(params, reserve, voltage, climb):
+    # open loop: the rotors at the allocation of max_thrust_n, the attitude fixed at the
+    # feasible tilt -+ 0.03 rad split over roll and pitch, climbing at `climb`
+    edge = feasible_tilt_rad(params, voltage, climb, yaw_torque_reserve_nm=reserve)
+    speeds = params.max_thrust_allocation(voltage, reserve)
+    mv = speeds**2 / params.battery_gain(voltage)
+    for offset, sign in ((-0.03, +1), (+0.03, -1)):
+        sim = SixtonSimulator(params, Disturbances(battery_voltage_v=Profile.constant(voltage)))
+        sim.place_hovering(20.0)
+        axis = math.acos(math.sqrt(math.cos(edge + offset)))    # cos(roll) cos(pitch) = cos(tilt)
+        sim.x[QUAT] = quat_from_euler(axis, -axis, 0.0)
+        sim.x[5] = climb
+        sim.x[ROTORS] = speeds
+        for _ in range(5):
+            sim.step(mv)
+        m = sim.measurement(noisy=False)
+        assert np.sign(m.climb_rate - climb) == sign
+        assert combined(m.roll, m.pitch) == pytest.approx(edge + offset, abs=1e-6)   # the attitude held
+        if reserve == 0.0:
+            assert abs(m.yaw_rate) < 1e-9                                           # and the yaw
+
+
+@pytest.mark.parametrize(("call", "message"), [
+    (lambda p: p.max_thrust_n(float("nan")), "'voltage_v' must be a finite number > 0"),
+    (lambda p: p.max_thrust_n(-1.0), "'voltage_v'"),
+    (lambda p: p.max_thrust_n(12.0, -0.1), "'yaw_torque_reserve_nm' must be None or a finite number >= 0"),
+    (lambda p: p.max_thrust_n(12.0, 1.0), "more yaw torque than the rotors can give"),
+    (lambda p: feasible_tilt_rad(p, 12.0, climb_rate_mps=float("inf")), "'climb_rate_mps'"),
+    (lambda p: feasible_tilt_rad(p, 12.0, vertical_accel_mps2="1"), "'vertical_accel_mps2'"),
+])
+def test_bad_arguments_of_the_thrust_helpers_are_named(params, call, message):
+    with pytest.raises(ValueError, match=message):
+        call(params)
