@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """docs/results.md from the benchmarks' JSON (bench_out/*.json): no figure is copied by hand.
-The JSON is committed (plots and run directories are not), so a fresh clone rebuilds this page
+The JSON is committed (plots and run directories are not, but for bench_out/feasible_envelope.png,
+which the page shows), so a fresh clone rebuilds this page
 and a reviewer reads the raw figures; a benchmark re-run overwrites its own file.
 
   scripts/bench_flight.py --ablation && scripts/bench_envelope.py && scripts/bench_margins.py
+  scripts/bench_feasible.py
   scripts/results.py [--bench bench_out] [--out docs/results.md]
 
 Also rewrites README's blocks between <!-- results:NAME --> and <!-- /results:NAME -->: flight (the
@@ -143,6 +145,66 @@ def envelope_section(env) -> list[str]:
         "Plots: " + ", ".join(f"`{Path(p).name}`" for p in env["plots"]) + " (bench_out/).",
         "",
     ]
+    return lines
+
+
+def feasible_edge_table(rows: list[dict]) -> list[str]:
+    """The edge flights of scripts/bench_feasible.py as a markdown table (the bench prints it too)."""
+    out = ["| law | battery [V] | point | edge [rad] | set-point [rad] (per axis) | ground contacts "
+           "| lowest h after the climb [m] | altitude loss [m] (at [s]) | tilt reached median / lowest [rad] "
+           "| yaw error max [rad] | must | verdict |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        loss = f"{_num(r['altitude_loss_m'])} ({_num(r['altitude_loss_at_s'], '{:.1f}')})"
+        out.append(f"| {r['controller'].upper()} | {r['voltage_v']:g} | {r['point']} | {_num(r['edge_rad'], '{:.3f}')} "
+                   f"| {r['tilt_rad']:.3f} ({r['tilt_axis_rad']:.3f}) | {r['ground_contacts']} "
+                   f"| {_num(r['lowest_altitude_m'])} | {loss} "
+                   f"| {r['tilt_reached_rad']:.3f} / {r['tilt_lowest_rad']:.3f} | {r['yaw_error_max_rad']:.3f} "
+                   f"| {r['must']} | {'pass' if r['verdict'] else '**fail**'} |")
+    return out
+
+
+def feasible_section(fe) -> list[str]:
+    """The feasible envelope and the flights along its edge (scripts/bench_feasible.py)."""
+    lines = ["## Feasible envelope and its edge (scripts/bench_feasible.py)", ""]
+    if fe is None:
+        return [*lines, "(no bench_out/feasible_envelope.json: run scripts/bench_feasible.py)", ""]
+    env, edge = fe["envelope"], fe["edge"]
+    lines += ["The largest combined tilt (cos = cos(roll) cos(pitch)) at which the six rotors within their eq. 1 "
+              "limits, through the battery map, still lift m (g + a) plus the vertical drag of the climb with the "
+              "attitude held (`sixton_sim.vehicle.feasible_tilt_rad`, an exact LP over the rotors' squared speeds): "
+              "holding the yaw (zero yaw torque: the upper and lower rotors' drag torques cancel) or giving it up "
+              "(any yaw torque). Steady flight, the simulator's drag, no wind, the motors settled.", "",
+              f"![feasible envelope](../{fe['plot']})", "",
+              "| battery [V] | max thrust / weight, yaw held | yaw given up | largest tilt at hover [rad], yaw held "
+              "| yaw given up |", "|---|---|---|---|---|"]
+    for v, k in env["climb_0"].items():
+        lines.append(f"| {v} | {k['max_thrust_per_weight_held']:.3f} | {k['max_thrust_per_weight_given_up']:.3f} | "
+                     f"{_num(k['held'], '{:.3f}')} | {_num(k['given_up'], '{:.3f}')} |")
+    flights = edge["flights"]
+    if not flights:
+        return [*lines, "", "(no edge flights in bench_out/feasible_envelope.json: run scripts/bench_feasible.py "
+                "without --no-flights)", ""]
+    passed = {c: sum(r["verdict"] for r in flights if r["controller"] == c) for c in ("mpc", "pid")}
+    count = {c: sum(r["controller"] == c for r in flights) for c in ("mpc", "pid")}
+    e = edge
+    lines += ["", " ".join([
+        f"Edge flights, in process, both laws as shipped: from the ground to {e['top_m']:g} m, down to "
+        f"{e['bottom_m']:g} m at {e['descent_at_s']:g} s ({e['duration_s']:g} s in all), the altitude reference "
+        f"shaped to {e['climb_mps']:g} m/s and {e['accel_mps2']:g} m/s^2, the battery held; the tilt set-point "
+        "from the start, split equally over roll (+) and pitch (-), yaw 0.",
+        "Points: level (each law's own altitude tracking on this profile); inside_yaw_held and inside: "
+        f"{e['inside_rad']:g} rad inside the edge with the yaw held / given up, at the reference's most demanding "
+        f"moment (climbing at {e['climb_mps']:g} m/s while accelerating at {e['accel_mps2']:g} m/s^2); outside: "
+        f"{e['outside_rad']:g} rad beyond the edge with the yaw given up at hover (the flight's holds).",
+        "Ground contacts and the largest altitude loss against the shaped reference after lift-off (h > 0.3 m); "
+        f"the lowest altitude h once the reference has reached {e['top_m']:g} m (it asks >= {e['bottom_m']:g} m from "
+        f"then on); the combined tilt reached (median and lowest after {e['tilt_window_start_s']:g} s).",
+        f"Altitude kept: no ground contact and a loss within {e['altitude_loss_tol_m']:g} m; tilt held: reached "
+        f"within {e['tilt_tol_rad']:g} rad of the set-point. Inside (and level) must keep altitude and hold tilt; "
+        "outside must keep altitude, giving up tilt.",
+        f"Passed: MPC {passed['mpc']} of {count['mpc']}, PID {passed['pid']} of {count['pid']}."]), "",
+        *feasible_edge_table(flights), ""]
     return lines
 
 
@@ -749,7 +811,8 @@ def main() -> int:
     camp = _load(bench, "campaigns.json")
     transport = _load(bench, "transport.json")
     repeat = _load(bench, "failsafe_repeat.json")
-    lines += (flight_section(flight) + envelope_section(env) + margins_section(mar) + c_level_section(sol)
+    lines += (flight_section(flight) + envelope_section(env)
+              + feasible_section(_load(bench, "feasible_envelope.json")) + margins_section(mar) + c_level_section(sol)
               + solver_section(sol) + codegen_section(_load(bench, "codegen.json")) + shaping_section(sh)
               + campaigns_section(camp) + realtime_section(*realtime)
               + levers_section(_load(bench / "realtime", "levers.json"))
