@@ -33,6 +33,7 @@ import numpy as np
 from .formulation import N_U, N_X, CondensedQP, LagPrediction, MpcConfigError, PredictionModel
 
 DISTURBANCE_NAMES = ("roll", "pitch", "yaw", "vertical")
+SOFT_KINDS = ("soft", "terminal", "descent")   # the rows a slack softens (formulation.condense)
 
 
 @dataclass(frozen=True)
@@ -163,7 +164,8 @@ def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: Operatin
     return c_box, b_box, u_lo, u_hi
 
 
-def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None) -> np.ndarray:
+def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None,
+                   lowest_descent_shift: float = 0.0) -> np.ndarray:
     """The smallest b_i over the envelope; ``lowest_tilt_rad``: the tightest tilt limit the
     controller may put in the tilt rows' place (MpcSettings.thrust_margin), None if it keeps them."""
     centre, radius, gain = b_box
@@ -171,6 +173,8 @@ def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None) -> np.
     if lowest_tilt_rad is not None:
         tilt = qp.tilt_axis >= 0
         low[tilt] -= qp.b0[tilt] - lowest_tilt_rad     # those rows' b0 is the soft tilt limit
+    if qp.descent_rows is not None and len(qp.descent_rows):
+        low[qp.descent_rows] += min(0.0, lowest_descent_shift)   # the braking curve (descent_bound_shift)
     # The lift drift g (cos phi cos theta - 1) <= 0 enters the climb rows as b_lift * drift with
     # b_lift <= 0 (formulation.py): it only ever raises those bounds, so their lowest value over
     # the envelope is the one without it.
@@ -180,7 +184,7 @@ def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None) -> np.
 
 def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
                        slack: float, lowest_tilt_rad: float | None = None,
-                       lag: LagPrediction | None = None) -> SlaterCertificate | None:
+                       lag: LagPrediction | None = None, lowest_descent_shift: float = 0.0) -> SlaterCertificate | None:
     """The certificate for the Slater point with both slacks at ``slack``; None if that point is
     not strictly feasible over the whole envelope."""
     envelope.validate()
@@ -188,7 +192,7 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
     nu = qp.n_inputs
     blocks = nu // N_U
     w_hat = np.concatenate([np.tile((u_lo + u_hi) / 2, blocks), [slack, slack]])
-    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad)
+    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad, lowest_descent_shift)
     row_margin = b_low - qp.G @ w_hat
     if not np.all(row_margin > 0):
         return None
@@ -198,8 +202,10 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
     g_inputs = qp.G[:, :nu]
     reach = np.where(g_inputs > 0, g_inputs * w_hi[:nu], g_inputs * w_lo[:nu]).sum(axis=1)  # max_u G_i u
     excess = reach - b_low
-    kinds = np.array(qp.row_kinds)
-    slack_max = np.array([max(0.0, excess[kinds == kind].max(initial=0.0)) for kind in ("soft", "terminal")])
+    # each slack's largest excess over the rows it softens (its column in G)
+    softened = np.array([kind in SOFT_KINDS for kind in qp.row_kinds])
+    slack_max = np.array([max(0.0, excess[softened & (qp.G[:, col] < 0)].max(initial=0.0))
+                          for col in (nu, nu + 1)])
     w_hi[nu:] = slack_max
     offset = qp.H @ w_hat + (0.0 if qp.c0 is None else qp.c0)   # c0: the slacks' linear penalty
     grad_lo, grad_hi = _affine_range(offset, c_box[2], c_box[0], c_box[1])
@@ -211,21 +217,22 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
 
 
 def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
-                   lowest_tilt_rad: float | None = None, lag: LagPrediction | None = None):
+                   lowest_tilt_rad: float | None = None, lag: LagPrediction | None = None,
+                   lowest_descent_shift: float = 0.0):
     """Certify ``solver`` (a gpad.Solver of this QP) over the envelope with the Slater slack that
     gives the smallest iteration bound; returns (certificate, dual_bound). The solver keeps it."""
     envelope.validate()
     _, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope, lag)
-    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad)
+    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad, lowest_descent_shift)
     # the slack must cover the worst soft-row excess of the mid-range input over the envelope
     u_mid = np.tile((u_lo + u_hi) / 2, qp.n_inputs // N_U)
-    soft = np.array([kind in ("soft", "terminal") for kind in qp.row_kinds])
+    soft = np.array([kind in SOFT_KINDS for kind in qp.row_kinds])
     floor = max(0.0, float(np.max(qp.G[soft, :qp.n_inputs] @ u_mid - b_low[soft], initial=0.0)))
     # rounding to the solver's precision must not enlarge a margin or shrink the gap
     shrink = 1 - 8 * float(np.finfo(solver.dtype).eps)
     best = None
     for extra in np.geomspace(1e-3, 1e2, 61):
-        cert = slater_certificate(qp, model, envelope, floor + extra, lowest_tilt_rad, lag)
+        cert = slater_certificate(qp, model, envelope, floor + extra, lowest_tilt_rad, lag, lowest_descent_shift)
         if cert is None:
             continue
         dual_bound = solver.certify(cert.row_margin * shrink, cert.gap_bound / shrink)

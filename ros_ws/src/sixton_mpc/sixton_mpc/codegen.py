@@ -123,6 +123,8 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         "SMPC_THRUST_MARGIN": settings.thrust_margin, "SMPC_MASS_KG": vehicle.mass_kg,
         "SMPC_GRAVITY_MPS2": vehicle.gravity_mps2, "SMPC_VOLTAGE_LOW_V": v_low, "SMPC_VOLTAGE_NOMINAL_V": v_nom,
         "SMPC_N_CLIMB_ROWS": len(qp.climb_rows), "SMPC_N_TILT_ROWS": len(controller._tilt_rows),
+        "SMPC_DESCENT_BRAKE_ACCEL": settings.descent_brake_accel_mps2, "SMPC_DESCENT_GAIN": settings.descent_rate_gain,
+        "SMPC_MIN_ALTITUDE_M": settings.min_altitude_m, "SMPC_N_DESCENT_ROWS": len(qp.descent_rows),
         "SMPC_CERTIFIED": int(cert is not None),
         "SMPC_GAP_BOUND": f"((gpad_real){_literal(cert.gap_bound / shrink)})" if cert is not None else "0",
     }
@@ -145,7 +147,7 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         _array("SMPC_B_V", qp.b_v if qp.b_v is not None else zeros((m, 3))),
         _array("SMPC_B_LIFT", qp.b_lift if qp.b_lift is not None else zeros(m)),
         _int_array("SMPC_CLIMB_ROWS", qp.climb_rows), _int_array("SMPC_TILT_ROWS", controller._tilt_rows),
-        _int_array("SMPC_TILT_AXIS", controller._tilt_row_axis),
+        _int_array("SMPC_TILT_AXIS", controller._tilt_row_axis), _int_array("SMPC_DESCENT_ROWS", qp.descent_rows),
     ]
     Aa, Ba, _, L = controller.observer_matrices()
     parts += [_array("SMPC_OBS_A", Aa), _array("SMPC_OBS_B", Ba), _array("SMPC_OBS_L", L),

@@ -34,6 +34,7 @@ from .formulation import (
     MpcSettings,
     body_rates,
     condense,
+    descent_bound_shift,
     lag_prediction,
     lift_limited_tilt,
     prediction_model,
@@ -186,6 +187,13 @@ FLIGHT_SETTINGS = MpcSettings(
     design_voltage_v=11.0,
     feasible_target=True,             # and aim at that tilt, not beyond it
     descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
+    # lift first: the sink rate also within sqrt(2 a h), the speed that braking at a stops from at the
+    # ground, a half of the thrust margin's deceleration at the lift-limited tilt (0.15 g = 1.47 m/s^2;
+    # the other half for the motors' lag and the observer); and those rows on their own slack, whose
+    # weight rho_terminal is 10x rho_stage: the QP gives up yaw and tilt before the braking curve (a
+    # low battery descent while tilted and yawing otherwise met the ground, issue #32)
+    descent_brake_accel_mps2=0.74,
+    descent_slack="own",
 )
 # the observer predicts with the rotors' lag (motor_lag): without it the 0.5 rad cases' roll
 # disturbance estimate swings +-0.8 rad/s^2 while the tilt starts and brakes, the prediction
@@ -281,9 +289,12 @@ class MpcController:
             lowest = None if self._cos_min is None else float(
                 np.min(lift_limited_tilt([settings.max_tilt_rad] * 2, settings.max_tilt_rad, self._cos_min)) *
                 TILT_FLOOR_RAD / settings.max_tilt_rad)
+            # the braking curve's b lies lowest at the envelope's highest altitude (descent_bound_shift)
+            descent_low = descent_bound_shift(self.envelope.state_box()[1][6] - settings.min_altitude_m,
+                                              settings.descent_rate_gain, settings.descent_brake_accel_mps2)
             self.certificate, self.dual_bound = certify_solver(
                 self._gpad, self.qp, self.model, self.envelope, lowest,
-                self.lag if settings.lag_compensation_steps else None)
+                self.lag if settings.lag_compensation_steps else None, descent_low)
             self.iteration_bound = self._gpad.iteration_bound
         else:
             self._osqp = _OsqpSolver(self.qp, solver)
@@ -526,6 +537,10 @@ class MpcController:
             b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]
         if self._cos_min is not None:
             b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
+        if self.settings.descent_brake_accel_mps2 > 0:
+            b[self.qp.descent_rows] += descent_bound_shift(x_qp[6] - self.settings.min_altitude_m,
+                                                           self.settings.descent_rate_gain,
+                                                           self.settings.descent_brake_accel_mps2)
         info = None
         if self.solver_settings.solver == "gpad":
             c, b = c.astype(self._dtype), b.astype(self._dtype)

@@ -122,6 +122,16 @@ class MpcSettings:
     # > 0: a soft row per soft stage h_dot >= -gain (h - min_altitude_m) [1/s]: the sink rate
     # falls with the height left, so that braking before the ground fits the lift (0: none)
     descent_rate_gain: float = 0.0
+    # > 0 (with descent_rate_gain): the sink rate is also kept within sqrt(2 a (h - min_altitude_m)),
+    # a the deceleration [m/s^2] the descent plans to brake with: the sink rate from which braking
+    # at a stops at the ground, whatever the height (the linear rows alone allow a sink that no
+    # lift left can brake from high up). Its b moves with the measured height each step
+    descent_brake_accel_mps2: float = 0.0
+    # "stage": the descent rows share eps1 with the tilt and ground rows (rho_stage); "own": they
+    # take eps2 (rho_terminal), which no terminal row uses when Ncy < N: with rho_terminal above
+    # rho_stage and every state weight, the QP gives up yaw and tilt before the braking curve
+    # (lift first)
+    descent_slack: str = "stage"
     # > 0: the altitude target is taken at most this far from the measured altitude [m] (part of
     # the target calculation): a 20 m climb otherwise outweighs every tilt error and saturates
     # the collective until the vehicle rolls over
@@ -176,6 +186,13 @@ class MpcSettings:
              "must be an int in 0..horizon [periods] (0: the measured state)")
         need(math.isfinite(self.descent_rate_gain) and self.descent_rate_gain >= 0, "descent_rate_gain",
              "must be >= 0 [1/s] (0: no descent rows)")
+        need(math.isfinite(self.descent_brake_accel_mps2) and self.descent_brake_accel_mps2 >= 0
+             and (self.descent_brake_accel_mps2 == 0 or self.descent_rate_gain > 0), "descent_brake_accel_mps2",
+             "must be >= 0 [m/s^2] and needs descent_rate_gain > 0 (its rows; 0: off)")
+        need(self.descent_slack in ("stage", "own"), "descent_slack", "must be 'stage' or 'own'")
+        need(self.descent_slack == "stage" or (self.descent_rate_gain > 0 and (
+            self.terminal_rows == "none" or (self.terminal_rows == "auto" and self.constraint_horizon < self.horizon))),
+            "descent_slack", "'own' needs descent_rate_gain > 0 and no terminal rows (eps2 is theirs otherwise)")
         need(math.isfinite(self.altitude_error_limit_m) and self.altitude_error_limit_m >= 0,
              "altitude_error_limit_m", "must be >= 0 [m] (0: the altitude reference as given)")
         need(math.isfinite(self.slack_linear_weight) and self.slack_linear_weight >= 0, "slack_linear_weight",
@@ -352,6 +369,7 @@ class CondensedQP:
     tilt_axis: np.ndarray | None = None  # per row: 0 a |phi| row, 1 a |theta| row, -1 neither
     b_lift: np.ndarray | None = None  # (m,) b per m/s^2 of the lift drift (RigidBodyTerms.accel_drift[3])
     climb_rows: np.ndarray | None = None  # indices of the rows h_dd(u) <= limit (acceleration_limits[3])
+    descent_rows: np.ndarray | None = None  # indices of the soft rows h_dot >= -kappa (h - h_min) (descent_rate_gain)
     c_v: np.ndarray | None = None    # (n, 3) c per rad/s of angle drift (RigidBodyTerms.angle_drift)
     # (n, N) c per rad of stage k's yaw reference away from r's (yaw_preview), and (n, N, 3) per
     # rad/s of its body-rate references p, q, r away from r's
@@ -457,6 +475,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
     axes: dict[int, int] = {}
     lift_rows: dict[int, float] = {}
     climb: list[int] = []
+    descent: list[int] = []
     u_lo = model.normalised_from_mv(model.mv_min)
     u_hi = model.normalised_from_mv(model.mv_max)
 
@@ -489,17 +508,20 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
             rows = slice((k - 1) * N_X, k * N_X)
             Sx, Sg, Sd, Sv = Phi[rows], Gam[rows], Psi[rows], Psi_v[rows]
         for i in which:
+            own = i == 5 and settings.descent_slack == "own"
             row = np.zeros(nvar)
             row[:nu_tot] = sel[i] @ Sg
-            row[slack_col] = -1.0
+            row[nu_tot + 1 if own else slack_col] = -1.0
             G_rows.append(row)
             b0.append(limit[i])
             bx.append(-sel[i] @ Sx)
             bd.append(-sel[i] @ Sd)
-            kinds.append(kind)
+            kinds.append("descent" if own else kind)
             bv[len(G_rows) - 1] = -sel[i] @ Sv
             if i < 4:
                 axes[len(G_rows) - 1] = i // 2
+            if i == 5:
+                descent.append(len(G_rows) - 1)
 
     channel_names = ("roll [rad/s^2]", "pitch [rad/s^2]", "yaw [rad/s^2]", "vertical [m/s^2]")
     for row_axis, (accel, row_limit) in enumerate(zip(model.B_accel, settings.acceleration_limits, strict=True)):
@@ -581,9 +603,18 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
     return CondensedQP(H=H, G=np.array(G_rows), c_x=c_x, c_r=c_r, c_d=c_d, c_u=c_u, b0=np.array(b0),
                        b_x=np.array(bx), b_d=np.array(bd), n_inputs=nu_tot, c0=c0, tilt_axis=tilt_axis,
                        b_lift=b_lift, c_v=c_v_out, b_v=b_v, c_yaw=c_yaw, c_rate=c_rate, c_tilt=c_tilt,
-                       climb_rows=np.array(climb, dtype=int),
+                       climb_rows=np.array(climb, dtype=int), descent_rows=np.array(descent, dtype=int),
                        row_kinds=kinds,
                        Phi=Phi, Gam=Gam, Psi=Psi)
+
+
+def descent_bound_shift(height_m: float, gain_per_s: float, brake_accel_mps2: float) -> float:
+    """What the descent rows' b moves by (<= 0) so that at the present height above the ground
+    ``height_m`` [m] they ask h_dot >= -min(gain h, sqrt(2 a h)) [m/s] (descent_brake_accel_mps2):
+    the linear rows' -gain (h - h_min) with the sink rate braking at a [m/s^2] stops from."""
+    if brake_accel_mps2 <= 0 or height_m <= 0:
+        return 0.0
+    return min(0.0, math.sqrt(2 * brake_accel_mps2 * height_m) - gain_per_s * height_m)
 
 
 def lift_limited_tilt(reference_tilt: np.ndarray, max_tilt_rad: float, cos_min: float,

@@ -69,6 +69,10 @@ MPC_FIELDS = {
                         "limits before tracking", None, False),
     "descent_rate_gain": ("soft rows h_dot >= -gain (h - min_altitude_m): the sink rate the height left allows; "
                           "0: none [1/s]", (0.0, 100.0), False),
+    "descent_brake_accel_mps2": ("the descent rows also keep the sink rate within sqrt(2 a (h - min_altitude_m)): "
+                                 "the deceleration a braking plans with; 0: off [m/s^2]", (0.0, 100.0), False),
+    "descent_slack": ("stage: the descent rows share eps1 | own: they take eps2 (rho_terminal; needs no terminal "
+                      "rows): lift before tilt and yaw", None, False),
     "altitude_error_limit_m": ("altitude target taken at most this far from the measured altitude; 0: as given [m]",
                                (0.0, 1000.0), False),
     "design_voltage_v": ("lowest battery voltage the thrust margin is certified for; assumed when none is "

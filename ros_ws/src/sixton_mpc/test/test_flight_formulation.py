@@ -290,3 +290,27 @@ def test_linear_law_equals_the_controller_near_hover(vehicle):
             q_new[:8] += r
             q = q_new
         assert np.allclose(u_ctl, u_lin, rtol=1e-4, atol=1e-9), (u_ctl, u_lin)
+
+
+def test_descent_bound_shift_asks_the_braking_curve_where_it_is_below_the_linear_rows():
+    from sixton_mpc.formulation import descent_bound_shift
+
+    gain, accel = 0.7, 0.74
+    for height in (0.5, 2.0, 5.0, 9.9, 50.0):
+        shift = descent_bound_shift(height, gain, accel)
+        # the rows then ask h_dot >= -(gain h + shift) at the present height
+        assert math.isclose(gain * height + shift, min(gain * height, math.sqrt(2 * accel * height)), abs_tol=1e-12)
+    assert descent_bound_shift(-1.0, gain, accel) == 0.0 and descent_bound_shift(5.0, gain, 0.0) == 0.0
+
+
+def test_own_descent_slack_takes_the_second_slack_column(model):
+    import dataclasses
+
+    from sixton_mpc.formulation import MpcConfigError
+
+    qp = condense(model, FLIGHT)
+    nu = qp.n_inputs
+    assert FLIGHT.descent_slack == "own" and len(qp.descent_rows) == FLIGHT.constraint_horizon
+    assert np.all(qp.G[qp.descent_rows, nu + 1] == -1.0) and np.all(qp.G[qp.descent_rows, nu] == 0.0)
+    with pytest.raises(MpcConfigError, match="descent_slack"):
+        dataclasses.replace(FLIGHT, constraint_horizon=FLIGHT.horizon).validate()
