@@ -194,6 +194,7 @@ FLIGHT_SETTINGS = MpcSettings(
     # low battery descent while tilted and yawing otherwise met the ground, issue #32)
     descent_brake_accel_mps2=0.74,
     descent_slack="own",
+    descent_floor_band_m=0.05,
 )
 # the observer predicts with the rotors' lag (motor_lag): without it the 0.5 rad cases' roll
 # disturbance estimate swings +-0.8 rad/s^2 while the tilt starts and brakes, the prediction
@@ -291,7 +292,8 @@ class MpcController:
                 TILT_FLOOR_RAD / settings.max_tilt_rad)
             # the braking curve's b lies lowest at the envelope's highest altitude (descent_bound_shift)
             descent_low = descent_bound_shift(self.envelope.state_box()[1][6] - settings.min_altitude_m,
-                                              settings.descent_rate_gain, settings.descent_brake_accel_mps2)
+                                              settings.descent_rate_gain, settings.descent_brake_accel_mps2,
+                                              None if settings.descent_floor_band_m < 0 else 0.0)
             self.certificate, self.dual_bound = certify_solver(
                 self._gpad, self.qp, self.model, self.envelope, lowest,
                 self.lag if settings.lag_compensation_steps else None, descent_low)
@@ -538,9 +540,11 @@ class MpcController:
         if self._cos_min is not None:
             b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
         if self.settings.descent_brake_accel_mps2 > 0:
-            b[self.qp.descent_rows] += descent_bound_shift(x_qp[6] - self.settings.min_altitude_m,
-                                                           self.settings.descent_rate_gain,
-                                                           self.settings.descent_brake_accel_mps2)
+            s = self.settings
+            floor = None if s.descent_floor_band_m < 0 else x_qp[6] - max(r[6] - s.descent_floor_band_m,
+                                                                          s.min_altitude_m)
+            b[self.qp.descent_rows] += descent_bound_shift(x_qp[6] - s.min_altitude_m, s.descent_rate_gain,
+                                                           s.descent_brake_accel_mps2, floor)
         info = None
         if self.solver_settings.solver == "gpad":
             c, b = c.astype(self._dtype), b.astype(self._dtype)

@@ -132,6 +132,10 @@ class MpcSettings:
     # rho_stage and every state weight, the QP gives up yaw and tilt before the braking curve
     # (lift first)
     descent_slack: str = "stage"
+    # with descent_brake_accel_mps2: the braking curve ends at the altitude target (less this band
+    # [m], the altitude noise's room) instead of the ground, and below it no sink: the altitude the
+    # reference asks is held against yaw and tilt as the ground is (lift first); < 0: the ground
+    descent_floor_band_m: float = -1.0
     # > 0: the altitude target is taken at most this far from the measured altitude [m] (part of
     # the target calculation): a 20 m climb otherwise outweighs every tilt error and saturates
     # the collective until the vehicle rolls over
@@ -608,13 +612,17 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
                        Phi=Phi, Gam=Gam, Psi=Psi)
 
 
-def descent_bound_shift(height_m: float, gain_per_s: float, brake_accel_mps2: float) -> float:
+def descent_bound_shift(height_m: float, gain_per_s: float, brake_accel_mps2: float,
+                        floor_height_m: float | None = None) -> float:
     """What the descent rows' b moves by (<= 0) so that at the present height above the ground
-    ``height_m`` [m] they ask h_dot >= -min(gain h, sqrt(2 a h)) [m/s] (descent_brake_accel_mps2):
-    the linear rows' -gain (h - h_min) with the sink rate braking at a [m/s^2] stops from."""
+    ``height_m`` [m] they ask h_dot >= -min(gain h, sqrt(2 a f)) [m/s] (descent_brake_accel_mps2):
+    the linear rows' -gain (h - h_min) with the sink rate braking at a [m/s^2] stops from within
+    f, the height above the floor (``floor_height_m``, default the ground: f = h); at or below the
+    floor no sink at all."""
     if brake_accel_mps2 <= 0 or height_m <= 0:
         return 0.0
-    return min(0.0, math.sqrt(2 * brake_accel_mps2 * height_m) - gain_per_s * height_m)
+    f = height_m if floor_height_m is None else floor_height_m
+    return min(0.0, math.sqrt(2 * brake_accel_mps2 * max(f, 0.0)) - gain_per_s * height_m)
 
 
 def lift_limited_tilt(reference_tilt: np.ndarray, max_tilt_rad: float, cos_min: float,

@@ -73,6 +73,8 @@ MPC_FIELDS = {
                                  "the deceleration a braking plans with; 0: off [m/s^2]", (0.0, 100.0), False),
     "descent_slack": ("stage: the descent rows share eps1 | own: they take eps2 (rho_terminal; needs no terminal "
                       "rows): lift before tilt and yaw", None, False),
+    "descent_floor_band_m": ("with descent_brake_accel_mps2: the braking curve ends this far below the altitude "
+                             "target (no sink below it); < 0: at the ground [m]", (-1.0, 100.0), False),
     "altitude_error_limit_m": ("altitude target taken at most this far from the measured altitude; 0: as given [m]",
                                (0.0, 1000.0), False),
     "design_voltage_v": ("lowest battery voltage the thrust margin is certified for; assumed when none is "

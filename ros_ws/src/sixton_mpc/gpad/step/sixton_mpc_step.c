@@ -196,11 +196,11 @@ static void yaw_preview(const sixton_mpc_context *ctx, const double r[N_X], doub
 }
 
 /* formulation.descent_bound_shift: the descent rows' b moved (<= 0) so that at the height above
- * the ground z [m] they ask h_dot >= -min(gain z, sqrt(2 a z)) */
-static double descent_bound_shift(double height_m) {
+ * the ground z [m] they ask h_dot >= -min(gain z, sqrt(2 a f)), f the height above the floor */
+static double descent_bound_shift(double height_m, double floor_height_m) {
     double shift;
     if (height_m <= 0) return 0;
-    shift = sqrt(2 * SMPC_DESCENT_BRAKE_ACCEL * height_m) - SMPC_DESCENT_GAIN * height_m;
+    shift = sqrt(2 * SMPC_DESCENT_BRAKE_ACCEL * max2(floor_height_m, 0.0)) - SMPC_DESCENT_GAIN * height_m;
     return shift < 0 ? shift : 0;
 }
 
@@ -418,7 +418,10 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
     if (SMPC_HAS_LIFT_LIMIT)
         for (k = 0; k < SMPC_N_TILT_ROWS; ++k) b[SMPC_TILT_ROWS[k]] += limits[SMPC_TILT_AXIS[k]] - SMPC_MAX_TILT_RAD;
     if (SMPC_DESCENT_BRAKE_ACCEL > 0) { /* the braking curve at the height the QP starts from */
-        double shift = descent_bound_shift(x_qp[6] - SMPC_MIN_ALTITUDE_M);
+        /* the floor: the ground, or the altitude target less its band (no sink below it) */
+        double floor_m = SMPC_DESCENT_FLOOR_BAND_M < 0 ? SMPC_MIN_ALTITUDE_M
+                                                      : max2(r[6] - SMPC_DESCENT_FLOOR_BAND_M, SMPC_MIN_ALTITUDE_M);
+        double shift = descent_bound_shift(x_qp[6] - SMPC_MIN_ALTITUDE_M, x_qp[6] - floor_m);
         for (k = 0; k < SMPC_N_DESCENT_ROWS; ++k) b[SMPC_DESCENT_ROWS[k]] += shift;
     }
     for (i = 0; i < N_VAR; ++i) ctx->c[i] = (gpad_real)c[i];
