@@ -10,6 +10,7 @@ MCAP (rosbag2 layout), visualise it in Rerun and write a report.
   sixton_orchestrator.py replay BAG [--topics ...]       publish a recorded run back
   sixton_orchestrator.py campaign robustness [--count N] [--workers 2] [--resume]
                                                          many flights in process: Parquet table, summary, plots
+  sixton_orchestrator.py campaign maneuvers --holdout    the campaign's held-out seed (runs/campaign_<name>_holdout)
 
 Run in the environment of scripts/env.sh (scripts/run.sh does that for you).
 """
@@ -120,26 +121,30 @@ def cmd_campaign(args) -> int:
 
     try:
         camp = campaigns.load(args.campaign)
-        out = Path(args.out) if args.out else REPO / "runs" / f"campaign_{camp.name}"
+        camp = camp.holdout() if args.holdout else camp
+        out = Path(args.out) if args.out else REPO / "runs" / camp.out_name()
         results = campaigns.run_campaign(args.campaign, out, workers=args.workers, resume=args.resume,
                                          count=args.count, engine=args.engine, mode=args.mode,
                                          address=args.address, run_timeout_s=args.run_timeout,
-                                         record=tuple(args.record))
+                                         record=tuple(args.record), holdout=args.holdout)
     except campaigns.CampaignError as exc:
         print(f"[campaign] error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("[campaign] interrupted: every finished run is kept; --resume continues", file=sys.stderr)
         return 130
-    summary = campaigns.summarise(results)
-    (out / "summary.json").write_text(json.dumps(summary, indent=1))
+    document = campaigns.summary_document(camp, results)
+    (out / "summary.json").write_text(json.dumps(document, indent=1, allow_nan=False))
     plots = campaigns.plot_summary(results, out)
-    print(f"[campaign] {results}")
+    print(f"[campaign] {results} ({camp.flown} {camp.seed})")
     print(f"{'controller':>10} | {'runs':>5} {'success':>8} {'rate':>7} {'95 % Wilson':>16} | crashed")
-    for controller, s in summary.items():
+    for controller, s in document["controllers"].items():
         lo, hi = s["wilson95"]
         print(f"{controller:>10} | {s['runs']:5d} {s['successes']:8d} {100 * s['success_rate']:6.1f}% "
               f"[{100 * lo:5.1f}, {100 * hi:5.1f}] % | {s['crashed_runs']}")
+    for controller, s in document["controllers"].items():
+        if "maneuvers" in s:
+            print(f"[campaign] {controller}: {campaigns.maneuver_words(s['maneuvers'])}")
     print(f"[campaign] summary: {out / 'summary.json'}" + "".join(f"; plot: {p}" for p in plots))
     return 0
 
@@ -200,6 +205,9 @@ def main(argv=None) -> int:
     camp = sub.add_parser("campaign", help="many flights over sampled vehicles and environments")
     camp.add_argument("campaign", help="a shipped campaign (scripts/campaigns/) or a YAML path")
     camp.add_argument("--count", type=int, help="runs per controller (default: the campaign's count)")
+    camp.add_argument("--holdout", action="store_true",
+                      help="fly the campaign's holdout_seed (the runs to judge on) instead of its seed (the runs to "
+                           "choose on); default --out runs/campaign_<name>_holdout")
     camp.add_argument("--workers", type=int, default=2, help="processes flying in parallel")
     camp.add_argument("--resume", action="store_true", help="continue the runs already in --out")
     camp.add_argument("--out", help="results directory (default: runs/campaign_<name>)")

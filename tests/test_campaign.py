@@ -10,6 +10,7 @@ from testenv import REPO, child_env
 
 sys.path.insert(0, str(REPO / "scripts"))
 from orchestration import campaign as campaigns
+from orchestration import programs
 
 BASE = {"scenarios": ["nominal_mpc"], "controllers": ["mpc"], "count": 3, "seed": 7, "duration_s": 3.0,
         "parameters": {"vehicle.mass_scale": {"uniform": [0.9, 1.1]}, "loop.command_delay_steps": {"grid": [0, 2]},
@@ -88,7 +89,7 @@ def test_the_command_line_reports_a_bad_file_in_one_line(tmp_path):
     assert result.returncode == 2 and "cuont" in result.stderr and "Traceback" not in result.stderr, result.stderr
 
 
-@pytest.mark.parametrize("name", ["robustness", "delay_sweep", "envelope"])
+@pytest.mark.parametrize("name", ["robustness", "delay_sweep", "envelope", "maneuvers"])
 def test_shipped_campaigns_load(name):
     c = campaigns.load(name)
     assert c.count >= 1000 and set(c.controllers) == {"mpc", "pid"}
@@ -208,3 +209,271 @@ def test_the_lift_limited_corner_is_solved_by_the_exact_finish_without_iterating
                              law=inprocess.build_law(sc, nominal))
         assert data.status["iterations"].max() == 0, index
         assert data.status["polish_steps"].max() > 2   # the finish did change rows
+
+
+# --- maneuvers: sampled set-point programs, a verdict for them, a held-out seed -----------------
+PROGRAM = {"scenarios": ["nominal_mpc"], "controllers": ["pid"], "count": 2, "seed": 7, "holdout_seed": 8,
+           "duration_s": 8.0, "program": {"first_event_s": [1.0, 1.5], "event_gap_s": [0.5, 1.0],
+                                          "final_hold_s": 4.0, "gust_start_s": [1.0, 3.0]}}
+
+
+def test_the_shipped_campaigns_sample_what_they_sampled_before_programs_existed():
+    """The robustness, delay_sweep and envelope tables stay bit-identical: their first 1000 runs'
+    parameters, hashed as they were before campaigns could carry a program."""
+    import hashlib
+    import json
+
+    pinned = {"robustness": "933362edd967d5d9378ed96c12f7298b91679e2fb4e0204705965005747b19df",
+              "delay_sweep": "cb1446e52da973053bfaebb5775fc544d8343fa95ab75234ad08c0481d985daa",
+              "envelope": "4a6da985d8b8ac5befe8e97c39e90c708903f90a56e0cb2503d90b26f79252e6"}
+    for name, digest in pinned.items():
+        c = campaigns.load(name)
+        assert c.program is None and c.flown == "seed"
+        text = json.dumps([c.sample(k) for k in range(1000)], sort_keys=True)
+        assert hashlib.sha256(text.encode()).hexdigest() == digest, name
+
+
+def _programs(n, settings=None, duration_s=30.0, ground_m=0.1, seed=0):
+    settings = settings or programs.ProgramSettings()
+    return [programs.generate(np.random.default_rng([seed, k]), settings, duration_s, ground_m) for k in range(n)]
+
+
+def test_the_program_generator_is_deterministic_and_honours_its_ranges():
+    import itertools
+    import math
+
+    settings = programs.ProgramSettings()
+    many = _programs(400)
+    assert many == _programs(400) and many != _programs(400, seed=1)
+    kinds, sags, constants = set(), 0, 0
+    for p in many:
+        sp = p.setpoints
+        assert all(b["time_s"] > a["time_s"] for a, b in itertools.pairwise(sp))
+        assert all(-math.pi < s["yaw"] <= math.pi for s in sp)
+        assert all(max(abs(s["roll"]), abs(s["pitch"])) <= 1.2 for s in sp)
+        assert all(s["altitude"] >= 0.1 + 0.3 - 1e-12 for s in sp)
+        assert 2.0 <= sp[0]["altitude"] <= 8.0 and sp[0]["time_s"] == 0.0
+        final = sp[-1]   # the final hold: level, >= 1 m, to the end, nothing after it
+        assert final["roll"] == final["pitch"] == 0.0 and final["altitude"] >= 1.0
+        assert final["time_s"] == pytest.approx(30.0 - settings.final_hold_s) and settings.final_hold_s >= 4.0
+        assert all(t < final["time_s"] for t, _ in p.events)
+        if len(p.battery) == 1:
+            constants += 1
+            assert 11.9 <= p.battery[0][1] <= 14.0
+        else:
+            sags += 1
+            assert p.battery[0] == [0.0, 14.0] and p.battery[1][0] == 30.0 and 11.9 <= p.battery[1][1] <= 13.0
+        assert p.wind_up[0] == [0.0, 0.0] and 0.0 <= p.wind_up[-1][1] <= 5.0 and 3.0 <= p.wind_up[1][0] <= 20.0
+        kinds |= {k for _, k in p.events}
+    assert kinds == set(programs.EVENT_KINDS) and sags > 100 and constants > 100
+    columns = [p.columns() for p in many]
+    assert sum(c["program.tilt_max_rad"] > math.pi / 4 for c in columns) > 50        # beyond the soft limit
+    assert sum(c["program.seam_crossings"] > 0 for c in columns) > 50                # yaw across +-pi
+    seam = [(a["yaw"], b["yaw"]) for p in many for a, b in itertools.pairwise(p.setpoints)
+            if min(abs(a["yaw"]), abs(b["yaw"])) >= 2.6 and a["yaw"] * b["yaw"] < 0]   # from beside it to beside it
+    assert len(seam) > 50
+    near = [s["altitude"] for p in many for t, kind in p.events if kind == "altitude_near_ground"
+            for s in p.setpoints if s["time_s"] == t]                                  # descents near the ground
+    assert len(near) > 50 and all(0.1 + 0.3 <= h <= 0.1 + 1.0 for h in near)            # 0.3-1 m above it
+    # a weight of 0: never that kind (no yaw at all here)
+    still = programs.parse_settings({"events": {"yaw_step": 0, "yaw_doublet": 0, "yaw_seam": 0}})
+    assert all(s["yaw"] == 0.0 for p in _programs(100, still) for s in p.setpoints)
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"program": {"tilt_amplitud_rad": [0.1, 1.2]}}, r"program: unknown key\(s\) \['tilt_amplitud_rad'\]"),
+    ({"program": {"tilt_amplitude_rad": [1.2, 0.1]}}, r"program.tilt_amplitude_rad: need lo <= hi"),
+    ({"program": {"tilt_amplitude_rad": [0.1, 2.0]}}, r"program.tilt_amplitude_rad: must lie within"),
+    ({"program": {"tilt_amplitude_rad": 1.2}}, r"program.tilt_amplitude_rad: expected \[lo, hi\]"),
+    ({"program": {"final_hold_s": 2.0, "first_event_s": [1.0, 1.5]}}, r"program.final_hold_s: must lie in \[4.0"),
+    ({"program": {"final_altitude_m": [0.5, 2.0], "final_hold_s": 4.0}}, r"program.final_altitude_m: must lie within"),
+    ({"program": {"events": {"loop": 1.0}}}, r"program.events: unknown event kind\(s\) \['loop'\]"),
+    ({"program": {"events": dict.fromkeys(programs.EVENT_KINDS, 0.0)}}, r"program.events: weights must be"),
+    ({"program": {"battery_sag_share": "half"}}, r"program.battery_sag_share: expected a finite number"),
+    ({"program": {"final_hold_s": 4.0}, "duration_s": 5.0}, r"duration_s: a program needs a flight of at least"),
+    ({"holdout_seed": None}, r"holdout_seed: required for a campaign with a program"),
+    ({"holdout_seed": 7}, r"holdout_seed: must differ from seed \(7\)"),
+    ({"holdout_seed": -1}, r"holdout_seed: expected an int >= 0"),
+    ({"parameters": {"environment.battery_v": {"uniform": [11, 14]}}},
+     r"parameters: \['environment.battery_v'\] beside a program"),
+])
+def test_a_bad_program_or_holdout_seed_is_an_error_naming_the_field(change, message):
+    data = {**PROGRAM, **change}
+    data = {k: v for k, v in data.items() if v is not None}
+    with pytest.raises(campaigns.CampaignError, match=message):
+        campaigns.parse(data, "bad")
+
+
+def test_a_programs_run_flies_its_program_from_seed_and_index_alone():
+    with_program = campaigns.parse({**PROGRAM, "parameters": BASE["parameters"], "count": 1000}, "p")
+    without = campaigns.parse(BASE, "b")
+    for k in range(3):
+        params = with_program.sample(k)
+        # the parameters' draws are those of the same campaign without a program
+        assert {n: v for n, v in params.items() if not n.startswith("program.")} == without.sample(k)
+        assert params == campaigns.parse(PROGRAM | {"parameters": BASE["parameters"]}, "q").sample(k)
+        assert params["program.events"] >= 1
+        sc = campaigns.run_scenario(with_program, params, "pid", k)
+        program = with_program.program_of(k)
+        assert sc.setpoints == program.setpoints and sc.battery == program.battery and sc.wind_up == program.wind_up
+    assert with_program.program_of(0) != with_program.program_of(1)
+    assert with_program.holdout().program_of(0) != with_program.program_of(0)
+    with pytest.raises(campaigns.CampaignError, match="holdout_seed: campaign b has none"):
+        without.holdout()
+
+
+def test_the_holdout_flies_the_held_out_seeds_programs(tmp_path):
+    import json
+
+    import pyarrow.parquet as pq
+
+    path = tmp_path / "prog.yaml"
+    path.write_text(yaml.safe_dump(dict(PROGRAM, count=1)))
+    camp = campaigns.load(path)
+    held = camp.holdout()
+    assert (held.seed, held.flown, held.out_name()) == (8, "holdout_seed", "campaign_prog_holdout")
+    assert camp.out_name() == "campaign_prog"
+    results = campaigns.run_campaign(path, tmp_path / "held", workers=1, holdout=True, progress=lambda _: None)
+    row = {k: v[0] for k, v in pq.read_table(results).to_pydict().items()}
+    assert row["error"] == ""
+    program_columns = {k: v for k, v in held.sample(0).items() if k.startswith("program.")}
+    assert {k: row[k] for k in program_columns} == program_columns
+    assert program_columns != {k: v for k, v in camp.sample(0).items() if k.startswith("program.")}
+    # the row is the held-out run's flight, not the seed's
+    assert row["altitude_iae"] == campaigns.fly_run(held, 0, "pid")["altitude_iae"]
+    assert row["altitude_iae"] != campaigns.fly_run(camp, 0, "pid")["altitude_iae"]
+    assert json.loads((tmp_path / "held" / "flown.json").read_text()) == {"campaign": "prog", "flown": "holdout_seed",
+                                                                          "seed": 8}
+    with pytest.raises(campaigns.CampaignError, match="holds the runs of"):
+        campaigns.run_campaign(path, tmp_path / "held", resume=True, progress=lambda _: None)
+    document = campaigns.summary_document(held, results)
+    assert (document["flown"], document["seed"]) == ("holdout_seed", 8)
+    assert document["controllers"]["pid"]["maneuvers"]["flown_runs"] == 1
+
+
+def test_the_command_line_flies_the_held_out_seed_and_says_so(tmp_path):
+    import json
+
+    path = tmp_path / "prog.yaml"
+    path.write_text(yaml.safe_dump(dict(PROGRAM, count=1, duration_s=7.0)))
+    result = subprocess.run([sys.executable, str(REPO / "scripts" / "sixton_orchestrator.py"), "campaign", str(path),
+                             "--holdout", "--workers", "1", "--out", str(tmp_path / "o")], env=child_env(),
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert (summary["campaign"], summary["flown"], summary["seed"]) == ("prog", "holdout_seed", 8)
+    assert summary["controllers"]["pid"]["runs"] == 1 and "holdout_seed 8" in result.stdout
+    path.write_text(yaml.safe_dump({**BASE, "count": 1}))
+    result = subprocess.run([sys.executable, str(REPO / "scripts" / "sixton_orchestrator.py"), "campaign", str(path),
+                             "--holdout", "--out", str(tmp_path / "p")], env=child_env(), capture_output=True,
+                            text=True, timeout=60)
+    assert result.returncode == 2 and "holdout_seed" in result.stderr and "Traceback" not in result.stderr
+
+
+def _flight(altitude, on_ground=None, roll=None, roll_sp=None, reference_altitude=None, dt=0.01):
+    """A synthetic RunData: the state, shaped reference and set-point given as arrays over t."""
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_tools.run_data import RunData, Series
+
+    n = len(altitude)
+    t = np.arange(n) * dt
+    zero = np.zeros(n)
+    roll = zero if roll is None else roll
+    roll_sp = zero if roll_sp is None else roll_sp
+    on_ground = (altitude <= 0.1) if on_ground is None else on_ground
+    state = Series(t, {"roll": roll, "pitch": zero, "yaw": zero, "altitude": altitude, "roll_rate": zero,
+                       "pitch_rate": zero, "yaw_rate": zero, "climb_rate": zero, "on_ground": on_ground})
+    # the shaped roll reference: the set-point slewed at 1 rad/s (its rate: the slew's)
+    shaped = np.zeros(n)
+    for k in range(1, n):
+        shaped[k] = shaped[k - 1] + np.clip(roll_sp[k] - shaped[k - 1], -dt, dt)
+    rate = np.r_[0.0, np.diff(shaped) / dt]
+    h_ref = np.full(n, altitude.max()) if reference_altitude is None else reference_altitude
+    reference = Series(t, {"roll": shaped, "roll_rate": rate, "pitch": zero, "pitch_rate": zero, "yaw": zero,
+                           "yaw_rate": zero, "altitude": h_ref, "climb_rate": zero})
+    setpoint = Series(t, {"roll": roll_sp, "pitch": zero, "yaw": zero, "altitude": np.full(n, altitude[-1])})
+    lo, hi = VehicleParams.from_yaml(default_params_path()).mv_limits()
+    command = Series(t, {"mv": np.tile((np.asarray(lo) + np.asarray(hi)) / 2, (n, 1))})
+    return RunData(bag=None, state=state, reference=reference, setpoint=setpoint, command=command,
+                   status=Series(t, {}), controller="pid", solver="", counts={})
+
+
+def _hover(n=1000):
+    """0.1 m (on the ground) for 0.5 s, then 3 m."""
+    h = np.full(n, 3.0)
+    h[:50] = 0.1
+    return h
+
+
+def test_the_program_verdict_counts_a_touchdown_only_where_the_reference_asks_half_a_metre():
+    ok = campaigns.program_verdict(_flight(_hover()))
+    assert ok["success"] and ok["no_ground_contact"] and ok["tilt_limit_held"] and ok["settled"]
+    h = _hover()
+    h[400:450] = 0.1                                   # a touchdown at 4 s
+    for asked, contact in ((0.7, True), (0.45, False)):
+        reference = np.full(len(h), 3.0)
+        reference[350:460] = asked                     # what the shaped reference asks around it
+        v = campaigns.program_verdict(_flight(h, reference_altitude=reference))
+        assert v["no_ground_contact"] is (not contact) and v["ground_contacts_asked"] == int(contact), asked
+        assert v["ground_contacts"] == 1 and v["settled"]
+    never = campaigns.program_verdict(_flight(np.full(1000, 0.1)))   # never took off
+    assert not never["no_ground_contact"] and not never["success"]
+
+
+def test_the_program_verdict_forgives_a_tilt_overshoot_in_a_transient_only():
+    import math
+
+    n = 1000
+    roll_sp = np.zeros(n)
+    roll_sp[200:] = 1.0                                # a step beyond the soft limit at 2 s; shaped by 3 s,
+                                                       # so a transient to 4.5 s
+    for start, held in ((250, True), (400, True), (600, False)):
+        roll = np.minimum(roll_sp, math.pi / 4)
+        roll[start:start + 30] = math.pi / 4 + 0.05    # 0.05 rad beyond the limit for 0.3 s
+        v = campaigns.program_verdict(_flight(_hover(n), roll=roll, roll_sp=roll_sp))
+        assert v["tilt_limit_held"] is held, start
+        assert v["tilt_beyond_limit_steady_rad"] == (0.0 if held else pytest.approx(0.05))
+        assert v["success"] is held and v["settled"] and v["no_ground_contact"]
+    # the limit itself, held for good: no failure
+    assert campaigns.program_verdict(_flight(_hover(n), roll=np.minimum(roll_sp, math.pi / 4 + 0.019),
+                                             roll_sp=roll_sp))["tilt_limit_held"]
+
+
+def _table(tmp_path, rows):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    keys = list(dict.fromkeys(k for r in rows for k in r))
+    path = tmp_path / "results.parquet"
+    pq.write_table(pa.Table.from_pylist([{k: r.get(k) for k in keys} for r in rows]), path)
+    return path
+
+
+def test_the_maneuvers_summary_keeps_raised_runs_apart_and_reads_the_yaw_travel(tmp_path):
+    def run(ok, travel, shortest, iae, **kw):
+        return {"run_index": 0, "controller": "mpc", "program.events": 5, "success": ok, "no_ground_contact": ok,
+                "tilt_limit_held": True, "settled": ok, "roll_iae": iae, "pitch_iae": iae, "yaw_iae": iae,
+                "altitude_iae": iae, "hard_limit_steps": 3, "iterations_max": 0.0, "yaw_travel_rad": travel,
+                "yaw_shortest_rad": shortest, "error": "", **kw}
+
+    rows = [run(True, 1.0, 1.0, 1.0), run(True, 1.04, 1.0, 2.0), run(False, 4.0, 2.0, 9.0),
+            run(True, 3.0, 0.2, 3.0),                          # too little yaw asked: no ratio
+            {"run_index": 1, "controller": "mpc", "success": False, "error": "RuntimeError: boom"}]
+    s = campaigns.summarise(_table(tmp_path, rows))["mpc"]
+    assert (s["runs"], s["successes"], s["crashed_runs"]) == (5, 3, 1)     # the robustness summary's meaning
+    m = s["maneuvers"]
+    assert (m["flown_runs"], m["errors"], m["successes"]) == (4, 1, 3) and m["success_rate"] == 0.75
+    assert m["wilson95"] == list(campaigns.wilson_interval(3, 4))
+    assert m["failures"] == {"ground_contact": 1, "tilt_limit_exceeded": 0, "not_settled": 1}
+    assert m["median_iae"] == {"roll": 2.5, "pitch": 2.5, "yaw": 2.5, "altitude": 2.5}
+    assert m["yaw_travel"] == {"runs": 3, "ratio_median": 1.04, "within_5pct_share": pytest.approx(2 / 3)}
+    no_yaw = [{k: v for k, v in r.items() if not k.startswith("yaw_")} for r in rows]
+    assert campaigns.summarise(_table(tmp_path, no_yaw))["mpc"]["maneuvers"]["yaw_travel"] is None
+    plain = [{k: v for k, v in r.items() if not k.startswith("program.")} for r in rows]
+    assert "maneuvers" not in campaigns.summarise(_table(tmp_path, plain))["mpc"]
+
+
+def test_the_shipped_maneuvers_campaign_chooses_on_one_seed_and_judges_on_another():
+    c = campaigns.load("maneuvers")
+    assert c.program is not None and c.holdout_seed is not None and c.holdout_seed != c.seed
+    assert c.count >= 1000 and set(c.controllers) == {"mpc", "pid"} and 25.0 <= c.duration_s <= 35.0

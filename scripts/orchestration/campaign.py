@@ -7,7 +7,8 @@ A campaign file (YAML, validated: a wrong key or distribution is an error naming
     scenarios: [nominal_mpc]          # base scenarios (their set-points and disturbances)
     controllers: [mpc, pid]           # each run index is flown by every controller
     count: 1000                       # runs per controller
-    seed: 1
+    seed: 1                           # the runs a setting may be chosen on
+    holdout_seed: 11                  # optional (required with a program): the runs it is judged on
     duration_s: 20.0                  # optional: overrides the scenarios' durations
     parameters:                       # what each run samples; every key below is optional
       vehicle.mass_scale:           {uniform: [0.8, 1.2]}
@@ -21,6 +22,16 @@ A campaign file (YAML, validated: a wrong key or distribution is an error naming
       sensors.altitude_noise_m:     {choice: [0.0, 0.01]}
       loop.command_delay_steps:     {grid: [0, 1, 2, 3]}
       setpoint.tilt_rad:            {uniform: [0.1, 1.0]}       # roll = +tilt, pitch = -tilt
+
+    program: {...}                    # optional: each run flies a sampled set-point program (programs.py)
+
+With a ``program:`` block (scripts/orchestration/programs.py: ProgramSettings is its schema; {}
+takes every default) each run flies its own program of set-points, battery and gust instead of
+the base scenario's set-points and disturbances (so the parameters environment.* and
+setpoint.tilt_rad are refused beside it), and is judged by program_verdict instead of verdict.
+"Choose on one seed, judge on another": ``seed`` is the set of runs a setting may be chosen on,
+``holdout_seed`` another set drawn alike (Campaign.holdout; ``sixton_orchestrator.py campaign
+NAME --holdout``) on which it is judged.
 
 Distributions: uniform [lo, hi]; normal {mean, std, min, max} (truncated by rejection); choice
 [...]; grid [...] (run index modulo the grid, so a sweep is exact). Run k's parameters come from
@@ -36,6 +47,7 @@ give the same table on both (tests/test_campaign.py).
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import os
 import time
@@ -44,10 +56,12 @@ from pathlib import Path
 
 import numpy as np
 
+from . import programs
 from . import scenario as scenarios
 
 CAMPAIGN_DIR = Path(__file__).resolve().parents[1] / "campaigns"
-TOP_KEYS = {"name", "description", "scenarios", "controllers", "count", "seed", "duration_s", "parameters"}
+TOP_KEYS = {"name", "description", "scenarios", "controllers", "count", "seed", "holdout_seed", "duration_s",
+            "parameters", "program"}
 PARAMETERS = {
     "vehicle.mass_scale": "mass times this [-]",
     "vehicle.inertia_scale": "every inertia times this [-]",
@@ -62,6 +76,9 @@ PARAMETERS = {
     "setpoint.tilt_rad": "roll set-point +tilt, pitch -tilt [rad]",
 }
 INTEGER_PARAMETERS = {"loop.command_delay_steps"}
+# what a program sets itself: refused beside a program: block
+PROGRAM_OWNS = ("environment.wind_up_mps", "environment.battery_v", "setpoint.tilt_rad")
+SEED_FIELDS = ("seed", "holdout_seed")
 
 
 class CampaignError(ValueError):
@@ -129,16 +146,54 @@ class Campaign:
     seed: int
     parameters: dict[str, Distribution]
     duration_s: float | None = None
+    holdout_seed: int | None = None
+    program: programs.ProgramSettings | None = None
+    flown: str = "seed"                 # which of SEED_FIELDS ``seed`` is: what these runs are for
 
     def sample(self, index: int) -> dict:
-        """Run ``index``'s parameters, from (seed, index) alone."""
+        """Run ``index``'s parameters (and its program's columns), from (seed, index) alone."""
         rng = np.random.default_rng(np.random.SeedSequence([self.seed, index]))
         out = {}
         for name in sorted(self.parameters):            # a fixed order: the same draws every time
             value = self.parameters[name].sample(rng, index)
             out[name] = round(value) if name in INTEGER_PARAMETERS else value
         out["scenario"] = self.scenarios[index % len(self.scenarios)].name
+        if self.program is not None:
+            out.update(self.program_of(index).columns())
         return out
+
+    def program_of(self, index: int) -> programs.Program:
+        """Run ``index``'s set-point program, from (seed, index) alone (a stream of its own: the
+        parameters' draws are those of a campaign without a program)."""
+        if self.program is None:
+            raise CampaignError(f"campaign {self.name} has no program: block")
+        base = self.scenarios[index % len(self.scenarios)]
+        rng = np.random.default_rng(np.random.SeedSequence([self.seed, index, 2]))
+        return programs.generate(rng, self.program, self.duration_s or base.duration_s, ground_reading_m())
+
+    def holdout(self) -> Campaign:
+        """The same campaign on its held-out seed: other runs, drawn alike, to judge on."""
+        if self.holdout_seed is None:
+            raise CampaignError(f"holdout_seed: campaign {self.name} has none (add holdout_seed: N to its file)")
+        return dataclasses.replace(self, seed=self.holdout_seed, flown="holdout_seed")
+
+    def out_name(self) -> str:
+        """The results directory's default name: campaign_<name>, or campaign_<name>_holdout."""
+        return f"campaign_{self.name}" + ("_holdout" if self.flown == "holdout_seed" else "")
+
+
+def ground_reading_m() -> float:
+    """The altitude the sensor reads on the ground [m] (the nominal vehicle file's
+    sensors.altitude_offset_m): where a program's altitudes count from."""
+    global _GROUND_M
+    if _GROUND_M is None:
+        from sixton_sim.vehicle import VehicleParams, default_params_path
+
+        _GROUND_M = float(VehicleParams.from_yaml(default_params_path()).altitude_offset_m)
+    return _GROUND_M
+
+
+_GROUND_M = None
 
 
 def parse(data, name: str) -> Campaign:
@@ -162,10 +217,32 @@ def parse(data, name: str) -> Campaign:
         raise CampaignError(f"seed: expected an int >= 0, got {seed!r}")
     params = scenarios._mapping(data.get("parameters"), "parameters", set(PARAMETERS))
     duration = data.get("duration_s")
+    duration = None if duration is None else scenarios._number(duration, "duration_s", 0.01)
+    program = None
+    if "program" in data:
+        try:
+            program = programs.parse_settings(data["program"] or {})
+            for base in bases:
+                programs.check_duration(program, duration or base.duration_s,
+                                        "duration_s" if duration else f"scenarios: {base.name}'s duration_s")
+        except programs.ProgramError as exc:
+            raise CampaignError(str(exc)) from None
+        clash = sorted(set(params) & set(PROGRAM_OWNS))
+        if clash:
+            raise CampaignError(f"parameters: {clash} beside a program: block (the program sets the battery, the "
+                                "gust and the set-points itself)")
+    holdout = data.get("holdout_seed")
+    if holdout is None and program is not None:
+        raise CampaignError("holdout_seed: required for a campaign with a program: block (choose on seed, judge "
+                            "on holdout_seed)")
+    if holdout is not None and (isinstance(holdout, bool) or not isinstance(holdout, int) or holdout < 0):
+        raise CampaignError(f"holdout_seed: expected an int >= 0, got {holdout!r}")
+    if holdout is not None and holdout == seed:
+        raise CampaignError(f"holdout_seed: must differ from seed ({seed}): the held-out runs are other runs")
     return Campaign(name=str(data.get("name", name)), description=str(data.get("description", "")), scenarios=bases,
                     controllers=controllers, count=count, seed=seed,
                     parameters={k: _distribution(v, f"parameters.{k}") for k, v in params.items()},
-                    duration_s=None if duration is None else scenarios._number(duration, "duration_s", 0.01))
+                    duration_s=duration, holdout_seed=holdout, program=program)
 
 
 def load(name_or_path: str | Path) -> Campaign:
@@ -208,6 +285,11 @@ def run_scenario(campaign: Campaign, params: dict, controller: str, index: int) 
     if "setpoint.tilt_rad" in params:
         tilt = float(params["setpoint.tilt_rad"])
         sc.setpoints = [{**sp, "roll": tilt, "pitch": -tilt} for sp in sc.setpoints]
+    if campaign.program is not None:
+        program = campaign.program_of(index)
+        sc.setpoints = [dict(sp) for sp in program.setpoints]
+        sc.battery = [list(p) for p in program.battery]
+        sc.wind_up = [list(p) for p in program.wind_up]
     return sc
 
 
@@ -217,20 +299,88 @@ def verdict(data) -> dict:
     soft tilt limit held within 0.02 rad, settled in the last 3 s (altitude within max(5 %,
     0.2 m) of its final set-point, yaw within 0.05 rad, roll and pitch rates below 0.05 rad/s).
     The same criteria as scripts/bench_envelope.py."""
-    from sixton_tools.report import envelope_metrics, setpoint_at
+    from sixton_tools.report import envelope_metrics
 
-    st = data.state
     env = envelope_metrics(data)
-    tail = st.t >= st.t[-1] - 3.0
-    h_sp, yaw_sp = setpoint_at(data, "altitude")[-1], setpoint_at(data, "yaw")[-1]
-    yaw_error = np.abs(np.remainder(st["yaw"][tail] - yaw_sp + math.pi, 2 * math.pi) - math.pi)
-    settled = bool(np.all(np.abs(st["altitude"][tail] - h_sp) <= max(0.05 * abs(h_sp), 0.2))
-                   and np.all(yaw_error <= 0.05) and np.all(np.abs(st["roll_rate"][tail]) < 0.05)
-                   and np.all(np.abs(st["pitch_rate"][tail]) < 0.05))
+    settled = _settled(data)
     no_ground = env["ground_contacts"] == 0 and not math.isnan(env["lowest_altitude_after_takeoff_m"])
     tilt_held = env["tilt_beyond_limit_rad"] <= 0.02
     return {"success": bool(no_ground and tilt_held and settled), "no_ground_contact": bool(no_ground),
             "tilt_limit_held": bool(tilt_held), "settled": settled, **env}
+
+
+def _settled(data, tail_s: float = 3.0) -> bool:
+    """Settled in the last ``tail_s``: altitude within max(5 %, 0.2 m) of its final set-point, yaw
+    within 0.05 rad of its own, roll and pitch rates below 0.05 rad/s."""
+    from sixton_tools.report import setpoint_at
+
+    st = data.state
+    tail = st.t >= st.t[-1] - tail_s
+    h_sp, yaw_sp = setpoint_at(data, "altitude")[-1], setpoint_at(data, "yaw")[-1]
+    yaw_error = np.abs(np.remainder(st["yaw"][tail] - yaw_sp + math.pi, 2 * math.pi) - math.pi)
+    return bool(np.all(np.abs(st["altitude"][tail] - h_sp) <= max(0.05 * abs(h_sp), 0.2))
+                and np.all(yaw_error <= 0.05) and np.all(np.abs(st["roll_rate"][tail]) < 0.05)
+                and np.all(np.abs(st["pitch_rate"][tail]) < 0.05))
+
+
+# a program's verdict: the altitude the shaped reference must ask for a ground contact to count [m]
+# (the sensor's reading, 0.10 m on the ground), how long a tilt transient lasts [s], the tolerance
+# on the soft tilt limit [rad]
+ASKED_ALTITUDE_M = 0.5
+TILT_TRANSIENT_S = 1.5
+TILT_TOLERANCE_RAD = 0.02
+AIRBORNE_M = 0.3        # envelope_metrics's take-off: the first altitude above it
+
+
+def program_verdict(data, asked_m: float = ASKED_ALTITUDE_M, transient_s: float = TILT_TRANSIENT_S) -> dict:
+    """A program flight's success and its criteria (each a column; a run fails on any):
+
+    - no_ground_contact: after the take-off (the first altitude above 0.3 m, as envelope_metrics)
+      no touchdown (the simulator's on_ground becoming true) at a step where the shaped reference
+      the controller flew, ``data.reference["altitude"]``, asks ``asked_m`` (0.5 m sensor
+      reading, 0.4 m above the ground) or more; a touchdown on a descent the reference takes
+      below that is the program's own. A flight that never takes off fails it.
+    - tilt_limit_held: max(|roll|, |pitch|) within pi/4 + 0.02 rad outside transients. A transient
+      is from a roll or pitch set-point change, while the shaped roll or pitch reference moves,
+      and ``transient_s`` (1.5 s) past the last such step: a step of the set-point may overshoot
+      the limit on its way, a held tilt may not.
+    - settled: in the last 3 s, as verdict (the program's final hold is level and 4 s or longer).
+
+    Also ground_contacts_asked (those touchdowns) and tilt_beyond_limit_steady_rad (the largest
+    excess over pi/4 outside transients, 0 if none), beside envelope_metrics's figures."""
+    from sixton_tools.report import TILT_LIMIT_RAD, envelope_metrics, setpoint_at
+
+    st = data.state
+    env = envelope_metrics(data)
+    t = st.t
+    reference = _on_state_times(data.reference, t)
+    airborne = np.where(st["altitude"] > AIRBORNE_M)[0]
+    if len(airborne):
+        after = airborne[0]
+        on_ground = np.asarray(st.values.get("on_ground", np.zeros(len(t))), dtype=bool)[after:]
+        touchdown = on_ground & ~np.r_[False, on_ground[:-1]]
+        contacts = int(np.sum(touchdown & (reference("altitude")[after:] >= asked_m)))
+    else:
+        contacts = 0
+    no_ground = bool(len(airborne)) and contacts == 0
+    changed = np.r_[False, (np.diff(setpoint_at(data, "roll")) != 0) | (np.diff(setpoint_at(data, "pitch")) != 0)]
+    moving = (np.abs(reference("roll_rate")) > 1e-9) | (np.abs(reference("pitch_rate")) > 1e-9)
+    last = np.maximum.accumulate(np.where(changed | moving, t, -np.inf))
+    steady = t - last >= transient_s
+    tilt = np.maximum(np.abs(st["roll"]), np.abs(st["pitch"]))
+    excess = float(max(0.0, tilt[steady].max() - TILT_LIMIT_RAD)) if steady.any() else 0.0
+    tilt_held = excess <= TILT_TOLERANCE_RAD
+    settled = _settled(data)
+    return {"success": bool(no_ground and tilt_held and settled), "no_ground_contact": no_ground,
+            "tilt_limit_held": bool(tilt_held), "settled": settled, "ground_contacts_asked": contacts,
+            "tilt_beyond_limit_steady_rad": excess, **env}
+
+
+def _on_state_times(series, t: np.ndarray):
+    """A function of a key: ``series``'s values at the state times ``t`` (the last sample at or
+    before each; a recorded reference has its own stamps, the in-process one the state's)."""
+    index = np.maximum(np.searchsorted(series.t, t + 1e-9, side="right") - 1, 0)
+    return lambda key: np.asarray(series[key])[index]
 
 
 MODES = ("inprocess", "dds")
@@ -284,7 +434,7 @@ def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None, mode:
                                  deadline_s=time.monotonic() + run_timeout_s,
                                  bag_dir=record_dir / "bag" if record_dir else None)
         m = asdict(run_metrics(data, f"{campaign.name}_{index}_{controller}"))
-        row.update(verdict(data))
+        row.update(program_verdict(data) if campaign.program is not None else verdict(data))
         for ch, c in m["channels"].items():
             for key in ("overshoot_pct", "settling_time_s", "iae"):
                 row[f"{ch}_{key}"] = float(c[key])
@@ -301,11 +451,12 @@ def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None, mode:
 
 
 def _fly_task(task):
-    """One (campaign file, run index, controller, mode, timeout, record dir) task: a pool's or
-    a Ray worker's unit of work; everything it needs is in the tuple."""
-    path, index, controller, mode, run_timeout_s, record_dir = task
-    return fly_run(load(path), index, controller, mode=mode, run_timeout_s=run_timeout_s,
-                   record_dir=Path(record_dir) if record_dir else None)
+    """One (campaign file, seed field, run index, controller, mode, timeout, record dir) task: a
+    pool's or a Ray worker's unit of work; everything it needs is in the tuple."""
+    path, flown, index, controller, mode, run_timeout_s, record_dir = task
+    campaign = load(path)
+    return fly_run(campaign.holdout() if flown == "holdout_seed" else campaign, index, controller, mode=mode,
+                   run_timeout_s=run_timeout_s, record_dir=Path(record_dir) if record_dir else None)
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float, float]:
@@ -331,7 +482,7 @@ def _local_results(tasks, workers: int):
     # (seen: a test suite's campaign hung after an rclpy test in the same process); dds runs get
     # a fresh worker each (maxtasksperchild=1): no ROS state leaks from one run to the next
     ctx = multiprocessing.get_context("spawn")
-    dds = any(t[3] == "dds" for t in tasks)
+    dds = any(t[4] == "dds" for t in tasks)
     with ctx.Pool(workers, maxtasksperchild=1 if dds else None) as pool:
         yield from pool.imap_unordered(_fly_task, tasks)
 
@@ -348,7 +499,7 @@ def _ray_results(tasks, workers: int, address: str | None):
     ray.init(**init, log_to_driver=False, configure_logging=False,
              runtime_env={"env_vars": {"PYTHONPATH": pythonpath}})
     try:
-        dds = any(t[3] == "dds" for t in tasks)
+        dds = any(t[4] == "dds" for t in tasks)
         # a dds run leaves a process that has had rclpy and DDS threads: recycle it (max_calls=1)
         remote = ray.remote(num_cpus=RAY_CPUS_PER_RUN["dds" if dds else "inprocess"], max_calls=1 if dds else 0,
                             max_retries=0)(_fly_task)
@@ -362,10 +513,12 @@ def _ray_results(tasks, workers: int, address: str | None):
 
 def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool = False, count: int | None = None,
                  progress=print, engine: str = "local", mode: str = "inprocess", address: str | None = None,
-                 run_timeout_s: float = 300.0, record: tuple[int, ...] = ()) -> Path:
+                 run_timeout_s: float = 300.0, record: tuple[int, ...] = (), holdout: bool = False) -> Path:
     """Fly every (run index, controller) of the campaign not yet in ``out``'s table; rows are
     written as they come (a part file every 50 rows), so Ctrl-C keeps every finished run and
     ``resume`` skips them. ``record``: run indices whose bags are kept (out/bags/<index>_<ctl>).
+    ``holdout``: fly the campaign's holdout_seed instead of its seed; out/flown.json says which
+    was flown (a resume of the other one is refused).
     Returns the Parquet table's path: one row per run, sorted by (run_index, controller), the same
     on every engine for the same campaign and seed (but for TIMING_COLUMNS)."""
     import pyarrow as pa
@@ -378,11 +531,19 @@ def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool =
     if workers < 1 or run_timeout_s <= 0:
         raise CampaignError("workers must be >= 1 and the run timeout > 0 s")
     campaign = load(source)
+    if holdout:
+        campaign = campaign.holdout()
     path = Path(source) if Path(source).suffix else CAMPAIGN_DIR / f"{source}.yaml"
     out.mkdir(parents=True, exist_ok=True)
     parts = out / "parts"
     if parts.exists() and not resume and any(parts.iterdir()):
         raise CampaignError(f"{out} already holds results: --resume to continue them, or another --out")
+    flown = {"campaign": campaign.name, "flown": campaign.flown, "seed": campaign.seed}
+    marker = out / "flown.json"
+    if resume and marker.is_file() and json.loads(marker.read_text()) != flown:
+        raise CampaignError(f"{out} holds the runs of {json.loads(marker.read_text())}, not of {flown}: "
+                            "another --out for these")
+    marker.write_text(json.dumps(flown))
     parts.mkdir(exist_ok=True)
     done = set()
     for part in sorted(parts.glob("*.parquet")):
@@ -395,9 +556,10 @@ def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool =
     def record_dir(k, c):
         return str(out / "bags" / f"{k:05d}_{c}") if k in record else ""
 
-    tasks = [(str(path.resolve()), k, c, mode, float(run_timeout_s), record_dir(k, c))
+    tasks = [(str(path.resolve()), campaign.flown, k, c, mode, float(run_timeout_s), record_dir(k, c))
              for k in range(n_runs) for c in campaign.controllers if (k, c) not in done]
-    progress(f"[campaign] {campaign.name}: {n_runs} runs x {len(campaign.controllers)} controllers, "
+    progress(f"[campaign] {campaign.name} ({campaign.flown} {campaign.seed}): {n_runs} runs x "
+             f"{len(campaign.controllers)} controllers, "
              f"{len(done)} done, {len(tasks)} to fly ({mode}) on {engine} with {workers} workers")
     buffer, written, started = [], len(list(parts.glob("*.parquet"))), time.monotonic()
 
@@ -463,7 +625,8 @@ def write_table(parts: Path, result: Path) -> Path:
 def summarise(results: Path) -> dict:
     """Per controller: runs, successes, the rate with its 95 % Wilson interval, failed runs, and
     the solver's worst step: the runs with a step that iterated (GPAD past its exact finish) and
-    the most iterations of a step."""
+    the most iterations of a step. (A run that raised counts in ``runs`` as a failure here and in
+    ``crashed_runs``.) A program campaign's table adds ``maneuvers`` (maneuver_figures)."""
     import pyarrow.parquet as pq
 
     t = pq.read_table(results).to_pydict()
@@ -481,7 +644,85 @@ def summarise(results: Path) -> dict:
                            "iterating_successful_runs": sum(1 for i in flown
                                                             if t["iterations_max"][i] > 0 and t["success"][i]),
                            "iterations_max": max(its) if its else 0.0}
+        if "program.events" in t:
+            out[controller]["maneuvers"] = maneuver_figures(t, rows)
     return out
+
+
+YAW_TRAVEL_MIN_SHORTEST_RAD = 0.5     # runs whose set-points ask less yaw than this: no travel ratio
+YAW_TRAVEL_WITHIN = 0.05              # "the short way": travel within 5 % of the shortest path
+
+
+def maneuver_figures(t: dict, rows: list[int]) -> dict:
+    """A program campaign's figures over ``rows`` of table ``t`` (columns as lists): runs that
+    raised are ``errors``, apart; every other figure is over the flown runs (those that did not
+    raise): success with its 95 % Wilson interval, failures per criterion of program_verdict (a
+    run can fail on several), the median IAE per channel against the set-points [rad s, m s]
+    (run_metrics: yaw's error wrapped), hard-limit steps, and the yaw travel against the
+    shortest path (the columns yaw_travel_rad and yaw_shortest_rad when the table has them, None
+    when not): over the runs whose shortest path exceeds 0.5 rad, the median of travelled /
+    shortest and the share within 5 % of it."""
+    flown = [i for i in rows if not t["error"][i]]
+
+    def column(name):
+        return [t[name][i] for i in flown] if name in t else []
+
+    def median(values):
+        values = [float(v) for v in values if v is not None and math.isfinite(float(v))]
+        return float(np.median(values)) if values else None
+
+    ok = sum(bool(v) for v in column("success"))
+    lo, hi = wilson_interval(ok, len(flown))
+    failures = {name: sum(1 for v in column(key) if v is not None and not v)
+                for name, key in (("ground_contact", "no_ground_contact"), ("tilt_limit_exceeded", "tilt_limit_held"),
+                                  ("not_settled", "settled"))}
+    hard = [float(v) for v in column("hard_limit_steps") if v is not None]
+    yaw = None
+    if "yaw_travel_rad" in t and "yaw_shortest_rad" in t:
+        ratios = [float(a) / float(b) for a, b in zip(column("yaw_travel_rad"), column("yaw_shortest_rad"), strict=True)
+                  if a is not None and b is not None and float(b) > YAW_TRAVEL_MIN_SHORTEST_RAD]
+        yaw = {"runs": len(ratios), "ratio_median": median(ratios),
+               "within_5pct_share": (sum(r <= 1 + YAW_TRAVEL_WITHIN for r in ratios) / len(ratios)) if ratios else None}
+    return {"flown_runs": len(flown), "errors": len(rows) - len(flown), "successes": ok,
+            "success_rate": ok / len(flown) if flown else None, "wilson95": [lo, hi], "failures": failures,
+            "median_iae": {ch: median(column(f"{ch}_iae")) for ch in ("roll", "pitch", "yaw", "altitude")},
+            "hard_limit_steps_median": median(hard),
+            "runs_with_hard_limit_steps": sum(1 for v in hard if v > 0), "yaw_travel": yaw}
+
+
+def maneuver_words(m: dict) -> str:
+    """maneuver_figures in one line (the command line's summary)."""
+    def num(v, fmt="{:.2f}", scale=1.0):
+        return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else fmt.format(scale * v)
+
+    lo, hi = m["wilson95"]
+    f, yaw = m["failures"], m["yaw_travel"]
+    return (f"{m['successes']}/{m['flown_runs']} flown runs = {num(m['success_rate'], '{:.1f}', 100)} % "
+            f"[{num(lo, '{:.1f}', 100)}, {num(hi, '{:.1f}', 100)}] ({m['errors']} raised, apart); "
+            f"ground contact {f['ground_contact']}, tilt {f['tilt_limit_exceeded']}, not settled {f['not_settled']}; "
+            "median IAE " + " ".join(f"{ch} {num(v)}" for ch, v in m["median_iae"].items())
+            + f"; hard-limit steps median {num(m['hard_limit_steps_median'], '{:.0f}')}; yaw travel / shortest "
+            + ("- (no yaw_travel_rad column)" if yaw is None else
+               f"median {num(yaw['ratio_median'])}, within 5 % {num(yaw['within_5pct_share'], '{:.0f}', 100)} % "
+               f"of {yaw['runs']} runs"))
+
+
+def json_safe(value):
+    """``value`` with every NaN or infinity as None: JSON written with allow_nan=False."""
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def summary_document(campaign: Campaign, results: Path) -> dict:
+    """summary.json: which seed was flown (``flown``: seed or holdout_seed) and its value, and
+    the per-controller summary (summarise)."""
+    return json_safe({"campaign": campaign.name, "flown": campaign.flown, "seed": campaign.seed,
+                      "controllers": summarise(results)})
 
 
 def plot_summary(results: Path, out: Path) -> list[Path]:
@@ -493,7 +734,8 @@ def plot_summary(results: Path, out: Path) -> list[Path]:
     import pyarrow.parquet as pq
 
     t = pq.read_table(results).to_pydict()
-    names = [k for k in PARAMETERS if k in t]
+    described = {**PARAMETERS, **programs.PROGRAM_COLUMNS}
+    names = [k for k in PARAMETERS if k in t] + [k for k in programs.PROGRAM_COLUMNS if k in t and len(set(t[k])) > 1]
     if not names:
         return []
     cols = min(3, len(names))
@@ -514,7 +756,7 @@ def plot_summary(results: Path, out: Path) -> list[Path]:
                 xs = (edges[:-1] + edges[1:]) / 2
                 rate = [ok[idx == b].mean() if np.any(idx == b) else np.nan for b in range(len(xs))]
             ax.plot(xs, rate, "o-", label=controller)
-        ax.set_xlabel(f"{name} ({PARAMETERS[name]})", fontsize=7)
+        ax.set_xlabel(f"{name} ({described[name]})", fontsize=7)
         ax.set_ylabel("success rate")
         ax.set_ylim(-0.05, 1.05)
         ax.grid(alpha=0.3)
