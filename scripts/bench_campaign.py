@@ -5,17 +5,20 @@
    controller, each step's wall time split into simulator (step + measurement), shaper,
    controller (of which the solve) and the loop's own bookkeeping; the speed as x real time per
    core, with and without building the control law (a campaign builds one per run).
-2. The shipped campaigns (scripts/campaigns/: robustness, delay_sweep, envelope) at --count runs
-   per controller on --workers processes: wall time, flights per second, success per controller
-   with its 95 % Wilson interval and why the failed runs failed.
+2. The shipped campaigns (scripts/campaigns/: robustness, delay_sweep, envelope, maneuvers) at
+   --count runs per controller on --workers processes: wall time, flights per second, success per
+   controller with its 95 % Wilson interval and why the failed runs failed. A campaign with a
+   holdout_seed (maneuvers) is flown on its seed and on its holdout_seed (--seeds): the figures a
+   setting may be chosen on, and those it is judged on.
 
-  scripts/bench_campaign.py                          # all of it (~40 min on 2 cores)
+  scripts/bench_campaign.py                          # all of it (~40 min on 2 cores without maneuvers)
   scripts/bench_campaign.py --only steps             # the step cost (~10 s)
   scripts/bench_campaign.py --campaigns robustness --count 200
+  scripts/bench_campaign.py --only campaigns --campaigns maneuvers      # both seeds
 
 Output: bench_out/campaigns.json (scripts/results.py makes its section of docs/results.md), and
-each campaign's table, summary and plots in bench_out/campaigns/<name>/. Run in the environment
-of scripts/env.sh.
+each campaign's table, summary and plots in bench_out/campaigns/<name>/ (the held-out seed's in
+bench_out/campaigns/<name>_holdout/). Run in the environment of scripts/env.sh.
 """
 from __future__ import annotations
 
@@ -80,35 +83,64 @@ def failure_reasons(results: Path) -> dict:
     return out
 
 
-def run_campaigns(names: list[str], count: int | None, workers: int, out_dir: Path) -> dict:
+SEEDS = ("both", "seed", "holdout")
+
+
+def fly_campaign(name: str, holdout: bool, count: int | None, workers: int, out_dir: Path) -> dict:
+    """One campaign on one of its seeds: its entry of campaigns.json."""
+    camp = campaigns.load(name)
+    camp = camp.holdout() if holdout else camp
+    n = count or camp.count
+    out = out_dir / (name + ("_holdout" if holdout else ""))
+    if out.exists():
+        shutil.rmtree(out)
+    print(f"[bench] campaign {name} ({camp.flown} {camp.seed}): {n} runs x {len(camp.controllers)} controllers, "
+          f"{workers} workers", flush=True)
+    started = time.monotonic()
+    table = campaigns.run_campaign(name, out, workers=workers, count=n, holdout=holdout,
+                                   progress=lambda line: print(line, flush=True))
+    wall = time.monotonic() - started
+    document = campaigns.summary_document(camp, table)
+    summary = document["controllers"]
+    (out / "summary.json").write_text(json.dumps(document, indent=1, allow_nan=False))
+    campaigns.plot_summary(table, out)
+    flights = sum(s["runs"] for s in summary.values())
+    flight_s = camp.duration_s or camp.scenarios[0].duration_s
+    entry = {"description": camp.description, "flown": camp.flown, "seed": camp.seed, "count": n, "workers": workers,
+             "flight_s": flight_s, "wall_s": wall, "flights": flights, "flights_per_s": flights / wall,
+             "x_real_time_per_core": flights * flight_s / wall / workers,
+             "summary": summary, "failures": failure_reasons(table),
+             "table": str(table.relative_to(REPO)) if table.is_relative_to(REPO) else str(table)}
+    print(f"[bench] {name} ({camp.flown}): {flights} flights in {wall:.0f} s ({flights / wall:.1f} flights/s)",
+          flush=True)
+    for controller, s in summary.items():
+        lo, hi = s["wilson95"]
+        print(f"    {controller}: {s['successes']}/{s['runs']} = {100 * s['success_rate']:.1f} % "
+              f"[{100 * lo:.1f}, {100 * hi:.1f}]  failures {entry['failures'][controller]}", flush=True)
+        if "maneuvers" in s:
+            print(f"    {controller}: {campaigns.maneuver_words(s['maneuvers'])}", flush=True)
+    return entry
+
+
+def run_campaigns(names: list[str], count: int | None, workers: int, out_dir: Path, seeds: str = "both",
+                  previous: dict | None = None) -> dict:
+    """Each campaign's entry: flown on its seed, and (a campaign with a holdout_seed, ``seeds``
+    both or holdout) on its holdout_seed, under the entry's "holdout" key; ``previous``: the
+    entries already in campaigns.json (a holdout-only run keeps the seed's, and the other way)."""
     results = {}
     for name in names:
         camp = campaigns.load(name)
-        n = count or camp.count
-        out = out_dir / name
-        if out.exists():
-            shutil.rmtree(out)
-        print(f"[bench] campaign {name}: {n} runs x {len(camp.controllers)} controllers, {workers} workers",
-              flush=True)
-        started = time.monotonic()
-        table = campaigns.run_campaign(name, out, workers=workers, count=n,
-                                       progress=lambda line: print(line, flush=True))
-        wall = time.monotonic() - started
-        summary = campaigns.summarise(table)
-        (out / "summary.json").write_text(json.dumps(summary, indent=1))
-        campaigns.plot_summary(table, out)
-        flights = sum(s["runs"] for s in summary.values())
-        flight_s = camp.duration_s or camp.scenarios[0].duration_s
-        results[name] = {"description": camp.description, "count": n, "workers": workers, "flight_s": flight_s,
-                         "wall_s": wall, "flights": flights, "flights_per_s": flights / wall,
-                         "x_real_time_per_core": flights * flight_s / wall / workers,
-                         "summary": summary, "failures": failure_reasons(table),
-                         "table": str(table.relative_to(REPO)) if table.is_relative_to(REPO) else str(table)}
-        print(f"[bench] {name}: {flights} flights in {wall:.0f} s ({flights / wall:.1f} flights/s)", flush=True)
-        for controller, s in summary.items():
-            lo, hi = s["wilson95"]
-            print(f"    {controller}: {s['successes']}/{s['runs']} = {100 * s['success_rate']:.1f} % "
-                  f"[{100 * lo:.1f}, {100 * hi:.1f}]  failures {results[name]['failures'][controller]}", flush=True)
+        old = (previous or {}).get(name, {})
+        entry = fly_campaign(name, False, count, workers, out_dir) if seeds in ("both", "seed") else dict(old)
+        if camp.holdout_seed is not None:
+            if seeds in ("both", "holdout"):
+                entry["holdout"] = fly_campaign(name, True, count, workers, out_dir)
+            elif "holdout" in old:
+                entry["holdout"] = old["holdout"]
+        elif seeds == "holdout":
+            print(f"[bench] {name}: no holdout_seed, skipped", flush=True)
+            continue
+        results[name] = entry
     return results
 
 
@@ -116,7 +148,9 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                      formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
     parser.add_argument("--only", choices=["steps", "campaigns"], help="one part only")
-    parser.add_argument("--campaigns", nargs="+", default=["robustness", "delay_sweep", "envelope"])
+    parser.add_argument("--campaigns", nargs="+", default=["robustness", "delay_sweep", "envelope", "maneuvers"])
+    parser.add_argument("--seeds", choices=SEEDS, default="both",
+                        help="a campaign with a holdout_seed: fly both seeds, or only one of them")
     parser.add_argument("--count", type=int, help="runs per controller (default: each campaign's count)")
     parser.add_argument("--workers", type=int, default=2, help="processes flying in parallel")
     parser.add_argument("--out", type=Path, default=REPO / "bench_out")
@@ -142,12 +176,13 @@ def main() -> int:
     if args.only in (None, "campaigns"):
         try:
             report["campaigns"] = {**report.get("campaigns", {}),
-                                   **run_campaigns(args.campaigns, args.count, args.workers, args.out / "campaigns")}
+                                   **run_campaigns(args.campaigns, args.count, args.workers, args.out / "campaigns",
+                                                   args.seeds, report.get("campaigns", {}))}
         except KeyboardInterrupt:
             print("bench_campaign: interrupted; the finished campaigns are kept", file=sys.stderr)
-            path.write_text(json.dumps(report, indent=1))
+            path.write_text(json.dumps(campaigns.json_safe(report), indent=1, allow_nan=False))
             return 130
-    path.write_text(json.dumps(report, indent=1, default=float))
+    path.write_text(json.dumps(campaigns.json_safe(report), indent=1, default=float, allow_nan=False))
     print(f"wrote {path}")
     return 0
 

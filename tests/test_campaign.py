@@ -473,6 +473,31 @@ def test_the_maneuvers_summary_keeps_raised_runs_apart_and_reads_the_yaw_travel(
     assert "maneuvers" not in campaigns.summarise(_table(tmp_path, plain))["mpc"]
 
 
+def test_results_put_the_held_out_seed_beside_the_seed_and_say_where_it_is_worse():
+    import results
+
+    def entry(flown, seed, rate, roll_iae):
+        m = {"flown_runs": 100, "errors": 0, "successes": round(100 * rate), "success_rate": rate,
+             "wilson95": list(campaigns.wilson_interval(round(100 * rate), 100)),
+             "failures": {"ground_contact": 1, "tilt_limit_exceeded": 2, "not_settled": 3},
+             "median_iae": {"roll": roll_iae, "pitch": 1.0, "yaw": 1.0, "altitude": 1.0},
+             "hard_limit_steps_median": 10.0, "runs_with_hard_limit_steps": 50, "yaw_travel": None}
+        return {"description": "d", "flown": flown, "seed": seed, "count": 100, "workers": 2, "flight_s": 30.0,
+                "wall_s": 10.0, "flights": 200, "flights_per_s": 20.0, "table": "t",
+                "summary": {"mpc": {"runs": 100, "successes": m["successes"], "success_rate": rate,
+                                    "wilson95": m["wilson95"], "maneuvers": m}}}
+
+    c = entry("seed", 4, 0.9, 1.0)
+    c["holdout"] = entry("holdout_seed", 104, 0.7, 0.5)
+    text = "\n".join(results.campaigns_section({"campaigns": {"maneuvers": c}}))
+    assert "| MPC, seed | MPC, held out |" in text and "`holdout_seed: 104`" in text
+    assert "MPC success 70.0 % against 90.0 % (below the seed's 95 % interval)" in text
+    assert "roll IAE" not in text.split("Where the held-out")[1]          # better on roll: not listed
+    c["holdout"] = entry("holdout_seed", 104, 0.95, 0.5)
+    assert "No held-out figure is worse" in "\n".join(results.campaigns_section({"campaigns": {"maneuvers": c}}))
+    assert "held out (holdout_seed 104)" in results.readme_campaigns_block({"campaigns": {"maneuvers": c}})
+
+
 def test_the_shipped_maneuvers_campaign_chooses_on_one_seed_and_judges_on_another():
     c = campaigns.load("maneuvers")
     assert c.program is not None and c.holdout_seed is not None and c.holdout_seed != c.seed
