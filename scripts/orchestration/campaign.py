@@ -217,13 +217,14 @@ def verdict(data) -> dict:
     soft tilt limit held within 0.02 rad, settled in the last 3 s (altitude within max(5 %,
     0.2 m) of its final set-point, yaw within 0.05 rad, roll and pitch rates below 0.05 rad/s).
     The same criteria as scripts/bench_envelope.py."""
+    from sixton_core.angles import wrap_angle
     from sixton_tools.report import envelope_metrics, setpoint_at
 
     st = data.state
     env = envelope_metrics(data)
     tail = st.t >= st.t[-1] - 3.0
     h_sp, yaw_sp = setpoint_at(data, "altitude")[-1], setpoint_at(data, "yaw")[-1]
-    yaw_error = np.abs(np.remainder(st["yaw"][tail] - yaw_sp + math.pi, 2 * math.pi) - math.pi)
+    yaw_error = np.abs(wrap_angle(st["yaw"][tail] - yaw_sp))
     settled = bool(np.all(np.abs(st["altitude"][tail] - h_sp) <= max(0.05 * abs(h_sp), 0.2))
                    and np.all(yaw_error <= 0.05) and np.all(np.abs(st["roll_rate"][tail]) < 0.05)
                    and np.all(np.abs(st["pitch_rate"][tail]) < 0.05))

@@ -43,13 +43,17 @@ def final_errors(run_dir: Path, name: str):
     states and the commands (n, 6)."""
     sys.path.insert(0, str(REPO / "scripts"))
     from orchestration import scenario as scenarios
+    from sixton_core.angles import wrap_angle
 
     scen = scenarios.load(name)
     msgs = read_topics(run_dir / "bag", {"/sixton/state", "/sixton/motor_command"})
     st = state_arrays(msgs["/sixton/state"])
     target = scen.final_setpoint()
     last = st["t"] >= st["t"][-1] - 3.0
-    errors = {k: float(np.max(np.abs(st[k][last] - target[k]))) for k in ("roll", "pitch", "yaw", "altitude")}
+    errors = {}
+    for k in ("roll", "pitch", "yaw", "altitude"):
+        error = st[k][last] - target[k]
+        errors[k] = float(np.max(np.abs(wrap_angle(error) if k == "yaw" else error)))   # yaw on the circle
     return errors, st, np.array([list(m.mv) for m in msgs["/sixton/motor_command"]])
 
 

@@ -18,6 +18,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from sixton_core.angles import wrap_angle
 from sixton_core.control_result import SOLVER_NONE, ControlResult
 
 SAMPLE_TIME_S = 0.01  # the control period the cascade is discretised at [s] (the paper's Ts)
@@ -223,7 +224,7 @@ class CascadedPid:
                 self.rate[axis].integral = 0.0
             error = angle_ref - angle
             if axis == 2:
-                error = math.remainder(error, 2 * math.pi)  # yaw the short way round
+                error = wrap_angle(error)  # yaw the short way round
             rate_sp = self.angle[axis].step(error, 0.0, dt, feed_forward=rate_ref)
             rate_sp = min(max(rate_sp, -g.rate_limit[axis]), g.rate_limit[axis])
             acc[axis] = self.rate[axis].step(rate_sp, rate, dt)

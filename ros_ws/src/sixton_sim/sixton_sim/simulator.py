@@ -8,6 +8,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from sixton_core.angles import wrap_angle
 
 from . import _dynamics
 from .vehicle import (
@@ -250,7 +251,7 @@ class SixtonSimulator:
             altitude += d.altitude_noise_m * n[6]
             climb += d.climb_rate_noise_mps * n[7]
         return Measurement(
-            time_s=self.time_s, roll=roll, pitch=pitch, yaw=math.remainder(yaw, 2 * math.pi),
+            time_s=self.time_s, roll=roll, pitch=pitch, yaw=wrap_angle(yaw),
             roll_rate=float(rates[0]), pitch_rate=float(rates[1]), yaw_rate=float(rates[2]),
             altitude=float(altitude), climb_rate=float(climb), position_m=x[POS].copy(),
             velocity_mps=x[VEL].copy(), orientation_wxyz=x[QUAT].copy(), body_rates_radps=x[RATES].copy(),
