@@ -7,6 +7,10 @@ worst case from 340 to 42 iterations without slowing the response.
 
 Channels are in the state order's angle/altitude positions: [roll, pitch, yaw, altitude]
 [rad, rad, rad, m]; rates [rad/s, rad/s, rad/s, m/s]; accelerations per s^2.
+
+Yaw lives on the circle: each step its target is taken on the branch nearest the shaped heading,
+so a turn goes the short way round (3.0 -> -3.0 rad through pi, 0.28 rad); the shaped heading
+is kept continuous inside (its rate has no jump) and given out wrapped to (-pi, pi].
 """
 from __future__ import annotations
 
@@ -15,7 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .angles import unwrap_near, wrap_angle
+
 CHANNELS = ("roll", "pitch", "yaw", "altitude")
+YAW = CHANNELS.index("yaw")
 
 
 class ShaperConfigError(ValueError):
@@ -48,7 +55,7 @@ class ReferenceShaper:
         self.settings = settings
         self._rate = np.asarray(settings.rate_limits, dtype=float)
         self._acc = np.asarray(settings.acceleration_limits, dtype=float)
-        self.value = None            # shaped [roll, pitch, yaw, altitude]
+        self.value = None            # shaped [roll, pitch, yaw, altitude], the yaw continuous (unwrapped)
         self.velocity = np.zeros(4)  # its rate
 
     def reset(self, start) -> None:
@@ -56,11 +63,16 @@ class ReferenceShaper:
         self.velocity = np.zeros(4)
 
     def step(self, target, dt: float) -> tuple[np.ndarray, np.ndarray]:
-        """Advance by dt [s] towards target; returns (shaped value, shaped rate)."""
+        """Advance by dt [s] towards target; returns (shaped value, shaped rate), the value's yaw
+        wrapped to (-pi, pi]."""
         target = np.asarray(target, dtype=float)
+        if self.value is not None:
+            # the yaw target on the branch nearest the shaped heading: the turn goes the short way
+            target = target.copy()
+            target[YAW] = unwrap_near(target[YAW], self.value[YAW])
         if self.settings.mode == "off":
             self.value, self.velocity = target.copy(), np.zeros(4)
-            return self.value.copy(), self.velocity.copy()
+            return self._output()
         if self.value is None:
             self.reset(target)
         error = target - self.value
@@ -73,7 +85,13 @@ class ReferenceShaper:
                      for v, w, t, rl, al in zip(self.value, self.velocity, target, self._rate, self._acc, strict=True)]
             self.value = np.array([m[0] for m in moved])
             self.velocity = np.array([m[1] for m in moved])
-        return self.value.copy(), self.velocity.copy()
+        return self._output()
+
+    def _output(self) -> tuple[np.ndarray, np.ndarray]:
+        """(value, rate) as published: the heading as a REP-103 angle in (-pi, pi]."""
+        value = self.value.copy()
+        value[YAW] = wrap_angle(value[YAW])
+        return value, self.velocity.copy()
 
 
 def second_order_step(value: float, velocity: float, target: float, rate_limit: float, accel_limit: float,

@@ -1,6 +1,8 @@
-"""Reference shaper: limits never exceeded, the target is reached, pass-through is exact."""
+"""Reference shaper: limits never exceeded, the target is reached, pass-through is exact, yaw
+turns the short way round."""
 import numpy as np
 import pytest
+from sixton_core.angles import wrap_angle
 from sixton_core.reference_shaper import (
     ReferenceShaper,
     ShaperConfigError,
@@ -77,3 +79,41 @@ def test_second_order_plan_is_the_shapers_path_ahead():
         value, rate = shaper.step([0.785, 0, 0, 0], 0.01)
         assert (value[0], rate[0]) == (v, w)
     assert values[-1] == 0.785 and rates[-1] == 0.0
+
+
+@pytest.mark.parametrize("mode", ["slew", "second_order"])
+def test_a_yaw_step_across_the_seam_goes_through_pi_not_zero(mode):
+    """-3.0 -> 3.0 rad is 0.28 rad the short way, down through -pi = pi: the shaped heading never
+    comes near 0, it is given out in (-pi, pi], and its rate is what it moves by, the seam too
+    (the heading inside stays continuous), within the same limits."""
+    settings = ShaperSettings(mode=mode)
+    shaper = ReferenceShaper(settings)
+    shaper.reset([0, 0, -3.0, 4.0])
+    dt, yaw_rate_limit, yaw_acc_limit = 0.01, settings.rate_limits[2], settings.acceleration_limits[2]
+    values, rates = [-3.0], [0.0]
+    for _ in range(200):
+        value, rate = shaper.step([0, 0, 3.0, 4.0], dt)
+        values.append(value[2])
+        rates.append(rate[2])
+    values, rates = np.array(values), np.array(rates)
+    assert np.all((values > -np.pi) & (values <= np.pi))
+    beyond = 0.0 if mode == "slew" else yaw_acc_limit * dt * dt      # as in the test above
+    assert np.all(np.abs(values) >= 3.0 - beyond - 1e-9)            # not through 0
+    assert np.any(np.diff(values) > np.pi)                          # across the seam, as published
+    moved = wrap_angle(np.diff(values))
+    assert np.allclose(moved, rates[1:] * dt, atol=1e-12)
+    assert np.all(np.abs(rates) <= yaw_rate_limit * (1 + 1e-9))
+    assert np.all(rates <= beyond / dt + 1e-12)                     # down through pi (but the come-back)
+    if mode == "second_order":
+        assert np.all(np.abs(np.diff(rates)) <= yaw_acc_limit * dt * (1 + 1e-9) + 1e-12)
+    assert values[-1] == pytest.approx(3.0, abs=1e-9) and rates[-1] == pytest.approx(0.0, abs=1e-6)
+    assert np.sum(np.abs(moved)) == pytest.approx(2 * np.pi - 6.0, abs=2 * beyond + 1e-9)
+    assert shaper.value[2] == pytest.approx(3.0 - 2 * np.pi)        # inside: continuous
+
+
+def test_pass_through_takes_the_yaw_on_the_circle():
+    shaper = ReferenceShaper(ShaperSettings(mode="off"))
+    shaper.step([0, 0, -3.0, 1.0], 0.01)
+    value, rate = shaper.step([0, 0, 3.0, 1.0], 0.01)
+    assert value[2] == pytest.approx(3.0, abs=1e-15) and np.array_equal(rate, np.zeros(4))
+    assert shaper.value[2] == pytest.approx(3.0 - 2 * np.pi)        # the next step starts from the near branch

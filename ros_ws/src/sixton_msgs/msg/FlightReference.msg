@@ -4,7 +4,7 @@ std_msgs/Header header
 
 float64 roll          # phi reference [rad]
 float64 pitch         # theta reference [rad]
-float64 yaw           # psi reference [rad]
+float64 yaw           # psi reference [rad]; the shaped reference's wrapped to (-pi, pi] (a set-point's may be any angle)
 float64 altitude      # h reference, in the altitude sensor's convention (0.10 m on the ground) [m]
 float64 roll_rate     # phi_dot reference [rad/s]
 float64 pitch_rate    # theta_dot reference [rad/s]
