@@ -29,6 +29,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from sixton_core.angles import wrap_angle
 
 from .formulation import N_U, N_X, CondensedQP, LagPrediction, MpcConfigError, PredictionModel
 
@@ -95,8 +96,15 @@ class OperatingEnvelope:
 
     def contains(self, state: np.ndarray, reference: np.ndarray, disturbance: np.ndarray) -> bool:
         """True if this step's parameters lie in the envelope (so the certified bound applies);
-        ``state`` with its yaw already taken the short way round to the reference."""
+        ``state`` with its yaw already taken the short way round to the reference. A reference
+        heading continued past +-pi (the controller keeps it continuous) is taken with the state
+        back by its whole turns: the QP sees the heading only through x - r."""
         lower, upper = self._boxes
+        turns = reference[4] - wrap_angle(reference[4])
+        if turns:
+            state, reference = state.copy(), reference.copy()
+            state[4] -= turns
+            reference[4] -= turns
         v = np.concatenate([np.abs(state - reference), reference, state, np.abs(disturbance)])
         return bool(((v >= lower) & (v <= upper)).all())
 

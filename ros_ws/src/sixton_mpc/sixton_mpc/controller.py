@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import solve_discrete_are
+from sixton_core.angles import unwrap_near, wrap_angle
 from sixton_core.control_result import (
     SOLVER_INFEASIBLE,
     SOLVER_INVALID_INPUT,
@@ -355,6 +356,7 @@ class MpcController:
         self._released_tilt = None
         self._yaw_state = None           # the yaw limiter's (heading [rad], rate [rad/s])
         self._yaw_target = None          # and the heading it moves to [rad] (the preview)
+        self._yaw_reference = None       # the last step's reference heading, continuous [rad]
         self.u_prev = np.zeros(N_U)
         if self.solver_settings.solver == "gpad":
             self._gpad.reset_duals()
@@ -386,7 +388,7 @@ class MpcController:
         if self._yaw_state is None:
             self._yaw_state = (float(x[4]), 0.0)
         value, rate = self._yaw_state
-        target = value + math.remainder(r[4] - value, 2 * math.pi)
+        target = value + wrap_angle(r[4] - value)
         value, rate = second_order_step(value, rate, target, *self.settings.yaw_reference_limits,
                                         self.settings.sample_time_s)
         lead = self.settings.yaw_reference_lead_rad
@@ -474,8 +476,13 @@ class MpcController:
         r = np.asarray(r, dtype=float)
         if not (np.isfinite(x).all() and np.isfinite(r).all()):
             return self.failsafe(f"{'state' if not np.isfinite(x).all() else 'reference'} has NaN/inf")
-        x = x.copy()
-        x[4] = r[4] + math.remainder(x[4] - r[4], 2 * math.pi)  # yaw error the short way round
+        x, r = x.copy(), r.copy()
+        if self._yaw_reference is not None:
+            # the reference heading comes wrapped to (-pi, pi]: continued across the seam, so that
+            # the observer, the lag prediction and the yaw limiter never see its 2 pi jump
+            r[4] = unwrap_near(r[4], self._yaw_reference)
+        self._yaw_reference = float(r[4])
+        x[4] = r[4] + wrap_angle(x[4] - r[4])  # yaw error the short way round
         if self.settings.takeoff_altitude_m > 0:
             r = self._takeoff_reference(x, r)
         lead = self.settings.tilt_reference_lead_s

@@ -90,3 +90,40 @@ def test_iteration_cap_still_commands_within_the_hard_limits(vehicle):
     assert result.solver_status == SOLVER_MAX_ITERATIONS and result.iterations == 2
     assert np.all(result.mv >= ctl.model.mv_min) and np.all(result.mv <= ctl.model.mv_max)
     assert result.saturated
+
+
+def _turn(law, offset_rad: float, steps: int = 150) -> tuple[np.ndarray, list]:
+    """The law's commands for a heading turning at 0.8 rad/s from 2.9 + offset rad, the
+    reference 0.1 rad ahead, both given wrapped to (-pi, pi] (as the simulator and the shaper
+    publish them); hovering at 4 m. Also whether each step lay in the certified envelope."""
+    from sixton_core.angles import wrap_angle
+
+    mvs, inside = [], []
+    for k in range(steps):
+        heading = 2.9 + offset_rad + 0.008 * k
+        x = np.array([0.0, 0.0, 0.0, 0.0, wrap_angle(heading), 0.8, 4.0, 0.0])
+        r = np.array([0.0, 0.0, 0.0, 0.0, wrap_angle(heading + 0.1), 0.8, 4.0, 0.0])
+        result = law.step(x, r, 14.0)
+        mvs.append(result.mv)
+        inside.append(result.within_envelope)
+    return np.array(mvs), inside
+
+
+def test_a_turn_across_the_seam_commands_as_one_that_does_not_cross_it(vehicle):
+    """The law does not depend on where north is: a turn whose wrapped heading and reference
+    jump by 2 pi at +-pi (steps 20..30) commands what the same turn 1.6 rad earlier (no jump)
+    does; the observer, the lag prediction and the yaw limiter never see the jump, and every
+    step stays inside the certified envelope."""
+    from sixton_mpc.parameters import build_controller
+
+    law = build_controller(vehicle, {})
+    crossing, inside = _turn(law, 0.0)
+    law.reset()
+    calm, inside_calm = _turn(law, -1.6)
+    gap = np.max(np.abs(crossing - calm), axis=1) / np.max(law.model.mv_half_range)
+    assert gap.max() < 1e-6, (gap.max(), int(gap.argmax()))
+    assert all(inside) and all(inside_calm)
+    # and the memory of the continued heading goes with reset(): a fresh start at the seam flies the same
+    law.reset()
+    again, _ = _turn(law, 0.0)
+    assert np.array_equal(again, crossing)

@@ -16,6 +16,7 @@
 #define N_VAR SIXTON_MPC_N_VAR
 #define N_CON SIXTON_MPC_N_CON
 #define STEP_MAGIC 0x5158u
+#define PI 3.141592653589793
 #define TWO_PI 6.283185307179586
 
 size_t sixton_mpc_context_size(void) { return sizeof(sixton_mpc_context); }
@@ -26,6 +27,18 @@ static double clip(double v, double lo, double hi) { return v < lo ? lo : (v > h
 static double min2(double a, double b) { return a < b ? a : b; }
 static double max2(double a, double b) { return a > b ? a : b; }
 static double sign_of(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+/* sixton_core.angles.wrap_angle: a in (-pi, pi], exactly (an angle in it comes back unchanged) */
+static double wrap_angle(double a) {
+    const double r = fmod(a, TWO_PI); /* exact, in (-2 pi, 2 pi); both corrections below are exact */
+    if (r > PI) return r - TWO_PI;
+    if (r <= -PI) return r + TWO_PI;
+    return r;
+}
+/* sixton_core.angles.unwrap_near: the equivalent of angle nearest reference (angle if it is) */
+static double unwrap_near(double angle, double reference) {
+    const double offset = angle - reference, wrapped = wrap_angle(offset);
+    return wrapped == offset ? angle : reference + wrapped;
+}
 static int all_finite(const double *v, int count) {
     int i;
     for (i = 0; i < count; ++i)
@@ -54,6 +67,7 @@ void sixton_mpc_reset(sixton_mpc_context *ctx) {
     ctx->xa_valid = 0;
     ctx->released_valid = 0;
     ctx->yaw_valid = 0;
+    ctx->yaw_reference_valid = 0;
     if (ctx->solver) gpad_reset_duals(ctx->solver);
 }
 
@@ -149,7 +163,7 @@ static void yaw_limiter(sixton_mpc_context *ctx, const double x[N_X], double r[N
         ctx->yaw_rate = 0;
         ctx->yaw_valid = 1;
     }
-    ctx->yaw_target = ctx->yaw_value + remainder(r[4] - ctx->yaw_value, TWO_PI);
+    ctx->yaw_target = ctx->yaw_value + wrap_angle(r[4] - ctx->yaw_value);
     limiter_step(&ctx->yaw_value, &ctx->yaw_rate, ctx->yaw_target);
     if (SMPC_YAW_LEAD_RAD > 0 && fabs(ctx->yaw_value - x[4]) > SMPC_YAW_LEAD_RAD)
         ctx->yaw_value = x[4] + copysign(SMPC_YAW_LEAD_RAD, ctx->yaw_value - x[4]);
@@ -339,7 +353,8 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
         sixton_mpc_info blank = {0, 0, 0, 0, 0, -1.0, 0, 0, 0, 0, {0, 0, 0, 0}, {0}, {0}};
         *info = blank;
     }
-    /* phase 1: inputs (NaN/inf -> failsafe), the yaw error the short way round */
+    /* phase 1: inputs (NaN/inf -> failsafe), the wrapped reference heading continued across the
+     * seam, the yaw error the short way round */
     if (!all_finite(x_in, N_X) || !all_finite(r_in, N_X)) {
         failsafe(ctx, all_finite(x_in, N_X) ? SIXTON_MPC_FAILSAFE_REFERENCE_NOT_FINITE
                                             : SIXTON_MPC_FAILSAFE_STATE_NOT_FINITE, mv_out, info);
@@ -349,7 +364,10 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
         x[i] = x_in[i];
         r[i] = r_in[i];
     }
-    x[4] = r[4] + remainder(x[4] - r[4], TWO_PI);
+    if (ctx->yaw_reference_valid) r[4] = unwrap_near(r[4], ctx->yaw_reference);
+    ctx->yaw_reference = r[4];
+    ctx->yaw_reference_valid = 1;
+    x[4] = r[4] + wrap_angle(x[4] - r[4]);
     /* phase 2: the reference (landed phase, tilt lead, yaw limiter, lift-limited tilt, target calculation) */
     if (SMPC_TAKEOFF_ALTITUDE_M > 0) landed_phase(ctx, x, r);
     if (SMPC_TILT_LEAD_S > 0) { /* the tilt references led along their rates (a feedforward) */

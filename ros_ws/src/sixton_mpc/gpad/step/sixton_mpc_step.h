@@ -76,6 +76,8 @@ typedef struct {
     double yaw_value, yaw_rate;      /* the yaw reference limiter [rad, rad/s] */
     double yaw_target;               /* and the heading it moves to [rad] (the preview) */
     int yaw_valid;
+    double yaw_reference;            /* the last step's reference heading, continuous [rad] */
+    int yaw_reference_valid;
     double cos_min_voltage, cos_min_value; /* the lift-limited tilt's last (voltage [V], cos_min) */
     gpad_real c[SIXTON_MPC_N_VAR];   /* the last QP's data and solution */
     gpad_real b[SIXTON_MPC_N_CON];
