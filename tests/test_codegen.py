@@ -57,9 +57,9 @@ def inprocess_vehicle():
     return load_vehicle()
 
 
-def assert_same(rows, tolerance):
+def assert_same(rows, tolerance, steps=3001):
     gaps = np.array([row[0] for row in rows])
-    assert len(rows) == 3001
+    assert len(rows) == steps
     assert gaps.max() <= tolerance, (gaps.max(), int(gaps.argmax()))
     assert [row[1] for row in rows] == [row[2] for row in rows], "iteration or exact-finish counts differ"
     assert [row[3] for row in rows] == [row[4] for row in rows], "solver statuses differ"
@@ -78,6 +78,12 @@ def test_generated_double_step_equals_the_python_law(name, profile):
 @pytest.mark.parametrize("name", ["nominal_mpc", "aggressive_wind_mpc"])
 def test_generated_float_step_equals_the_python_float_law(name, profile):
     assert_same(shadow_flight(name, {"profile": profile, "precision": "float"}), 1e-3)
+
+
+def test_generated_step_equals_the_python_law_across_the_yaw_seam():
+    """The seam program (yaw_seam_mpc: the reference heading given wrapped, across +-pi twice):
+    the C step continues the heading as the Python law does."""
+    assert_same(shadow_flight("yaw_seam_mpc", {"profile": "flight"}), 1e-9, steps=2401)
 
 
 def test_a_generated_step_of_another_configuration_is_told_apart():

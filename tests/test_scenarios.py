@@ -18,7 +18,7 @@ sys.path.insert(0, str(REPO / "scripts"))
 from orchestration import scenario as scenarios
 
 SCENARIOS = scenarios.available()
-PAPER = [s for s in SCENARIOS if not s.startswith(("aggressive", "envelope"))]
+PAPER = [s for s in SCENARIOS if not s.startswith(("aggressive", "envelope", "yaw_seam"))]
 STRESS_MPC = [s for s in SCENARIOS if s.startswith("envelope") and s.endswith("_mpc")]
 RESULTS = REPO / "runs" / "test_scenarios"
 

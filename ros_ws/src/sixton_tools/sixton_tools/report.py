@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+from sixton_core.angles import unwrap, unwrap_near, wrap_angle
 from sixton_core.control_result import iteration_bound_text
 
 from .run_data import RunData, load_run
@@ -101,11 +102,25 @@ def disturbance_window(data: RunData, after_s: float = 5.0) -> np.ndarray:
     return (st.t >= st.t[index[0]] - 1e-9) & (st.t <= st.t[index[-1]] + after_s)
 
 
+def yaw_travel(data: RunData) -> tuple[float, float]:
+    """(travelled, shortest) [rad]: the heading's flown travel (each step's change taken the short
+    way round) and the shortest path through the set-point sequence from the initial heading
+    (each set-point change the short way round)."""
+    yaw = data.state["yaw"]
+    if not len(yaw):
+        return 0.0, 0.0
+    targets = data.setpoint["yaw"] if len(data.setpoint) else data.reference["yaw"][-1:]
+    program = np.concatenate([yaw[:1], targets])
+    return (float(np.sum(np.abs(wrap_angle(np.diff(yaw))))),
+            float(np.sum(np.abs(wrap_angle(np.diff(program))))))
+
+
 def envelope_metrics(data: RunData, limit_rad: float = TILT_LIMIT_RAD) -> dict:
     """Figures of the constraint envelope: tilt beyond the soft limit (largest excess [rad], time
     beyond it [s], time beyond limit + 0.02 rad [s]), the lowest altitude after take-off [m],
     ground contacts after take-off, steps with a rotor command at a hard limit, the tilt-channel
-    IAE against the set-points clipped to the limit [rad s]."""
+    IAE against the set-points clipped to the limit [rad s], and the yaw travel beside the
+    shortest path through the set-points [rad] (yaw_travel)."""
     st = data.state
     dt = float(np.median(np.diff(st.t))) if len(st.t) > 1 else 0.01
     tilt = np.maximum(np.abs(st["roll"]), np.abs(st["pitch"]))
@@ -118,6 +133,7 @@ def envelope_metrics(data: RunData, limit_rad: float = TILT_LIMIT_RAD) -> dict:
     lo, hi = VehicleParams.from_yaml(default_params_path()).mv_limits()
     mv = data.command["mv"]
     at_limit = np.any((mv <= lo + 1e-6 * (hi - lo)) | (mv >= hi - 1e-6 * (hi - lo)), axis=1) if len(mv) else []
+    travelled, shortest = yaw_travel(data)
     return {"tilt_beyond_limit_rad": float(max(0.0, tilt.max() - limit_rad)),
             "time_beyond_limit_s": float(np.sum(tilt > limit_rad) * dt),
             "time_beyond_limit_tolerance_s": float(np.sum(tilt > limit_rad + 0.02) * dt),
@@ -125,7 +141,8 @@ def envelope_metrics(data: RunData, limit_rad: float = TILT_LIMIT_RAD) -> dict:
             "ground_contacts": touch,
             "hard_limit_steps": int(np.sum(at_limit)),
             "tilt_iae_clipped": float(sum(np.sum(np.abs(np.clip(setpoint_at(data, k), -limit_rad, limit_rad)
-                                                         - st[k])) * dt for k in ("roll", "pitch")))}
+                                                         - st[k])) * dt for k in ("roll", "pitch"))),
+            "yaw_travel_rad": travelled, "yaw_shortest_rad": shortest}
 
 
 def run_metrics(data: RunData, name: str) -> RunMetrics:
@@ -133,13 +150,19 @@ def run_metrics(data: RunData, name: str) -> RunMetrics:
 
     st = data.state
     targets = {k: (data.setpoint[k][-1] if len(data.setpoint) else data.reference[k][-1]) for k, _ in CHANNELS}
-    channels = {k: asdict(channel_metrics(st.t, st[k], targets[k])) for k, _ in CHANNELS}
+    channels = {}
+    for k, _ in CHANNELS:
+        y, target = st[k], targets[k]
+        if k == "yaw":
+            # on the circle: the trace unwrapped, its target on the branch nearest the final heading
+            y = unwrap(y)
+            target = unwrap_near(target, y[-1])
+        channels[k] = asdict(channel_metrics(st.t, y, target))
     window = disturbance_window(data)
     dt = float(np.median(np.diff(st.t))) if len(st.t) > 1 else 0.01
     for k, _ in CHANNELS:
-        error = np.abs(setpoint_at(data, k) - st[k])
-        if k == "yaw":
-            error = np.abs(np.remainder(error + math.pi, 2 * math.pi) - math.pi)
+        error = setpoint_at(data, k) - st[k]
+        error = np.abs(wrap_angle(error) if k == "yaw" else error)
         channels[k]["iae"] = float(np.sum(error) * dt)
         channels[k]["disturbance_deviation"] = float(error[window].max()) if window.any() else math.nan
     lo, hi = VehicleParams.from_yaml(default_params_path()).mv_limits()
@@ -228,13 +251,15 @@ def _table(metrics: list[RunMetrics]) -> str:
                      f"{inside} | {m.solve_time_p50_us:.0f}/"
                      f"{m.solve_time_p99_us:.0f}/{m.solve_time_max_us:.0f} | {m.failsafe_steps} |")
     lines += ["", "| run | largest tilt beyond pi/4 [rad] | time beyond [s] | beyond + 0.02 rad [s] | "
-                  "lowest h after take-off [m] | ground contacts | steps at a hard limit |",
-              "|---|---|---|---|---|---|---|"]
+                  "lowest h after take-off [m] | ground contacts | steps at a hard limit | "
+                  "yaw travel / shortest path [rad] |",
+              "|---|---|---|---|---|---|---|---|"]
     for m in metrics:
         e = m.envelope
         lines.append(f"| {m.run} | {e['tilt_beyond_limit_rad']:.3f} | {e['time_beyond_limit_s']:.2f} | "
                      f"{e['time_beyond_limit_tolerance_s']:.2f} | {e['lowest_altitude_after_takeoff_m']:.2f} | "
-                     f"{e['ground_contacts']} | {e['hard_limit_steps']} |")
+                     f"{e['ground_contacts']} | {e['hard_limit_steps']} | "
+                     f"{e['yaw_travel_rad']:.2f} / {e['yaw_shortest_rad']:.2f} |")
     return "\n".join(lines) + "\n"
 
 
