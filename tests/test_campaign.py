@@ -502,3 +502,23 @@ def test_the_shipped_maneuvers_campaign_chooses_on_one_seed_and_judges_on_anothe
     c = campaigns.load("maneuvers")
     assert c.program is not None and c.holdout_seed is not None and c.holdout_seed != c.seed
     assert c.count >= 1000 and set(c.controllers) == {"mpc", "pid"} and 25.0 <= c.duration_s <= 35.0
+
+
+def test_a_reused_law_flies_each_run_as_a_new_one_does():
+    """fly_run builds a configuration's law once per process and resets it per run
+    (campaign._cached_law): the rows equal those of a law built for the run alone."""
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    c = campaigns.load("maneuvers")
+    fresh = VehicleParams.from_yaml(default_params_path())   # a given vehicle: a new law each run
+    for controller in ("mpc", "pid"):
+        campaigns._LAWS.clear()
+        reused = [campaigns.fly_run(c, k, controller) for k in (3, 1)]   # run 1 after run 3 on one law
+        assert len(campaigns._LAWS) == 1
+        new = [campaigns.fly_run(c, k, controller, vehicle=fresh) for k in (3, 1)]
+        for a, b in zip(reused, new, strict=True):
+            assert not a["error"], a["error"]
+            drop = set(campaigns.TIMING_COLUMNS)
+            # repr: a NaN figure equals itself
+            assert {k: repr(v) for k, v in a.items() if k not in drop} == \
+                {k: repr(v) for k, v in b.items() if k not in drop}

@@ -312,12 +312,13 @@ def verdict(data) -> dict:
 def _settled(data, tail_s: float = 3.0) -> bool:
     """Settled in the last ``tail_s``: altitude within max(5 %, 0.2 m) of its final set-point, yaw
     within 0.05 rad of its own, roll and pitch rates below 0.05 rad/s."""
+    from sixton_core.angles import wrap_angle
     from sixton_tools.report import setpoint_at
 
     st = data.state
     tail = st.t >= st.t[-1] - tail_s
     h_sp, yaw_sp = setpoint_at(data, "altitude")[-1], setpoint_at(data, "yaw")[-1]
-    yaw_error = np.abs(np.remainder(st["yaw"][tail] - yaw_sp + math.pi, 2 * math.pi) - math.pi)
+    yaw_error = np.abs(wrap_angle(st["yaw"][tail] - yaw_sp))
     return bool(np.all(np.abs(st["altitude"][tail] - h_sp) <= max(0.05 * abs(h_sp), 0.2))
                 and np.all(yaw_error <= 0.05) and np.all(np.abs(st["roll_rate"][tail]) < 0.05)
                 and np.all(np.abs(st["pitch_rate"][tail]) < 0.05))
@@ -404,6 +405,29 @@ def _fly_dds(sc, params: dict, run_dir: Path, timeout_s: float):
     return one_sample_per_step(load_run(result.bag_dir))
 
 
+_LAWS: dict = {}   # this process's laws per configuration (_cached_law)
+
+
+def _cached_law(sc):
+    """(nominal vehicle, the scenario's control law) built once per configuration in this
+    process and reset for each flight: a law's build (condensing, observer design, GPAD's
+    certificate) otherwise costs about as much as its flight, and a reset law flies
+    bit-identically to a new one (tests/test_campaign.py)."""
+    import json
+
+    from sixton_sim.vehicle import VehicleParams, default_params_path
+
+    from . import inprocess
+
+    key = (sc.controller, json.dumps(inprocess.controller_parameters(sc), sort_keys=True, default=list))
+    if key not in _LAWS:
+        nominal = VehicleParams.from_yaml(default_params_path())
+        _LAWS[key] = (nominal, inprocess.build_law(sc, nominal))
+    nominal, law = _LAWS[key]
+    law.reset()
+    return nominal, law
+
+
 def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None, mode: str = "inprocess",
             run_timeout_s: float = 300.0, record_dir: Path | None = None) -> dict:
     """One run as a table row: every sampled parameter, the verdict and the metrics; a run that
@@ -413,7 +437,6 @@ def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None, mode:
     import tempfile
     from dataclasses import asdict
 
-    from sixton_sim.vehicle import VehicleParams, default_params_path
     from sixton_tools.report import run_metrics
 
     from . import inprocess
@@ -428,8 +451,10 @@ def fly_run(campaign: Campaign, index: int, controller: str, vehicle=None, mode:
             scratch = None if record_dir else Path(tempfile.mkdtemp(prefix=f"sixton_campaign_{index}_"))
             data = _fly_dds(sc, params, record_dir or scratch, run_timeout_s)
         else:
-            nominal = vehicle or VehicleParams.from_yaml(default_params_path())
-            law = inprocess.build_law(sc, nominal)
+            if vehicle is None:
+                nominal, law = _cached_law(sc)
+            else:
+                nominal, law = vehicle, inprocess.build_law(sc, vehicle)
             data = inprocess.fly(sc, vehicle=perturbed_vehicle(nominal, params), law=law,
                                  deadline_s=time.monotonic() + run_timeout_s,
                                  bag_dir=record_dir / "bag" if record_dir else None)

@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from sixton_core.angles import wrap_angle
 
 # the event kinds, in the fixed order the draws use (a new kind goes at the end: the same seed
 # then draws the same programs wherever its weight is 0)
@@ -167,11 +168,6 @@ def check_duration(settings: ProgramSettings, duration_s: float, where: str = "d
                            f"within the flight of {duration_s} s, got {list(settings.gust_start_s)}")
 
 
-def wrap(angle: float) -> float:
-    """An angle on (-pi, pi]."""
-    return math.pi - (math.pi - angle) % (2 * math.pi)
-
-
 @dataclass(frozen=True)
 class Program:
     """One run's program: set-points (the scenario file's {time_s, roll, pitch, yaw, altitude}),
@@ -281,10 +277,10 @@ def _event(kind, current, s: ProgramSettings, ground_m, near_lo, u, sign, rng) -
         return [(0.0, {channel: a}), (half, {channel: -a}), (2 * half, {channel: 0.0})]
     yaw = current["yaw"]
     if kind == "yaw_step":
-        return [(0.0, {"yaw": wrap(yaw + sign() * u(s.yaw_step_rad))})]
+        return [(0.0, {"yaw": wrap_angle(yaw + sign() * u(s.yaw_step_rad))})]
     if kind == "yaw_doublet":
         a, half = sign() * u(s.yaw_step_rad), u(s.doublet_half_s)
-        return [(0.0, {"yaw": wrap(yaw + a)}), (half, {"yaw": wrap(yaw - a)}), (2 * half, {"yaw": yaw})]
+        return [(0.0, {"yaw": wrap_angle(yaw + a)}), (half, {"yaw": wrap_angle(yaw - a)}), (2 * half, {"yaw": yaw})]
     if kind == "yaw_seam":
         side = sign()
         near, across, dwell = u(s.seam_yaw_rad), u(s.seam_yaw_rad), u(s.seam_dwell_s)
