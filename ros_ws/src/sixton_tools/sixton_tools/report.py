@@ -102,11 +102,23 @@ def disturbance_window(data: RunData, after_s: float = 5.0) -> np.ndarray:
     return (st.t >= st.t[index[0]] - 1e-9) & (st.t <= st.t[index[-1]] + after_s)
 
 
+def true_heading(data: RunData) -> np.ndarray:
+    """The heading [rad, (-pi, pi]] of the recorded orientation quaternion (x, y, z, w; world
+    ENU, ZYX Euler yaw), or the measured yaw where the run has no orientation."""
+    q = data.state.values.get("orientation_xyzw")
+    if q is None or not len(q) or not np.all(np.isfinite(q)):
+        return data.state["yaw"]
+    x, y, z, w = (np.asarray(q, dtype=float)[:, i] for i in range(4))
+    return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
 def yaw_travel(data: RunData) -> tuple[float, float]:
     """(travelled, shortest) [rad]: the heading's flown travel (each step's change taken the short
     way round) and the shortest path through the set-point sequence from the initial heading
-    (each set-point change the short way round)."""
-    yaw = data.state["yaw"]
+    (each set-point change the short way round). The heading is the true one (the recorded
+    orientation quaternion) where the run has it: the measured yaw's noise would add its own
+    travel every step."""
+    yaw = true_heading(data)
     if not len(yaw):
         return 0.0, 0.0
     targets = data.setpoint["yaw"] if len(data.setpoint) else data.reference["yaw"][-1:]
