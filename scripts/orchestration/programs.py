@@ -243,10 +243,13 @@ def generate(rng: np.random.Generator, settings: ProgramSettings, duration_s: fl
     hold_at = duration_s - s.final_hold_s
     t = u(s.first_event_s)
     while True:
-        for _ in range(FIT_TRIES):             # an event that ends before the final hold
+        # an event whose last change comes at least the shortest gap before the final hold: a change
+        # just before it would leave the hold a step of its own to fly (a descent ordered 0.03 s
+        # before the hold turned the hold's clipped altitude into a 6.5 m step)
+        for _ in range(FIT_TRIES):
             kind = kinds[int(rng.choice(len(kinds), p=weights))]
             changes = _event(kind, current, s, ground_m, near_lo, u, sign, rng)   # [(offset_s, {channel: value})]
-            if t + changes[-1][0] < hold_at:
+            if t + changes[-1][0] + s.event_gap_s[0] <= hold_at:
                 break
         else:
             break
