@@ -123,7 +123,7 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         "SMPC_THRUST_MARGIN": settings.thrust_margin, "SMPC_MASS_KG": vehicle.mass_kg,
         "SMPC_GRAVITY_MPS2": vehicle.gravity_mps2, "SMPC_VOLTAGE_LOW_V": v_low, "SMPC_VOLTAGE_NOMINAL_V": v_nom,
         "SMPC_N_CLIMB_ROWS": len(qp.climb_rows), "SMPC_N_TILT_ROWS": len(controller._tilt_rows),
-        "SMPC_DESCENT_BRAKE_ACCEL": settings.descent_brake_accel_mps2, "SMPC_DESCENT_GAIN": settings.descent_rate_gain,
+        "SMPC_DESCENT_BRAKE_SHARE": settings.descent_brake_share, "SMPC_DESCENT_GAIN": settings.descent_rate_gain,
         "SMPC_MIN_ALTITUDE_M": settings.min_altitude_m, "SMPC_DESCENT_FLOOR_BAND_M": settings.descent_floor_band_m,
         "SMPC_N_DESCENT_ROWS": len(qp.descent_rows),
         "SMPC_CERTIFIED": int(cert is not None),

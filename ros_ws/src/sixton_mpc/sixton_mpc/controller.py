@@ -35,6 +35,7 @@ from .formulation import (
     MpcSettings,
     body_rates,
     condense,
+    descent_brake_accel,
     descent_bound_shift,
     lag_prediction,
     lift_limited_tilt,
@@ -189,11 +190,12 @@ FLIGHT_SETTINGS = MpcSettings(
     feasible_target=True,             # and aim at that tilt, not beyond it
     descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
     # lift first: the sink rate also within sqrt(2 a h), the speed that braking at a stops from at the
-    # ground, a half of the thrust margin's deceleration at the lift-limited tilt (0.15 g = 1.47 m/s^2;
-    # the other half for the motors' lag and the observer); and those rows on their own slack, whose
-    # weight rho_terminal is 10x rho_stage: the QP gives up yaw and tilt before the braking curve (a
-    # low battery descent while tilted and yawing otherwise met the ground, issue #32)
-    descent_brake_accel_mps2=0.74,
+    # ground, a half of the deceleration full thrust gives at the voltage and reference tilt (at the
+    # lift-limited tilt the thrust margin's 0.15 g; the other half for the motors' lag and the
+    # observer); and those rows on their own slack, whose weight rho_terminal is 10x rho_stage: the
+    # QP gives up yaw and tilt before the braking curve (a low battery descent while tilted and yawing
+    # otherwise met the ground, issue #32)
+    descent_brake_share=0.5,
     descent_slack="own",
     descent_floor_band_m=0.05,
 )
@@ -292,9 +294,9 @@ class MpcController:
                 np.min(lift_limited_tilt([settings.max_tilt_rad] * 2, settings.max_tilt_rad, self._cos_min)) *
                 TILT_FLOOR_RAD / settings.max_tilt_rad)
             # the braking curve's b lies lowest at the envelope's highest altitude (descent_bound_shift)
+            # (its lowest: no deceleration left, the rows then ask no sink at the stage's height)
             descent_low = descent_bound_shift(self.envelope.state_box()[1][6] - settings.min_altitude_m,
-                                              settings.descent_rate_gain, settings.descent_brake_accel_mps2,
-                                              None if settings.descent_floor_band_m < 0 else 0.0)
+                                              settings.descent_rate_gain, 1.0, 0.0)
             self.certificate, self.dual_bound = certify_solver(
                 self._gpad, self.qp, self.model, self.envelope, lowest,
                 self.lag if settings.lag_compensation_steps else None, descent_low)
@@ -507,6 +509,7 @@ class MpcController:
         if self._yaw_limited:
             r = self._feasible_yaw(x, r)
         tilt_limits = np.full(2, self.settings.max_tilt_rad)
+        cos_min = 1.0   # the lift-limited tilt's cosine at the measured voltage (thrust_margin > 0)
         if self._cos_min is not None:
             cos_min = self._cos_min
             if battery_voltage_v is not None and math.isfinite(battery_voltage_v) and battery_voltage_v > 0:
@@ -546,12 +549,14 @@ class MpcController:
             b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]
         if self._cos_min is not None:
             b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
-        if self.settings.descent_brake_accel_mps2 > 0:
+        if self.settings.descent_brake_share > 0:
             s = self.settings
             floor = None if s.descent_floor_band_m < 0 else x_qp[6] - max(r[6] - s.descent_floor_band_m,
                                                                           s.min_altitude_m)
+            brake = descent_brake_accel(s.descent_brake_share, cos_min, s.thrust_margin,
+                                        math.cos(r[0]) * math.cos(r[2]), self._gravity)
             b[self.qp.descent_rows] += descent_bound_shift(x_qp[6] - s.min_altitude_m, s.descent_rate_gain,
-                                                           s.descent_brake_accel_mps2, floor)
+                                                           brake, floor)
         info = None
         if self.solver_settings.solver == "gpad":
             c, b = c.astype(self._dtype), b.astype(self._dtype)

@@ -122,17 +122,18 @@ class MpcSettings:
     # > 0: a soft row per soft stage h_dot >= -gain (h - min_altitude_m) [1/s]: the sink rate
     # falls with the height left, so that braking before the ground fits the lift (0: none)
     descent_rate_gain: float = 0.0
-    # > 0 (with descent_rate_gain): the sink rate is also kept within sqrt(2 a (h - min_altitude_m)),
-    # a the deceleration [m/s^2] the descent plans to brake with: the sink rate from which braking
-    # at a stops at the ground, whatever the height (the linear rows alone allow a sink that no
-    # lift left can brake from high up). Its b moves with the measured height each step
-    descent_brake_accel_mps2: float = 0.0
+    # > 0 (with descent_rate_gain and thrust_margin): the sink rate is also kept within
+    # sqrt(2 a (h - min_altitude_m)), a this share of the deceleration the rotors have at the
+    # measured voltage and the reference tilt (descent_brake_accel): the sink rate from which
+    # braking at a stops at the ground, whatever the height (the linear rows alone allow a sink
+    # that no lift left can brake from high up). Its b moves with the height each step [-]
+    descent_brake_share: float = 0.0
     # "stage": the descent rows share eps1 with the tilt and ground rows (rho_stage); "own": they
     # take eps2 (rho_terminal), which no terminal row uses when Ncy < N: with rho_terminal above
     # rho_stage and every state weight, the QP gives up yaw and tilt before the braking curve
     # (lift first)
     descent_slack: str = "stage"
-    # with descent_brake_accel_mps2: the braking curve ends at the altitude target (less this band
+    # with descent_brake_share: the braking curve ends at the altitude target (less this band
     # [m], the altitude noise's room) instead of the ground, and below it no sink: the altitude the
     # reference asks is held against yaw and tilt as the ground is (lift first); < 0: the ground
     descent_floor_band_m: float = -1.0
@@ -190,9 +191,10 @@ class MpcSettings:
              "must be an int in 0..horizon [periods] (0: the measured state)")
         need(math.isfinite(self.descent_rate_gain) and self.descent_rate_gain >= 0, "descent_rate_gain",
              "must be >= 0 [1/s] (0: no descent rows)")
-        need(math.isfinite(self.descent_brake_accel_mps2) and self.descent_brake_accel_mps2 >= 0
-             and (self.descent_brake_accel_mps2 == 0 or self.descent_rate_gain > 0), "descent_brake_accel_mps2",
-             "must be >= 0 [m/s^2] and needs descent_rate_gain > 0 (its rows; 0: off)")
+        need(math.isfinite(self.descent_brake_share) and 0 <= self.descent_brake_share <= 1
+             and (self.descent_brake_share == 0 or (self.descent_rate_gain > 0 and self.thrust_margin > 0)),
+             "descent_brake_share", "must be in [0, 1] and needs descent_rate_gain > 0 (its rows) and "
+             "thrust_margin > 0 (the lift it brakes with); 0: off")
         need(self.descent_slack in ("stage", "own"), "descent_slack", "must be 'stage' or 'own'")
         need(self.descent_slack == "stage" or (self.descent_rate_gain > 0 and (
             self.terminal_rows == "none" or (self.terminal_rows == "auto" and self.constraint_horizon < self.horizon))),
@@ -615,7 +617,7 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
 def descent_bound_shift(height_m: float, gain_per_s: float, brake_accel_mps2: float,
                         floor_height_m: float | None = None) -> float:
     """What the descent rows' b moves by (<= 0) so that at the present height above the ground
-    ``height_m`` [m] they ask h_dot >= -min(gain h, sqrt(2 a f)) [m/s] (descent_brake_accel_mps2):
+    ``height_m`` [m] they ask h_dot >= -min(gain h, sqrt(2 a f)) [m/s] (descent_brake_share):
     the linear rows' -gain (h - h_min) with the sink rate braking at a [m/s^2] stops from within
     f, the height above the floor (``floor_height_m``, default the ground: f = h); at or below the
     floor no sink at all."""
@@ -623,6 +625,15 @@ def descent_bound_shift(height_m: float, gain_per_s: float, brake_accel_mps2: fl
         return 0.0
     f = height_m if floor_height_m is None else floor_height_m
     return min(0.0, math.sqrt(2 * brake_accel_mps2 * max(f, 0.0)) - gain_per_s * height_m)
+
+
+def descent_brake_accel(share: float, cos_min: float, thrust_margin: float, cos_tilt: float,
+                        gravity_mps2: float) -> float:
+    """The deceleration [m/s^2] the braking curve plans with: ``share`` of what the rotors at full
+    thrust give upwards beyond the weight at the tilt's cosine ``cos_tilt`` (cos phi cos theta),
+    full thrust known from ``cos_min`` = (1 + thrust_margin) m g / full thrust (lift_cos_min at
+    the measured voltage); never below 0."""
+    return max(0.0, share * gravity_mps2 * ((1 + thrust_margin) * cos_tilt / cos_min - 1))
 
 
 def lift_limited_tilt(reference_tilt: np.ndarray, max_tilt_rad: float, cos_min: float,

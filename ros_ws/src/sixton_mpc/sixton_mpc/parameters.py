@@ -69,11 +69,12 @@ MPC_FIELDS = {
                         "limits before tracking", None, False),
     "descent_rate_gain": ("soft rows h_dot >= -gain (h - min_altitude_m): the sink rate the height left allows; "
                           "0: none [1/s]", (0.0, 100.0), False),
-    "descent_brake_accel_mps2": ("the descent rows also keep the sink rate within sqrt(2 a (h - min_altitude_m)): "
-                                 "the deceleration a braking plans with; 0: off [m/s^2]", (0.0, 100.0), False),
+    "descent_brake_share": ("the descent rows also keep the sink rate within sqrt(2 a (h - min_altitude_m)), a "
+                            "this share of the deceleration the rotors have at the voltage and tilt; 0: off [-]",
+                            (0.0, 1.0), False),
     "descent_slack": ("stage: the descent rows share eps1 | own: they take eps2 (rho_terminal; needs no terminal "
                       "rows): lift before tilt and yaw", None, False),
-    "descent_floor_band_m": ("with descent_brake_accel_mps2: the braking curve ends this far below the altitude "
+    "descent_floor_band_m": ("with descent_brake_share: the braking curve ends this far below the altitude "
                              "target (no sink below it); < 0: at the ground [m]", (-1.0, 100.0), False),
     "altitude_error_limit_m": ("altitude target taken at most this far from the measured altitude; 0: as given [m]",
                                (0.0, 1000.0), False),

@@ -211,11 +211,17 @@ static void yaw_preview(const sixton_mpc_context *ctx, const double r[N_X], doub
 
 /* formulation.descent_bound_shift: the descent rows' b moved (<= 0) so that at the height above
  * the ground z [m] they ask h_dot >= -min(gain z, sqrt(2 a f)), f the height above the floor */
-static double descent_bound_shift(double height_m, double floor_height_m) {
+static double descent_bound_shift(double height_m, double floor_height_m, double brake_accel) {
     double shift;
-    if (height_m <= 0) return 0;
-    shift = sqrt(2 * SMPC_DESCENT_BRAKE_ACCEL * max2(floor_height_m, 0.0)) - SMPC_DESCENT_GAIN * height_m;
+    if (brake_accel <= 0 || height_m <= 0) return 0;
+    shift = sqrt(2 * brake_accel * max2(floor_height_m, 0.0)) - SMPC_DESCENT_GAIN * height_m;
     return shift < 0 ? shift : 0;
+}
+
+/* formulation.descent_brake_accel: the share of full thrust's upward deceleration at the tilt */
+static double descent_brake_accel(double cos_min, double cos_tilt) {
+    double full_over_weight = (1 + SMPC_THRUST_MARGIN) * cos_tilt / cos_min;
+    return max2(0.0, SMPC_DESCENT_BRAKE_SHARE * SMPC_GRAVITY_MPS2 * (full_over_weight - 1));
 }
 
 /* ---- Target calculation (lift_cos_min, lift_limited_tilt, the feasible target) ------------- */
@@ -353,7 +359,7 @@ static void failsafe(sixton_mpc_context *ctx, int reason, double mv_out[N_U], si
 int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const double r_in[N_X], double voltage_v,
                     double mv_out[N_U], sixton_mpc_info *info) {
     double x[N_X], x_qp[N_X], r[N_X], limits[2], known[4] = {0, 0, 0, 0}, drift[3] = {0, 0, 0}, d[4];
-    double c[N_VAR], b[N_CON], mv_raw;
+    double c[N_VAR], b[N_CON], mv_raw, cos_min = 1.0;
     gpad_info gi;
     int i, k, err, ok;
     if (!ctx || !x_in || !r_in || !mv_out || !info) return GPAD_ERR_NULL_ARGUMENT;
@@ -386,7 +392,7 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
     if (SMPC_YAW_RATE_LIMIT > 0) yaw_limiter(ctx, x, r);
     limits[0] = limits[1] = SMPC_MAX_TILT_RAD;
     if (SMPC_HAS_LIFT_LIMIT) {
-        double cos_min = SMPC_COS_MIN_DESIGN;
+        cos_min = SMPC_COS_MIN_DESIGN;
         if (isfinite(voltage_v) && voltage_v > 0) {
             if (!(ctx->cos_min_voltage == voltage_v)) { /* the pack voltage changes slowly */
                 ctx->cos_min_voltage = voltage_v;
@@ -435,11 +441,12 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
             b[SMPC_CLIMB_ROWS[k]] += SMPC_TAKEOFF_CLIMB_ACCEL - SMPC_CLIMB_ACCEL_LIMIT;
     if (SMPC_HAS_LIFT_LIMIT)
         for (k = 0; k < SMPC_N_TILT_ROWS; ++k) b[SMPC_TILT_ROWS[k]] += limits[SMPC_TILT_AXIS[k]] - SMPC_MAX_TILT_RAD;
-    if (SMPC_DESCENT_BRAKE_ACCEL > 0) { /* the braking curve at the height the QP starts from */
+    if (SMPC_DESCENT_BRAKE_SHARE > 0) { /* the braking curve at the height the QP starts from */
         /* the floor: the ground, or the altitude target less its band (no sink below it) */
         double floor_m = SMPC_DESCENT_FLOOR_BAND_M < 0 ? SMPC_MIN_ALTITUDE_M
                                                       : max2(r[6] - SMPC_DESCENT_FLOOR_BAND_M, SMPC_MIN_ALTITUDE_M);
-        double shift = descent_bound_shift(x_qp[6] - SMPC_MIN_ALTITUDE_M, x_qp[6] - floor_m);
+        double shift = descent_bound_shift(x_qp[6] - SMPC_MIN_ALTITUDE_M, x_qp[6] - floor_m,
+                                           descent_brake_accel(cos_min, cos(r[0]) * cos(r[2])));
         for (k = 0; k < SMPC_N_DESCENT_ROWS; ++k) b[SMPC_DESCENT_ROWS[k]] += shift;
     }
     for (i = 0; i < N_VAR; ++i) ctx->c[i] = (gpad_real)c[i];
