@@ -238,11 +238,8 @@ TILT_FLOOR_RAD = 0.1  # a lift-limited tilt axis keeps at least this share of th
 def lift_cos_min(vehicle, settings: MpcSettings, voltage_v: float | None = None) -> float:
     """Smallest cos(phi) cos(theta) at which every rotor at its eq. 1 upper limit, at the battery
     voltage (default: the design voltage), lifts (1 + thrust_margin) x the weight."""
-    mv_max = vehicle.mv_limits()[1]
     voltage = settings.design_voltage_v if voltage_v is None else voltage_v
-    speed = np.minimum(np.sqrt(vehicle.battery_gain(voltage) * mv_max), vehicle.speed_max_rps)
-    full_thrust_n = float(vehicle.thrust_coeff @ speed**2)
-    return (1 + settings.thrust_margin) * vehicle.mass_kg * vehicle.gravity_mps2 / full_thrust_n
+    return (1 + settings.thrust_margin) * vehicle.mass_kg * vehicle.gravity_mps2 / vehicle.full_thrust_n(voltage)
 
 
 class MpcController:

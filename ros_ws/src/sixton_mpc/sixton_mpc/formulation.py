@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import expm, solve_discrete_are
+from sixton_core.tilt import lift_tilt_scale
 
 N_X, N_U = 8, 6
 STATE_NAMES = ("phi", "phi_dot", "theta", "theta_dot", "psi", "psi_dot", "h", "h_dot")
@@ -595,11 +596,7 @@ def lift_limited_tilt(reference_tilt: np.ndarray, max_tilt_rad: float, cos_min: 
     want = np.maximum(np.minimum(np.abs(np.asarray(reference_tilt, dtype=float)), max_tilt_rad), floor_rad)
     limits = np.full(2, max_tilt_rad)
     if math.cos(want[0]) * math.cos(want[1]) < cos_min:
-        lo, hi = 0.0, 1.0          # cos(s a) cos(s b) = cos_min, decreasing in s
-        for _ in range(40):
-            mid = (lo + hi) / 2
-            lo, hi = (mid, hi) if math.cos(mid * want[0]) * math.cos(mid * want[1]) >= cos_min else (lo, mid)
-        limits = np.minimum(lo * want, max_tilt_rad)
+        limits = np.minimum(lift_tilt_scale(want[0], want[1], cos_min) * want, max_tilt_rad)
     # and neither axis alone beyond what lift allows
     return np.minimum(limits, math.acos(min(1.0, cos_min)))
 

@@ -96,6 +96,12 @@ class VehicleParams:
         gain = self.battery_gain(self.nominal_voltage_v)
         return self.speed_min_rps**2 / gain, self.speed_max_rps**2 / gain
 
+    def full_thrust_n(self, voltage_v: float) -> float:
+        """Thrust [N] of all six rotors at their upper MV limit at this battery voltage [V]: the
+        battery map turns the MV limit into a speed, capped at the eq. 1 speed limit."""
+        speed = np.minimum(np.sqrt(self.battery_gain(voltage_v) * self.mv_limits()[1]), self.speed_max_rps)
+        return float(self.thrust_coeff @ speed**2)
+
     def dynamics_vector(self) -> np.ndarray:
         """The constants of the C dynamics (csrc/sixton_dynamics.h, sixton_params), in its order."""
         return np.concatenate([self.thrust_coeff, self.torque_coeff, self.rotor_position_m[:, 0],
