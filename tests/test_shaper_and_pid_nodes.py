@@ -146,7 +146,9 @@ def test_a_bad_schedule_stops_the_shaper_naming_it(ros_domain, schedule, message
 
 @pytest.mark.parametrize("param, message", [("angle_kp:=[1.0, -2.0, 1.0]", "angle_kp"),
                                             ("climb_limit:=0.0", "climb_limit"),
-                                            ("rate_kp:=[1.0, 2.0]", "rate_kp")])
+                                            ("rate_kp:=[1.0, 2.0]", "rate_kp"),
+                                            ("thrust_margin:=0.6", "thrust_margin"),
+                                            ("design_voltage_v:=-1.0", "design_voltage_v")])
 def test_bad_pid_gains_stop_the_node_naming_them(ros_domain, param, message):
     result = subprocess.run([PID, "--ros-args", "--params-file", PID_YAML, "-p", "autostart:=true", "-p", param],
                             env=child_env(), capture_output=True, text=True, timeout=60)

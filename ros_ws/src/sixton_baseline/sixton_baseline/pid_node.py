@@ -25,6 +25,9 @@ PID_PARAMETERS = {
     "vertical_acceleration_limit": (_D.vertical_acceleration_limit, "vertical acceleration limit [m/s^2]"),
     "derivative_filter_s": (_D.derivative_filter_s, "derivative filter time constant [s]"),
     "takeoff_altitude_m": (_D.takeoff_altitude_m, "below this altitude: level set-points, integrators held [m]"),
+    "thrust_margin": (_D.thrust_margin, "share of the full thrust the collective leaves to the attitude torques; "
+                      "the tilt set-point is capped so that the rest carries the weight [-]"),
+    "design_voltage_v": (_D.design_voltage_v, "battery voltage the tilt cap assumes when none is measured [V]"),
     "sample_time_s": (SAMPLE_TIME_S, "control period [s]"),
 }
 

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from sixton_baseline.pid import CascadedPid, Mixer, Pid, PidConfigError, PidGains
+from sixton_baseline.pid import CascadedPid, Mixer, Pid, PidConfigError, PidGains, pid_settings_of
 from sixton_core.paper import EQ7_REFERENCE
 from sixton_sim.simulator import SixtonSimulator
 from sixton_sim.vehicle import VehicleParams, default_params_path
@@ -82,21 +82,144 @@ def test_the_mixer_commands_the_accelerations_the_physics_gives(vehicle):
         assert np.allclose(physical_accelerations(vehicle, mv), acc, rtol=1e-6, atol=1e-6)
 
 
-def test_saturation_keeps_attitude_and_gives_up_collective_first(vehicle):
-    mixer = Mixer(vehicle)
-    acc = np.array([30.0, 0.0, 0.0, 8.0])  # strong roll with a big climb: cannot have both
-    mv, saturated = mixer.mix(acc)
-    assert saturated
-    assert np.all(mv >= mixer.mv_min - 1e-9) and np.all(mv <= mixer.mv_max + 1e-9)
+def lift_share_acceleration(vehicle, margin: float = PidGains().thrust_margin) -> float:
+    """The collective acceleration [m/s^2] of (1 - margin) x the full thrust at 14 V (the mixer's
+    map), from the vehicle's own full-thrust figure."""
+    return (1 - margin) * vehicle.full_thrust_n(14.0) / vehicle.mass_kg - vehicle.gravity_mps2
+
+
+def within_limits(mixer, mv) -> bool:
+    return bool(np.all(mv >= mixer.mv_min - 1e-9) and np.all(mv <= mixer.mv_max + 1e-9))
+
+
+def test_saturation_keeps_the_lift_then_roll_and_pitch_then_yaw(vehicle):
+    mixer = Mixer(vehicle, PidGains().thrust_margin)
+    lift = lift_share_acceleration(vehicle)
+    # a strong roll with a big climb, all of it lift the vehicle needs: the collective keeps the
+    # lift share, roll gets what is left
+    mv, saturated = mixer.mix(np.array([30.0, 0.0, 0.0, 8.0]))
     got = physical_accelerations(vehicle, mv)
-    assert got[0] == pytest.approx(30.0, rel=1e-6)   # roll kept
-    assert 0 < got[3] < 8.0                           # collective reduced
-    huge = np.array([500.0, 500.0, 100.0, 0.0])
-    mv, saturated = mixer.mix(huge)
-    assert saturated and np.all(mv >= mixer.mv_min - 1e-9) and np.all(mv <= mixer.mv_max + 1e-9)
+    assert saturated and within_limits(mixer, mv)
+    assert got[3] == pytest.approx(lift, abs=1e-6)
+    assert 0 < got[0] < 30.0 and abs(got[1]) < 1e-6 and abs(got[2]) < 1e-6
+    # the same where the vehicle needs only hover (hold 0): the climb beyond it is what gives way
+    mv, _ = mixer.mix(np.array([30.0, 0.0, 0.0, 8.0]), hold=0.0)
     got = physical_accelerations(vehicle, mv)
-    assert abs(got[2]) < 1e-6                        # yaw given up before roll/pitch
-    assert got[0] > 0 and got[1] > 0
+    assert got[0] == pytest.approx(30.0, rel=1e-6) and 0 <= got[3] < 8.0
+    # roll and pitch in full at the lift share, yaw given up only as far as they need (not reversed)
+    mv, _ = mixer.mix(np.array([12.0, -12.0, 1.5, lift]))
+    got = physical_accelerations(vehicle, mv)
+    assert np.allclose(got[[0, 1, 3]], [12.0, -12.0, lift], atol=1e-6)
+    assert 0 <= got[2] < 1.5
+    # beyond what no yaw leaves: yaw none, roll and pitch scaled down together, the lift kept
+    mv, _ = mixer.mix(np.array([500.0, 500.0, 100.0, lift]))
+    got = physical_accelerations(vehicle, mv)
+    assert abs(got[2]) < 1e-6 and got[3] == pytest.approx(lift, abs=1e-6)
+    assert 0 < got[0] < 500 and got[1] == pytest.approx(got[0], rel=1e-6)
+
+
+def test_the_collective_alone_out_of_range_is_clipped_and_the_mixer_stays_within_the_limits(vehicle):
+    mixer = Mixer(vehicle, PidGains().thrust_margin)
+    top = mixer.allocate(mixer.mv_max)[3]
+    mv, saturated = mixer.mix(np.array([0.0, 0.0, 0.0, 3 * top]), hold=3 * top)
+    assert saturated and within_limits(mixer, mv)
+    assert physical_accelerations(vehicle, mv)[3] <= top + 1e-6
+    rng = np.random.default_rng(1)
+    for _ in range(300):
+        acc = rng.uniform([-150, -150, -5, -15], [150, 150, 5, 15])
+        mv, _ = mixer.mix(acc, hold=rng.uniform(-2, 6))
+        assert within_limits(mixer, mv)
+
+
+def test_the_lift_share_leaves_the_attitude_loops_room(vehicle):
+    """thrust_margin's reason: at the top of the lift share the rotors still turn the vehicle
+    both ways in roll and pitch, and the lift share stays below the collective alone's top."""
+    mixer = Mixer(vehicle, PidGains().thrust_margin)
+    lift = lift_share_acceleration(vehicle)
+    assert mixer.lift_range[1] == pytest.approx(lift, abs=1e-9)
+    assert mixer.lift_range[1] < mixer.collective_range[1]
+    for axis in (0, 1):
+        for sign in (1.0, -1.0):
+            acc = np.array([0.0, 0.0, 0.0, lift])
+            acc[axis] = sign * 15.0                   # rad/s^2, a quarter of the rate loop's limit
+            mv, _ = mixer.mix(acc)
+            assert np.allclose(physical_accelerations(vehicle, mv), acc, atol=1e-6), (axis, sign)
+
+
+def test_the_tilt_cap_follows_the_battery_voltage(vehicle):
+    from sixton_sim.vehicle import rotor_forces
+
+    ctl = CascadedPid(vehicle, PidGains())
+    hover = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])
+    sim = SixtonSimulator(vehicle)
+    for voltage in (14.0, 12.5, 11.9, 11.0):
+        # the lift share, from the simulator's rotors at their upper MV limit at this voltage
+        thrust, _ = rotor_forces(vehicle, sim.speed_command_rps(vehicle.mv_limits()[1], voltage))
+        cos_min = vehicle.mass_kg * vehicle.gravity_mps2 / ((1 - PidGains().thrust_margin) * thrust)
+        assert ctl.lift_cos_min(voltage) == pytest.approx(cos_min, rel=1e-9)
+        r = ctl.lift_limited_reference(hover, [0.6, 0.3, -0.6, -0.3, 0.0, 0.0, 5.0, 0.0], voltage)
+        if math.cos(0.6) ** 2 >= cos_min:
+            assert r[0] == 0.6
+        else:  # shrunk together to the cap, the direction kept; there the tilt holds still
+            assert math.cos(r[0]) * math.cos(r[2]) == pytest.approx(cos_min, abs=1e-9)
+            assert r[0] == pytest.approx(-r[2]) and r[1] == r[3] == 0.0
+    assert ctl.lift_cos_min(11.9) > ctl.lift_cos_min(14.0)
+    # 14 V and the paper's 0.26 rad: not binding, the reference as it is
+    eq7 = np.array(EQ7_REFERENCE)
+    assert ctl.lift_limited_reference(hover, eq7, 14.0) is not None
+    assert np.array_equal(ctl.lift_limited_reference(hover, eq7, 14.0), eq7)
+    # sinking towards the ground: more of the lift is needed, less tilt
+    sinking = hover.copy()
+    sinking[6], sinking[7] = 2.0, -2.0
+    stop = ctl.braking_acceleration(2.0, -2.0)
+    assert stop == pytest.approx(2.0**2 / (2 * (2.0 - vehicle.altitude_offset_m)))
+    assert ctl.lift_cos_min(14.0, stop) > ctl.lift_cos_min(14.0)
+    tilt = [0.55, 0.0, -0.55, 0.0, 0.0, 0.0, 5.0, 0.0]
+    assert np.array_equal(ctl.lift_limited_reference(hover, tilt, 14.0), tilt)
+    r = ctl.lift_limited_reference(sinking, tilt, 14.0)
+    assert math.cos(r[0]) * math.cos(r[2]) == pytest.approx(ctl.lift_cos_min(14.0, stop), abs=1e-9)
+    assert 0 < r[0] < 0.55
+
+
+@pytest.mark.parametrize("unknown", [None, math.nan, 0.0, -3.0])
+def test_an_unknown_voltage_is_the_design_voltage(vehicle, unknown):
+    ctl = CascadedPid(vehicle, PidGains())
+    assert ctl.voltage(unknown) == PidGains().design_voltage_v
+    assert ctl.lift_cos_min(unknown) == ctl.lift_cos_min(PidGains().design_voltage_v)
+    assert CascadedPid(vehicle, PidGains(design_voltage_v=14.0)).lift_cos_min(unknown) == ctl.lift_cos_min(14.0)
+
+
+def test_the_integrators_stop_while_the_mixer_cuts_their_command(vehicle):
+    """Hovering level at 11.9 V, asked 0.3 rad of roll and pitch and 0.3 m more altitude: the
+    rate loops ask 45 rad/s^2 and the climb loop 1.8 m/s^2, within their own limits, and the
+    mixer cuts both (the roll and pitch torques before the lift the vehicle needs, the climb
+    beyond it after them): their integrators must not wind."""
+    ctl = CascadedPid(vehicle, PidGains())
+    x = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])
+    r = np.array([0.3, 0.0, -0.3, 0.0, 0.0, 0.0, 5.3, 0.0])
+    for _ in range(50):
+        result = ctl.step(x, r, battery_voltage_v=11.9)
+        got = ctl.mixer.allocate(result.mv)
+        assert result.saturated and got[0] < 44.0 and got[3] < 1.7   # both cut
+    for pid in (ctl.rate[0], ctl.rate[1], ctl.climb):
+        assert abs(pid.integral) < 1e-12
+
+
+def test_hold_takes_back_only_an_integration_in_the_cut_direction():
+    pid = Pid(kp=1.0, ki=1.0)
+    pid.step(1.0, 0.0, 0.1)
+    pid.hold(-1.0)                  # cut the other way: the integration stays
+    assert pid.integral == pytest.approx(0.1)
+    pid.step(1.0, 0.0, 0.1)
+    pid.hold(+1.0)
+    assert pid.integral == pytest.approx(0.1)
+
+
+@pytest.mark.parametrize(("field", "value"), [("thrust_margin", 0.5), ("thrust_margin", -0.1),
+                                              ("design_voltage_v", 0.0), ("design_voltage_v", math.nan)])
+def test_bad_priority_settings_are_named(field, value):
+    with pytest.raises(PidConfigError, match=field):
+        pid_settings_of({field: value})
 
 
 def test_cascade_tracks_eq_7_on_the_nonlinear_simulator(vehicle):
