@@ -133,7 +133,14 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 # weight is what the delay margin allows (--ablation's "what-if: roll weight 14 -> 40": 2
 # periods of delay instead of 3), the lag compensation brakes the tilt earlier (the price of 3
 # periods of command delay on every sampled vehicle, scripts/campaigns/delay_sweep.yaml).
-KNOWN_GAPS: dict = {}
+# Listed since the PID's priorities under saturation (issue #32, sixton_baseline/pid.py): its
+# rate loops no longer integrate while the mixer cuts their torque at take-off (anti-windup),
+# which settles its pitch in the 0.5 rad cases sooner than the flight profile's (this script's
+# PID and flight rows); the flight profile itself did not change.
+KNOWN_GAPS: dict = {
+    ("aggressive_wind", "pitch", "settling_time_s"): 1.05,
+    ("aggressive_battery", "pitch", "settling_time_s"): 1.05,
+}
 
 
 def target_misses(case: str, flight: dict, pid: dict, paper: dict) -> list[dict]:

@@ -9,7 +9,8 @@ violates no hard limit and rejects the wind and the battery drop no worse than t
 profile. Margins: settling and IAE within 2 % of the PID's (the report's 10 ms grid), the
 disturbance deviation within 2 % (or 1 mm) of the paper profile's. A target the profile missed
 would be listed in bench_flight.KNOWN_GAPS with the ratio to the PID that is accepted, and
-asserted against it; none is listed today.
+asserted against it: the pitch settling of the 0.5 rad cases is (the PID's anti-windup under
+saturation, issue #32, settles it sooner).
 
 On the stress scenarios (envelope_*) the MPC never touches the ground after take-off and holds
 |roll|, |pitch| <= pi/4 + 0.02 rad while the set-point asks for more.
