@@ -97,6 +97,12 @@ class VehicleParams:
         gain = self.battery_gain(self.nominal_voltage_v)
         return self.speed_min_rps**2 / gain, self.speed_max_rps**2 / gain
 
+    def full_thrust_n(self, voltage_v: float) -> float:
+        """Thrust [N] of all six rotors at their upper MV limit at this battery voltage [V]: the
+        battery map turns the MV limit into a speed, capped at the eq. 1 speed limit
+        (rotor_speed_range_rps); the yaw given up (max_thrust_n with no reserve)."""
+        return float(self.thrust_coeff @ self.rotor_speed_range_rps(voltage_v)[1] ** 2)
+
     def rotor_speed_range_rps(self, voltage_v: float) -> tuple[np.ndarray, np.ndarray]:
         """(lowest, highest) actual speed [RPS] per rotor the ESCs reach at battery voltage
         ``voltage_v`` [V]: the MV bounds (mv_limits) through the battery map, within the eq. 1
