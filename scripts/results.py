@@ -608,6 +608,9 @@ def _maneuver_cells(m: dict | None) -> dict:
     cells["yaw travel / shortest path: median, within 5 % (runs)"] = (
         "- (no yaw_travel_rad column)" if yaw is None else
         f"{_num(yaw['ratio_median'])}, {_pct(yaw['within_5pct_share'])} ({yaw['runs']})")
+    seam = (yaw or {}).get("seam")
+    cells["the same on seam programs (yaw set-points across +-pi)"] = (
+        "-" if seam is None else f"{_num(seam['ratio_median'])}, {_pct(seam['within_5pct_share'])} ({seam['runs']})")
     return cells
 
 

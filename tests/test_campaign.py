@@ -466,7 +466,9 @@ def test_the_maneuvers_summary_keeps_raised_runs_apart_and_reads_the_yaw_travel(
     assert m["wilson95"] == list(campaigns.wilson_interval(3, 4))
     assert m["failures"] == {"ground_contact": 1, "tilt_limit_exceeded": 0, "not_settled": 1}
     assert m["median_iae"] == {"roll": 2.5, "pitch": 2.5, "yaw": 2.5, "altitude": 2.5}
-    assert m["yaw_travel"] == {"runs": 3, "ratio_median": 1.04, "within_5pct_share": pytest.approx(2 / 3)}
+    # no program.seam_crossings column in this table: no seam programs to judge apart
+    assert m["yaw_travel"] == {"runs": 3, "ratio_median": 1.04, "within_5pct_share": pytest.approx(2 / 3),
+                               "seam": {"runs": 0, "ratio_median": None, "within_5pct_share": None}}
     no_yaw = [{k: v for k, v in r.items() if not k.startswith("yaw_")} for r in rows]
     assert campaigns.summarise(_table(tmp_path, no_yaw))["mpc"]["maneuvers"]["yaw_travel"] is None
     plain = [{k: v for k, v in r.items() if not k.startswith("program.")} for r in rows]

@@ -704,10 +704,17 @@ def maneuver_figures(t: dict, rows: list[int]) -> dict:
     hard = [float(v) for v in column("hard_limit_steps") if v is not None]
     yaw = None
     if "yaw_travel_rad" in t and "yaw_shortest_rad" in t:
-        ratios = [float(a) / float(b) for a, b in zip(column("yaw_travel_rad"), column("yaw_shortest_rad"), strict=True)
-                  if a is not None and b is not None and float(b) > YAW_TRAVEL_MIN_SHORTEST_RAD]
-        yaw = {"runs": len(ratios), "ratio_median": median(ratios),
-               "within_5pct_share": (sum(r <= 1 + YAW_TRAVEL_WITHIN for r in ratios) / len(ratios)) if ratios else None}
+        def travel(only_seam: bool) -> dict:
+            # the seam programs: runs whose yaw set-points cross +-pi the short way (program.seam_crossings)
+            seam = column("program.seam_crossings") or [0] * len(flown)
+            ratios = [float(a) / float(b) for a, b, n in zip(column("yaw_travel_rad"), column("yaw_shortest_rad"),
+                                                              seam, strict=True)
+                      if a is not None and b is not None and float(b) > YAW_TRAVEL_MIN_SHORTEST_RAD
+                      and (not only_seam or (n or 0) > 0)]
+            return {"runs": len(ratios), "ratio_median": median(ratios),
+                    "within_5pct_share": (sum(r <= 1 + YAW_TRAVEL_WITHIN for r in ratios) / len(ratios))
+                    if ratios else None}
+        yaw = {**travel(False), "seam": travel(True)}
     return {"flown_runs": len(flown), "errors": len(rows) - len(flown), "successes": ok,
             "success_rate": ok / len(flown) if flown else None, "wilson95": [lo, hi], "failures": failures,
             "median_iae": {ch: median(column(f"{ch}_iae")) for ch in ("roll", "pitch", "yaw", "altitude")},
@@ -729,7 +736,8 @@ def maneuver_words(m: dict) -> str:
             + f"; hard-limit steps median {num(m['hard_limit_steps_median'], '{:.0f}')}; yaw travel / shortest "
             + ("- (no yaw_travel_rad column)" if yaw is None else
                f"median {num(yaw['ratio_median'])}, within 5 % {num(yaw['within_5pct_share'], '{:.0f}', 100)} % "
-               f"of {yaw['runs']} runs"))
+               f"of {yaw['runs']} runs (seam programs: median {num(yaw['seam']['ratio_median'])} of "
+               f"{yaw['seam']['runs']})"))
 
 
 def json_safe(value):
