@@ -27,6 +27,9 @@ BASE = {"scenarios": ["nominal_mpc"], "controllers": ["mpc"], "count": 3, "seed"
     ({"controllers": ["lqr"]}, "controllers: expected a list of mpc and/or pid"),
     ({"scenarios": ["no_such_scenario"]}, "scenarios: cannot read scenario"),
     ({"count": 0}, "count: expected an int >= 1"),
+    ({"mpc": {"horizn": 20}}, "mpc: .*horizn"),
+    ({"mpc": {"implementation": "fortran"}}, "implementation"),
+    ({"pid": "fast"}, "pid: expected a mapping"),
 ])
 def test_a_bad_campaign_file_is_an_error_naming_the_field(change, message):
     with pytest.raises((campaigns.CampaignError, ValueError), match=message):
@@ -524,3 +527,10 @@ def test_a_reused_law_flies_each_run_as_a_new_one_does():
             # repr: a NaN figure equals itself
             assert {k: repr(v) for k, v in a.items() if k not in drop} == \
                 {k: repr(v) for k, v in b.items() if k not in drop}
+
+
+def test_a_campaigns_controller_block_reaches_each_runs_controller_and_only_it():
+    c = campaigns.parse({**BASE, "mpc": {"implementation": "generated"}}, "blocks")
+    params = c.sample(0)
+    assert campaigns.run_scenario(c, params, "mpc", 0).mpc["implementation"] == "generated"
+    assert "implementation" not in campaigns.run_scenario(c, params, "pid", 0).pid

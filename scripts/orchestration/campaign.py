@@ -22,6 +22,7 @@ A campaign file (YAML, validated: a wrong key or distribution is an error naming
       sensors.altitude_noise_m:     {choice: [0.0, 0.01]}
       loop.command_delay_steps:     {grid: [0, 1, 2, 3]}
       setpoint.tilt_rad:            {uniform: [0.1, 1.0]}       # roll = +tilt, pitch = -tilt
+    mpc: {implementation: generated}  # optional: node parameters over the scenarios' mpc: / pid: blocks
 
     program: {...}                    # optional: each run flies a sampled set-point program (programs.py)
 
@@ -61,7 +62,7 @@ from . import scenario as scenarios
 
 CAMPAIGN_DIR = Path(__file__).resolve().parents[1] / "campaigns"
 TOP_KEYS = {"name", "description", "scenarios", "controllers", "count", "seed", "holdout_seed", "duration_s",
-            "parameters", "program"}
+            "parameters", "program", "mpc", "pid"}
 PARAMETERS = {
     "vehicle.mass_scale": "mass times this [-]",
     "vehicle.inertia_scale": "every inertia times this [-]",
@@ -148,6 +149,8 @@ class Campaign:
     duration_s: float | None = None
     holdout_seed: int | None = None
     program: programs.ProgramSettings | None = None
+    # each controller's node parameters over its scenarios' blocks, as a scenario's mpc: / pid:
+    controller_blocks: dict = dataclasses.field(default_factory=dict)
     flown: str = "seed"                 # which of SEED_FIELDS ``seed`` is: what these runs are for
 
     def sample(self, index: int) -> dict:
@@ -239,10 +242,22 @@ def parse(data, name: str) -> Campaign:
         raise CampaignError(f"holdout_seed: expected an int >= 0, got {holdout!r}")
     if holdout is not None and holdout == seed:
         raise CampaignError(f"holdout_seed: must differ from seed ({seed}): the held-out runs are other runs")
+    blocks = {}
+    for controller in ("mpc", "pid"):
+        block = data.get(controller)
+        if block is None:
+            continue
+        if not isinstance(block, dict):
+            raise CampaignError(f"{controller}: expected a mapping of {controller}_node parameters, got {block!r}")
+        try:
+            scenarios.check_controller_block(controller, block, controller)
+        except scenarios.ScenarioError as exc:
+            raise CampaignError(str(exc)) from None
+        blocks[controller] = dict(block)
     return Campaign(name=str(data.get("name", name)), description=str(data.get("description", "")), scenarios=bases,
                     controllers=controllers, count=count, seed=seed,
                     parameters={k: _distribution(v, f"parameters.{k}") for k, v in params.items()},
-                    duration_s=duration, holdout_seed=holdout, program=program)
+                    duration_s=duration, holdout_seed=holdout, program=program, controller_blocks=blocks)
 
 
 def load(name_or_path: str | Path) -> Campaign:
@@ -271,6 +286,8 @@ def run_scenario(campaign: Campaign, params: dict, controller: str, index: int) 
     """The base scenario with the run's environment, sensors, loop and set-point applied."""
     base = next(s for s in campaign.scenarios if s.name == params["scenario"])
     sc = dataclasses.replace(base.with_overrides(controller=controller))
+    if controller in campaign.controller_blocks:
+        setattr(sc, controller, {**getattr(sc, controller), **campaign.controller_blocks[controller]})
     if campaign.duration_s is not None:
         sc.duration_s = campaign.duration_s
     if "environment.wind_up_mps" in params:
