@@ -28,7 +28,7 @@ from sixton_core.control_result import SOLVER_INVALID_INPUT, ControlResult
 
 from . import _gpad_double
 from .controller import GPAD_STATUS, TILT_FLOOR_RAD, MpcController
-from .formulation import N_U, N_X, MpcConfigError
+from .formulation import BRAKING_HEIGHT_FLOOR_M, N_U, N_X, MpcConfigError
 
 CSRC = Path(__file__).resolve().parent / "csrc"
 STEP_SOURCES = ("sixton_mpc_step.c", "sixton_mpc_step.h", "gpad.c", "gpad.h", "gpad_config.h")
@@ -126,6 +126,8 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         "SMPC_DESCENT_BRAKE_SHARE": settings.descent_brake_share, "SMPC_DESCENT_GAIN": settings.descent_rate_gain,
         "SMPC_MIN_ALTITUDE_M": settings.min_altitude_m, "SMPC_DESCENT_FLOOR_BAND_M": settings.descent_floor_band_m,
         "SMPC_N_DESCENT_ROWS": len(qp.descent_rows),
+        "SMPC_TILT_YIELDS_TO_BRAKING": int(settings.tilt_yields_to_braking),
+        "SMPC_BRAKING_HEIGHT_FLOOR_M": BRAKING_HEIGHT_FLOOR_M,
         "SMPC_CERTIFIED": int(cert is not None),
         "SMPC_GAP_BOUND": f"((gpad_real){_literal(cert.gap_bound / shrink)})" if cert is not None else "0",
     }

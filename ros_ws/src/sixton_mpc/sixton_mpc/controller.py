@@ -34,6 +34,7 @@ from .formulation import (
     MpcConfigError,
     MpcSettings,
     body_rates,
+    braking_cos_min,
     condense,
     descent_bound_shift,
     descent_brake_accel,
@@ -198,6 +199,7 @@ FLIGHT_SETTINGS = MpcSettings(
     descent_brake_share=0.5,
     descent_slack="own",
     descent_floor_band_m=0.05,
+    tilt_yields_to_braking=True,
 )
 # the observer predicts with the rotors' lag (motor_lag): without it the 0.5 rad cases' roll
 # disturbance estimate swings +-0.8 rad/s^2 while the tilt starts and brakes, the prediction
@@ -287,8 +289,10 @@ class MpcController:
                                      adaptive_restart=solver.adaptive_restart, polish=solver.polish)
             self._dtype = self._gpad.dtype
             # GPAD's complexity estimate over the operating envelope (see certification.py)
+            # (braking may tighten the limit to level: tilt_yields_to_braking)
             lowest = None if self._cos_min is None else float(
-                np.min(lift_limited_tilt([settings.max_tilt_rad] * 2, settings.max_tilt_rad, self._cos_min)) *
+                np.min(lift_limited_tilt([settings.max_tilt_rad] * 2, settings.max_tilt_rad,
+                                         1.0 if settings.tilt_yields_to_braking else self._cos_min)) *
                 TILT_FLOOR_RAD / settings.max_tilt_rad)
             # the braking curve's b lies lowest at the envelope's highest altitude (descent_bound_shift)
             # (its lowest: no deceleration left, the rows then ask no sink at the stage's height)
@@ -514,7 +518,10 @@ class MpcController:
                     self._cos_min_at = (battery_voltage_v, lift_cos_min(self._vehicle, self.settings,
                                                                         battery_voltage_v))
                 cos_min = self._cos_min_at[1]
-            tilt_limits = lift_limited_tilt(r[0:3:2], self.settings.max_tilt_rad, cos_min, TILT_FLOOR_RAD)
+            tilt_cos_min = cos_min
+            if self.settings.tilt_yields_to_braking:
+                tilt_cos_min = braking_cos_min(cos_min, x[7], x[6] - self.settings.min_altitude_m, self._gravity)
+            tilt_limits = lift_limited_tilt(r[0:3:2], self.settings.max_tilt_rad, tilt_cos_min, TILT_FLOOR_RAD)
         if self.settings.feasible_target and (abs(r[0]) > tilt_limits[0] or abs(r[2]) > tilt_limits[1]):
             # the closest steady state the constraints allow (target calculation): a tilt beyond
             # the soft limit is held at the limit, not chased with the slack

@@ -138,6 +138,11 @@ class MpcSettings:
     # [m], the altitude noise's room) instead of the ground, and below it no sink: the altitude the
     # reference asks is held against yaw and tilt as the ground is (lift first); < 0: the ground
     descent_floor_band_m: float = -1.0
+    # with thrust_margin: the lift-limited tilt also leaves the deceleration that stops the present
+    # sink at the ground, v^2 / (2 (h - min_altitude_m)) (braking_cos_min): a vehicle sinking towards
+    # the ground levels out for lift. The QP's hover model cannot see that a smaller tilt lifts more,
+    # so without it a heavy vehicle sinking tilted held every rotor at its limit and lost the tilt
+    tilt_yields_to_braking: bool = False
     # > 0: the altitude target is taken at most this far from the measured altitude [m] (part of
     # the target calculation): a 20 m climb otherwise outweighs every tilt error and saturates
     # the collective until the vehicle rolls over
@@ -197,6 +202,8 @@ class MpcSettings:
              "descent_brake_share", "must be in [0, 1] and needs descent_rate_gain > 0 (its rows) and "
              "thrust_margin > 0 (the lift it brakes with); 0: off")
         need(self.descent_slack in ("stage", "own"), "descent_slack", "must be 'stage' or 'own'")
+        need(not self.tilt_yields_to_braking or self.thrust_margin > 0, "tilt_yields_to_braking",
+             "needs thrust_margin > 0 (the lift-limited tilt it tightens)")
         need(self.descent_slack == "stage" or (self.descent_rate_gain > 0 and (
             self.terminal_rows == "none" or (self.terminal_rows == "auto" and self.constraint_horizon < self.horizon))),
             "descent_slack", "'own' needs descent_rate_gain > 0 and no terminal rows (eps2 is theirs otherwise)")
@@ -635,6 +642,18 @@ def descent_brake_accel(share: float, cos_min: float, thrust_margin: float, cos_
     full thrust known from ``cos_min`` = (1 + thrust_margin) m g / full thrust (lift_cos_min at
     the measured voltage); never below 0."""
     return max(0.0, share * gravity_mps2 * ((1 + thrust_margin) * cos_tilt / cos_min - 1))
+
+
+BRAKING_HEIGHT_FLOOR_M = 0.05   # braking_cos_min's least height: a sink at the ground asks no infinite lift
+
+
+def braking_cos_min(cos_min: float, climb_rate_mps: float, height_m: float, gravity_mps2: float) -> float:
+    """The lift-limited tilt's cosine (lift_cos_min's ``cos_min``) tightened so that full thrust
+    also gives the deceleration v^2 / (2 h) that stops a sink of v = -climb_rate [m/s] within the
+    height h [m] above the ground (at least BRAKING_HEIGHT_FLOOR_M); at most 1 (level)."""
+    sink = max(0.0, -climb_rate_mps)
+    need = sink * sink / (2 * max(height_m, BRAKING_HEIGHT_FLOOR_M))
+    return min(1.0, cos_min * (1 + need / gravity_mps2))
 
 
 def lift_limited_tilt(reference_tilt: np.ndarray, max_tilt_rad: float, cos_min: float,

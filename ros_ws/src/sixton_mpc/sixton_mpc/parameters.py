@@ -76,6 +76,8 @@ MPC_FIELDS = {
                       "rows): lift before tilt and yaw", None, False),
     "descent_floor_band_m": ("with descent_brake_share: the braking curve ends this far below the altitude "
                              "target (no sink below it); < 0: at the ground [m]", (-1.0, 100.0), False),
+    "tilt_yields_to_braking": ("the lift-limited tilt also leaves the deceleration that stops the present sink at "
+                               "the ground (needs thrust_margin)", None, False),
     "altitude_error_limit_m": ("altitude target taken at most this far from the measured altitude; 0: as given [m]",
                                (0.0, 1000.0), False),
     "design_voltage_v": ("lowest battery voltage the thrust margin is certified for; assumed when none is "

@@ -314,3 +314,14 @@ def test_own_descent_slack_takes_the_second_slack_column(model):
     assert np.all(qp.G[qp.descent_rows, nu + 1] == -1.0) and np.all(qp.G[qp.descent_rows, nu] == 0.0)
     with pytest.raises(MpcConfigError, match="descent_slack"):
         dataclasses.replace(FLIGHT, constraint_horizon=FLIGHT.horizon).validate()
+
+
+def test_braking_cos_min_leaves_the_deceleration_that_stops_the_sink():
+    from sixton_mpc.formulation import BRAKING_HEIGHT_FLOOR_M, braking_cos_min
+
+    g, cos_min = 9.81, 0.7
+    assert braking_cos_min(cos_min, 0.5, 3.0, g) == cos_min          # climbing: the voltage's limit
+    # a sink of 2 m/s at 2 m needs 1 m/s^2 more: full thrust times the cosine lifts (g + 1) / g more
+    assert math.isclose(braking_cos_min(cos_min, -2.0, 2.0, g), cos_min * (1 + 1.0 / g))
+    assert braking_cos_min(cos_min, -3.0, 0.0, g) == 1.0             # at the ground: level
+    assert braking_cos_min(cos_min, -0.1, -1.0, g) == min(1.0, cos_min * (1 + 0.01 / (2 * BRAKING_HEIGHT_FLOOR_M) / g))

@@ -224,6 +224,14 @@ static double descent_brake_accel(double cos_min, double cos_tilt) {
     return max2(0.0, SMPC_DESCENT_BRAKE_SHARE * SMPC_GRAVITY_MPS2 * (full_over_weight - 1));
 }
 
+/* formulation.braking_cos_min: cos_min tightened so that full thrust also stops the present sink
+ * within the height above the ground */
+static double braking_cos_min(double cos_min, double climb_rate_mps, double height_m) {
+    double sink = max2(0.0, -climb_rate_mps);
+    double need = sink * sink / (2 * max2(height_m, SMPC_BRAKING_HEIGHT_FLOOR_M));
+    return min2(1.0, cos_min * (1 + need / SMPC_GRAVITY_MPS2));
+}
+
 /* ---- Target calculation (lift_cos_min, lift_limited_tilt, the feasible target) ------------- */
 
 static double lift_cos_min(double voltage_v) {
@@ -400,7 +408,10 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
             }
             cos_min = ctx->cos_min_value;
         }
-        lift_limited_tilt(r, cos_min, limits);
+        if (SMPC_TILT_YIELDS_TO_BRAKING) /* formulation.braking_cos_min: level out to stop a sink */
+            lift_limited_tilt(r, braking_cos_min(cos_min, x[7], x[6] - SMPC_MIN_ALTITUDE_M), limits);
+        else
+            lift_limited_tilt(r, cos_min, limits);
     }
     if (SMPC_FEASIBLE_TARGET && (fabs(r[0]) > limits[0] || fabs(r[2]) > limits[1])) {
         for (i = 0; i < 2; ++i)
