@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -86,6 +87,16 @@ def failure_reasons(results: Path) -> dict:
 SEEDS = ("both", "seed", "holdout")
 
 
+def law_commit() -> str:
+    """The commit whose laws a campaign flies (git HEAD, "-dirty" with changes under ros_ws/src):
+    results.py says which campaigns an earlier law flew."""
+    def git(*args):
+        return subprocess.run(["git", "-C", str(REPO), *args], capture_output=True, text=True).stdout.strip()
+
+    head = git("rev-parse", "--short", "HEAD") or "unknown"
+    return head + ("-dirty" if git("status", "--porcelain", "--", "ros_ws/src") else "")
+
+
 def fly_campaign(name: str, holdout: bool, count: int | None, workers: int, out_dir: Path) -> dict:
     """One campaign on one of its seeds: its entry of campaigns.json."""
     camp = campaigns.load(name)
@@ -107,6 +118,7 @@ def fly_campaign(name: str, holdout: bool, count: int | None, workers: int, out_
     flights = sum(s["runs"] for s in summary.values())
     flight_s = camp.duration_s or camp.scenarios[0].duration_s
     entry = {"description": camp.description, "flown": camp.flown, "seed": camp.seed, "count": n, "workers": workers,
+             "law_commit": law_commit(),
              "flight_s": flight_s, "wall_s": wall, "flights": flights, "flights_per_s": flights / wall,
              "x_real_time_per_core": flights * flight_s / wall / workers,
              "summary": summary, "failures": failure_reasons(table),

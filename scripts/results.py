@@ -556,6 +556,9 @@ def campaigns_section(camp) -> list[str]:
             lines += maneuvers_section(name, c)
             continue
         lines += [f"### `{name}`: {c['description']}", "",
+                  f"Flown with the laws of commit {c['law_commit']}." if c.get("law_commit") else
+                  "Flown with an earlier law than this page's other figures (before the lift-first laws of issue "
+                  "#32): re-run scripts/bench_campaign.py.", "",
                   f"{c['count']} runs per controller of {c['flight_s']:.0f} s flights, in process on {c['workers']} "
                   f"workers: {c['flights']} flights in {c['wall_s']:.0f} s of wall time ({c['flights_per_s']:.1f} "
                   f"flights/s, {c['x_real_time_per_core']:.0f}x real time per core, the laws' builds included). "
@@ -649,7 +652,9 @@ def maneuvers_section(name: str, c: dict) -> list[str]:
     """A program campaign: its seed (to choose on) beside its holdout_seed (to judge on)."""
     held = c.get("holdout")
     entries = [("seed", c)] + ([("held out", held)] if held else [])
-    lines = [f"### `{name}`: {c['description']}", ""]
+    lines = [f"### `{name}`: {c['description']}", "",
+             f"Flown with the laws of commit {c.get('law_commit', '?')}; the MPC as its generated C step (the "
+             "campaign file's mpc: block).", ""]
     for label, e in entries:
         lines.append(f"- {label} (`{e.get('flown', 'seed')}: {e.get('seed', '?')}`): {e['count']} runs per "
                      f"controller of {e['flight_s']:.0f} s flights, in process on {e['workers']} workers: "
@@ -832,8 +837,14 @@ def readme_campaigns_block(camp) -> str:
             sm = c["summary"].get(controller)
             cells.append("-" if sm is None else f"{100 * sm['success_rate']:.1f} % [{100 * sm['wilson95'][0]:.1f}, "
                          f"{100 * sm['wilson95'][1]:.1f}]")
-        rows.append(f"| `{name}` ({c['count']}) | " + " | ".join(cells) + " |")
+        rows.append(f"| `{name}` ({c['count']}){_earlier_law(c)} | " + " | ".join(cells) + " |")
     return "\n".join(rows)
+
+
+def _earlier_law(c: dict) -> str:
+    """' (an earlier law)' for a campaign entry with no law_commit: bench_campaign.py records the
+    commit it flew since issue #32; the entries before it flew the laws before that round."""
+    return "" if c.get("law_commit") else ", flown with an earlier law (re-run scripts/bench_campaign.py)"
 
 
 def readme_solver_block(sol) -> str:
