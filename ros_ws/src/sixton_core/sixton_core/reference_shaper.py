@@ -75,6 +75,22 @@ class ReferenceShaper:
             self.velocity = np.array([m[1] for m in moved])
         return self.value.copy(), self.velocity.copy()
 
+    def plan(self, target, steps: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """Where the shaper goes next if target stays: its (values, rates) after 1..steps more
+        periods of dt [s], each (steps, 4) in the channels' order, from where it is now; the
+        shaper itself does not move. A consumer that tracks the shaped reference can see it
+        coming (the MPC's stage references, MpcSettings.tilt_preview) instead of holding it."""
+        if not (isinstance(steps, int) and steps >= 1):
+            raise ShaperConfigError(f"plan steps must be an int >= 1, got {steps!r}")
+        saved = (None if self.value is None else self.value.copy(), self.velocity.copy())
+        values, rates = np.empty((steps, 4)), np.empty((steps, 4))
+        try:
+            for k in range(steps):
+                values[k], rates[k] = self.step(target, dt)
+        finally:
+            self.value, self.velocity = saved
+        return values, rates
+
 
 def second_order_step(value: float, velocity: float, target: float, rate_limit: float, accel_limit: float,
                       dt: float) -> tuple[float, float]:

@@ -77,3 +77,24 @@ def test_second_order_plan_is_the_shapers_path_ahead():
         value, rate = shaper.step([0.785, 0, 0, 0], 0.01)
         assert (value[0], rate[0]) == (v, w)
     assert values[-1] == 0.785 and rates[-1] == 0.0
+
+
+@pytest.mark.parametrize("mode", ["slew", "second_order", "off"])
+def test_the_plan_is_where_the_shaper_goes_and_leaves_it_where_it_is(mode):
+    """plan(target, n, dt): the (value, rate) pairs of the next n steps towards a held target,
+    from the shaper's present state, which stays as it was."""
+    shaper = ReferenceShaper(ShaperSettings(mode=mode))
+    shaper.reset([0.0, 0.1, 0.2, 1.0])
+    for _ in range(7):    # under way: moving, with a rate
+        shaper.step(TARGETS[1], 0.01)
+    value, velocity = shaper.value.copy(), shaper.velocity.copy()
+    values, rates = shaper.plan(TARGETS[0], 60, 0.01)
+    assert np.array_equal(shaper.value, value) and np.array_equal(shaper.velocity, velocity)
+    twin = ReferenceShaper(ShaperSettings(mode=mode))
+    twin.value, twin.velocity = value.copy(), velocity.copy()
+    expected = [twin.step(TARGETS[0], 0.01) for _ in range(60)]
+    assert np.array_equal(values, np.array([v for v, _ in expected]))
+    assert np.array_equal(rates, np.array([w for _, w in expected]))
+    assert values.shape == rates.shape == (60, 4)
+    with pytest.raises(ShaperConfigError, match="plan steps"):
+        shaper.plan(TARGETS[0], 0, 0.01)
