@@ -83,6 +83,9 @@ def step_data(controller: MpcController) -> tuple[str, str]:
     """(sixton_mpc_config.h, sixton_mpc_data.h) of ``controller`` as text."""
     if controller.solver_settings.solver != "gpad":
         raise CodegenError("the generated step solves with GPAD: set solver: gpad")
+    if controller.settings.tilt_preview:
+        raise CodegenError("the generated step has no tilt_preview (the reference plan is the Python law's "
+                           "alone so far): set tilt_preview false")
     qp, model, settings, vehicle = controller.qp, controller.model, controller.settings, controller._vehicle
     n, m = qp.n_var, qp.n_con
     workspace = _gpad_double.workspace_size(n, m) + 64  # LP64 double: the largest layout of any build

@@ -267,6 +267,7 @@ class MpcController:
         self._cos_min = lift_cos_min(vehicle, settings) if settings.thrust_margin > 0 else None
         self._cos_min_at = (math.nan, math.nan)   # (voltage [V], lift_cos_min there): the last one computed
         self._yaw_limited = max(settings.yaw_reference_limits) > 0
+        self._lead_steps = round(settings.tilt_reference_lead_s / settings.sample_time_s)
         self.failsafe_mv = failsafe_mv_scale * self.model.mv_trim
         self.solver_name = "osqp" if solver.solver == "osqp" else (
             "gpad" if solver.precision == "double" else "gpad_float")
@@ -342,6 +343,11 @@ class MpcController:
     @property
     def observer_settings(self) -> ObserverSettings:
         return self._observer
+
+    @property
+    def plan_steps(self) -> int:
+        """How many periods of reference plan step() reads (tilt_preview): the lead's and the horizon's."""
+        return self._lead_steps + self.settings.horizon
 
     def observer_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(A_a, B_a, C, L) of the disturbance observer: x_a = [x; d], gain L (linear_law.py)."""
@@ -423,6 +429,36 @@ class MpcController:
             c = c - (self.qp.c_tilt @ drift[:2] + self.qp.c_yaw * drift[2]) @ grown
         return c
 
+    def _checked_plan(self, plan) -> tuple[np.ndarray, np.ndarray] | None:
+        """The roll and pitch columns of a reference plan (values, rates), each (plan_steps, 2);
+        None if a value is not finite. A plan of the wrong shape is a ValueError naming it."""
+        values, rates = (np.asarray(p, dtype=float) for p in plan)
+        need = (self.plan_steps, 4)
+        if values.ndim != 2 or rates.shape != values.shape or values.shape[0] < need[0] or values.shape[1] != 4:
+            raise ValueError(f"reference plan must be (values, rates), each at least {need[0]} x 4 "
+                             f"(periods ahead x roll, pitch, yaw, altitude), got {values.shape} and {rates.shape}")
+        values, rates = values[:need[0], :2], rates[:need[0], :2]
+        if not (np.isfinite(values).all() and np.isfinite(rates).all()):
+            return None
+        return values, rates
+
+    def _tilt_preview_term(self, r: np.ndarray, stage_values: np.ndarray, stage_rates: np.ndarray,
+                           tilt_limits: np.ndarray) -> np.ndarray:
+        """c's part from the plan's roll and pitch over stages 1..N (tilt_preview): each stage's
+        angles and rates away from r's (which c_r holds for all N), within the target's tilt
+        limits (a stage beyond one is held there at rest); the rates as body rates at the
+        reference attitude (kinematics "body"). r: the reference after the target calculation,
+        its rates still Euler rates."""
+        values = np.clip(stage_values, -tilt_limits, tilt_limits)
+        rates = np.where(values == stage_values, stage_rates, 0.0)
+        d_angle = values - r[[0, 2]]
+        d_euler = np.zeros((len(values), 3))
+        d_euler[:, :2] = rates - r[[1, 3]]
+        if self.settings.kinematics == "body":
+            d_euler = d_euler @ body_rates(r[0], r[2], np.eye(3)).T
+        return (np.einsum("nkc,kc->n", self.qp.c_tilt, d_angle)
+                + np.einsum("nkc,kc->n", self.qp.c_rate, d_euler))
+
     def _takeoff_reference(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
         """Landed phase (as the PID's): below takeoff_altitude_m the gear holds the vehicle, so a
         tilt reference could only wind the observer up and spend the rotors' range on torques
@@ -466,20 +502,36 @@ class MpcController:
                              solve_time_s=0.0, cost=0.0, violation=0.0, slack_stage=0.0, slack_terminal=0.0,
                              saturated=False, failsafe_reason=reason)
 
-    def step(self, x, r, battery_voltage_v: float | None = None) -> ControlResult:
+    def step(self, x, r, battery_voltage_v: float | None = None, plan=None) -> ControlResult:
         """Motor command for measured state x and reference r (both in STATE_NAMES order);
         battery_voltage_v [V]: the measured pack voltage the lift-limited tilt is computed at
-        (None, NaN or <= 0: MpcSettings.design_voltage_v)."""
+        (None, NaN or <= 0: MpcSettings.design_voltage_v); plan: where the reference goes next,
+        (values, rates) after 1..M more periods, each (M, 4) [roll, pitch, yaw, altitude] with
+        M >= plan_steps (ReferenceShaper.plan), read with tilt_preview (None: r alone)."""
         x = np.asarray(x, dtype=float)
         r = np.asarray(r, dtype=float)
         if not (np.isfinite(x).all() and np.isfinite(r).all()):
             return self.failsafe(f"{'state' if not np.isfinite(x).all() else 'reference'} has NaN/inf")
+        if plan is not None and self.settings.tilt_preview:
+            plan = self._checked_plan(plan)
+            if plan is None:
+                return self.failsafe("reference plan has NaN/inf")
         x = x.copy()
         x[4] = r[4] + math.remainder(x[4] - r[4], 2 * math.pi)  # yaw error the short way round
         if self.settings.takeoff_altitude_m > 0:
             r = self._takeoff_reference(x, r)
         lead = self.settings.tilt_reference_lead_s
-        if lead > 0:
+        preview = None
+        if (self.settings.tilt_preview and plan is not None and self._released_tilt is None
+                and x[6] >= self.settings.takeoff_altitude_m):
+            # the plan's stages lead s..s+N periods ahead of r: the QP sees the ramp go on and stop
+            s, n = self._lead_steps, self.settings.horizon
+            values, rates = plan
+            preview = values[s:s + n], rates[s:s + n]
+            if s > 0:
+                r = r.copy()
+                r[[0, 2]], r[[1, 3]] = values[s - 1], rates[s - 1]
+        elif lead > 0:
             # where the tilt references are going: the QP holds them over its horizon
             r = r.copy()
             r[0] += lead * r[1]
@@ -506,6 +558,10 @@ class MpcController:
         if limit > 0 and abs(r[6] - x[6]) > limit:
             r = r.copy()
             r[6] = x[6] + math.copysign(limit, r[6] - x[6])
+        c_preview = None
+        if preview is not None:
+            c_preview = self._tilt_preview_term(r, *preview, tilt_limits if self.settings.feasible_target
+                                                else np.full(2, np.inf))
         known, angle_drift = np.zeros(4), np.zeros(3)
         if self.settings.kinematics == "body":
             # body rates as the rate states, the rest of the kinematics as eq. 4's f
@@ -521,6 +577,8 @@ class MpcController:
         c = self.qp.linear_term(x_qp, r, d, self.u_prev, angle_drift)
         if self.settings.yaw_preview and self._yaw_state is not None:
             c = c + self._yaw_preview_term(r)
+        if c_preview is not None:
+            c = c + c_preview
         b = self.qp.bounds(x_qp, d, known[3], angle_drift)
         if self.settings.takeoff_climb_accel_mps2 > 0 and x[6] < self.settings.takeoff_altitude_m:
             b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]

@@ -93,6 +93,11 @@ class MpcSettings:
     # no margin moves, and at rest (r_dot = 0) nothing changes; it takes out the lag behind a
     # ramp that the QP's held reference leaves [s]
     tilt_reference_lead_s: float = 0.0
+    # with a reference plan (MpcController.step's ``plan``: the shaper's values and rates period by
+    # period, ReferenceShaper.plan): stage k's roll and pitch references are the plan's, read
+    # tilt_reference_lead_s further ahead (the lead then along the plan, so it stops where the plan
+    # stops), instead of one reference held over the horizon. Without a plan: the lead along r_dot
+    tilt_preview: bool = False
     # > 0 each: the yaw reference is followed through a rate [rad/s] and acceleration [rad/s^2]
     # limiter matched to what the rotors' drag torques can do (the shaper's 1 rad/s slew asks more
     # than a 1.5 rad/s^2 yaw can brake from within a 0.2 s horizon)
@@ -167,6 +172,8 @@ class MpcSettings:
         need(not self.yaw_preview or (min(self.yaw_reference_limits) > 0 and not self.reference_extrapolation),
              "yaw_preview", "needs yaw_reference_limits > 0 (its plan is the preview) and "
              "reference_extrapolation false")
+        need(not self.tilt_preview or not self.reference_extrapolation, "tilt_preview",
+             "needs reference_extrapolation false (the plan is the stage references)")
         need(not self.yaw_preview_drift or (self.yaw_preview and self.kinematics == "body"), "yaw_preview_drift",
              "needs yaw_preview true and kinematics body (the drift is the body kinematics' angle drift)")
         need(math.isfinite(self.yaw_reference_lead_rad) and self.yaw_reference_lead_rad >= 0, "yaw_reference_lead_rad",

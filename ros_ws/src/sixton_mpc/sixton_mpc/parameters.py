@@ -50,6 +50,8 @@ MPC_FIELDS = {
     "takeoff_hold_heading": ("while landed the yaw reference is the heading the vehicle has", None, False),
     "tilt_reference_lead_s": ("roll and pitch references led along their rates, r + lead r_dot (a feedforward); "
                               "0: as given [s]", (0.0, 1.0), False),
+    "tilt_preview": ("roll and pitch stage references from the reference plan the step is given (the shaper's), "
+                     "read tilt_reference_lead_s ahead", None, False),
     "yaw_reference_limits": ("yaw reference followed within [rate [rad/s], acceleration [rad/s^2]]; 0, 0: as "
                              "given", None, False),
     "yaw_preview": ("the yaw limiter's plan over the horizon as the stage references (needs "
@@ -180,6 +182,9 @@ def settings_of(params: dict) -> tuple[MpcSettings, SolverSettings, ObserverSett
     settings.validate()
     solver.validate()
     envelope.validate()
+    if settings.tilt_preview and solver.implementation == "generated":
+        raise MpcConfigError("parameter 'tilt_preview' is the Python law's alone so far: the generated step "
+                             "(implementation: generated) reads no reference plan")
     return settings, solver, observer, envelope
 
 

@@ -290,3 +290,107 @@ def test_linear_law_equals_the_controller_near_hover(vehicle):
             q_new[:8] += r
             q = q_new
         assert np.allclose(u_ctl, u_lin, rtol=1e-4, atol=1e-9), (u_ctl, u_lin)
+
+
+def _slew_plan(start, target, rate_radps, steps, Ts):
+    """A slew shaper's plan written out here: from start towards target at rate_radps, (steps, 4)
+    values and rates (roll, pitch; yaw and altitude held at 0.4 rad and 5 m)."""
+    n = np.arange(1, steps + 1)[:, None]
+    start, target = np.asarray(start, dtype=float), np.asarray(target, dtype=float)
+    values = start + np.clip(target - start, -rate_radps * Ts * n, rate_radps * Ts * n)
+    rates = np.diff(np.vstack([start, values]), axis=0) / Ts
+    full_values = np.column_stack([values, np.full(steps, 0.4), np.full(steps, 5.0)])
+    return full_values, np.column_stack([rates, np.zeros((steps, 2))])
+
+
+def test_tilt_preview_is_the_stage_cost_of_the_reference_plan(vehicle):
+    """With tilt_preview and a plan the stage references of c's roll and pitch are the plan's:
+    stage k's angles and rates (as body rates at the reference attitude). Against the gradient
+    of the stage and terminal cost from the prediction matrices, applied to the plan's stage
+    references minus the held ones; and a plan that stops short of the horizon (the ramp ends
+    on the set-point) is followed to its end, not beyond."""
+    import dataclasses
+
+    settings = dataclasses.replace(FLIGHT, tilt_preview=True, tilt_reference_lead_s=0.0, kinematics="body")
+    N, Ts = settings.horizon, settings.sample_time_s
+    x = np.array([0.15, 0.8, -0.05, -0.6, 0.4, 0.0, 5.0, 0.0])
+    r = np.array([0.2, 1.0, -0.1, -1.0, 0.4, 0.0, 5.0, 0.0])
+    plan = _slew_plan([0.2, -0.1], [0.3, -0.25], 1.0, N, Ts)   # roll stops after 10 steps, pitch after 15
+    ctl = MpcController(vehicle, settings, SolverSettings(), PROFILES["flight"][2])
+    seen = []
+    ctl.on_solve = lambda c, b, w, info: seen.append(np.array(c, dtype=float))
+    ctl.step(x, r, plan=plan)
+    held = MpcController(vehicle, settings, SolverSettings(), PROFILES["flight"][2])
+    held.on_solve = ctl.on_solve
+    held.step(x, r)                # no plan: r held (the lead is 0)
+    Wx = np.diag(np.tile(np.square(settings.state_weights), N))
+    Wx[-8:, -8:] += terminal_weight(ctl.model, settings)
+    per_state = 2 * np.hstack([ctl.qp.Gam, np.zeros((8 * N, 2))]).T @ Wx
+    to_body = body_rates(0.2, -0.1, np.eye(3))
+    deviation = np.zeros((N, 8))
+    deviation[:, [0, 2]] = plan[0][:, :2] - r[[0, 2]]
+    deviation[:, [1, 3, 5]] = np.column_stack([plan[1][:, :2] - r[[1, 3]], np.zeros(N)]) @ to_body.T
+    gradient = -per_state @ deviation.ravel()
+    assert plan[1][-1, 0] == 0.0 and plan[1][9, 0] == pytest.approx(1.0)   # the plan stops within the horizon
+    assert np.abs(gradient).max() > 1e-3
+    assert np.allclose(seen[0] - seen[1], gradient, rtol=1e-9, atol=1e-9 * np.abs(gradient).max())
+
+
+def test_tilt_preview_reads_the_plan_the_lead_ahead_and_within_the_tilt_limits(vehicle):
+    """tilt_reference_lead_s with tilt_preview: the reference and the stages are the plan read
+    round(lead / Ts) periods further ahead, the same c as a plan that starts there; a plan
+    beyond the soft tilt limit is held at the limit, at rest, as the target calculation holds r."""
+    import dataclasses
+
+    lead_steps = 4
+    led = dataclasses.replace(FLIGHT, tilt_preview=True, tilt_reference_lead_s=lead_steps * FLIGHT.sample_time_s,
+                              thrust_margin=0.0)
+    plain = dataclasses.replace(led, tilt_reference_lead_s=0.0)
+    N, Ts = FLIGHT.horizon, FLIGHT.sample_time_s
+    x = np.array([0.15, 0.8, -0.05, -0.6, 0.4, 0.0, 5.0, 0.0])
+    r = np.array([0.2, 1.0, -0.1, -1.0, 0.4, 0.0, 5.0, 0.0])
+    values, rates = _slew_plan([0.2, -0.1], [0.3, -0.25], 1.0, N + lead_steps, Ts)
+
+    def first_c(settings, r, plan):
+        ctl = MpcController(vehicle, settings, SolverSettings(), PROFILES["flight"][2])
+        seen = []
+        ctl.on_solve = lambda c, b, w, info: seen.append(np.array(c, dtype=float))
+        ctl.step(x, r, plan=plan)
+        return ctl, seen[0]
+
+    ctl, c_led = first_c(led, r, (values, rates))
+    assert ctl.plan_steps == N + lead_steps
+    r_ahead = r.copy()
+    r_ahead[[0, 2]], r_ahead[[1, 3]] = values[lead_steps - 1, :2], rates[lead_steps - 1, :2]
+    _, c_plain = first_c(plain, r_ahead, (values[lead_steps:], rates[lead_steps:]))
+    assert np.allclose(c_led, c_plain, rtol=1e-12, atol=1e-9)
+    # beyond the limit: the stages past it are the limit at rest
+    limit = FLIGHT.max_tilt_rad
+    far_values, far_rates = _slew_plan([limit - 0.05, -0.1], [limit + 0.3, -0.1], 1.0, N, Ts)
+    r_near = np.array([limit - 0.05, 1.0, -0.1, 0.0, 0.4, 0.0, 5.0, 0.0])
+    _, c_far = first_c(plain, r_near, (far_values, far_rates))
+    held_values, held_rates = far_values.copy(), far_rates.copy()
+    held_rates[held_values[:, 0] > limit, 0] = 0.0
+    held_values[:, 0] = np.minimum(held_values[:, 0], limit)
+    _, c_held = first_c(plain, r_near, (held_values, held_rates))
+    assert np.allclose(c_far, c_held, rtol=1e-12, atol=1e-9)
+    assert (far_values[:, 0] > limit).sum() > 10            # the test has stages beyond the limit
+
+
+def test_a_bad_reference_plan_is_the_failsafe_or_an_error_naming_it(vehicle):
+    import dataclasses
+
+    settings = dataclasses.replace(FLIGHT, tilt_preview=True)
+    ctl = MpcController(vehicle, settings, SolverSettings(), PROFILES["flight"][2])
+    x = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])
+    r = np.array([0.1, 1.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])
+    values, rates = _slew_plan([0.1, 0.0], [0.3, 0.0], 1.0, ctl.plan_steps, FLIGHT.sample_time_s)
+    bad = values.copy()
+    bad[3, 1] = math.nan
+    result = ctl.step(x, r, plan=(bad, rates))
+    assert result.failsafe_reason == "reference plan has NaN/inf"
+    with pytest.raises(ValueError, match="reference plan"):
+        ctl.step(x, r, plan=(values[:-1], rates[:-1]))
+    with pytest.raises(ValueError, match="tilt_preview"):
+        dataclasses.replace(settings, reference_extrapolation=True, yaw_preview=False,
+                            yaw_preview_drift=False).validate()
