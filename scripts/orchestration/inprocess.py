@@ -94,6 +94,9 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
                 for sp in scenario.setpoints]
     rec = _Recorder(steps + 1)
     bag = _BagRecorder(bag_dir, scenario, law, sim) if bag_dir is not None else None
+    # a law that reads the reference's plan (MpcSettings.tilt_preview) gets the shaper's, as far
+    # ahead as it reads (the graph's FlightReference does not carry a plan yet)
+    plan_steps = law.plan_steps if getattr(getattr(law, "settings", None), "tilt_preview", False) else 0
     first = sim.measurement()
     shaper.reset([first.roll, first.pitch, first.yaw, first.altitude])
     target = None
@@ -113,7 +116,11 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
             value, rate = shaper.step(target, sim.period_s)
             reference = as_state_reference(value, rate)
             t2 = clock()
-            result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v)
+            if plan_steps:
+                result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v,
+                                  plan=shaper.plan(target, plan_steps, sim.period_s))
+            else:
+                result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v)
             t3 = clock()
             rec.add(k, m, reference, target, result)
             if bag is not None:
