@@ -128,3 +128,59 @@ def test_the_lag_compensation_keeps_the_mpc_flying_with_the_pids_command_delay(l
         data = inprocess.fly(sc, vehicle=slow_motors, law_overrides=overrides)
         expected = flies if controller == "mpc" else True
         assert verdict(data)["success"] is expected, (controller, lag_compensation_steps)
+
+
+def _airborne_doublet():
+    """At 5 m from t = 5 s: roll +0.4 / -0.4 / 0 rad and pitch +0.3 / -0.3 / 0 rad, 1.5 s apart
+    (the slew shaper ramps each at 1 rad/s)."""
+    import dataclasses
+
+    def sp(t, roll, pitch):
+        return {"time_s": t, "roll": roll, "pitch": pitch, "yaw": 0.0, "altitude": 5.0}
+
+    return dataclasses.replace(scenarios.load("nominal_mpc"), duration_s=11.0, wind_up=[[0.0, 0.0]],
+                               battery=[[0.0, 14.0]],
+                               setpoints=[sp(0.0, 0.0, 0.0), sp(5.0, 0.4, 0.3), sp(6.5, -0.4, -0.3), sp(8.0, 0.0, 0.0)])
+
+
+def _doublet_figures(data, channel):
+    """(IAE against the set-point from 5 s [rad s], largest overshoot of a step [% of the step],
+    mean lag behind the shaped ramp over the last 0.1 s of each ramp [rad])."""
+    import itertools
+
+    import numpy as np
+    from sixton_tools.report import setpoint_at
+
+    t, y = data.state.t, data.state[channel]
+    target, reference, rate = setpoint_at(data, channel), data.reference[channel], data.reference[f"{channel}_rate"]
+    after = t >= 5.0 - 1e-9
+    iae = float(np.sum(np.abs(y - target)[after]) * 0.01)
+    changes = [*np.flatnonzero(after[1:] & (np.abs(np.diff(target)) > 1e-9)) + 1, len(t)]
+    overshoot = max(100 * max(0.0, float(np.max((y[a:b] - target[a]) * np.sign(target[a] - target[a - 1]))))
+                    / abs(target[a] - target[a - 1]) for a, b in itertools.pairwise(changes))
+    ramping = np.flatnonzero(after & (np.abs(rate) > 1e-9))
+    ends = ramping[np.r_[np.flatnonzero(np.diff(ramping) > 1), len(ramping) - 1]]
+    lag = float(np.mean([np.mean((reference[e - 9:e + 1] - y[e - 9:e + 1]) * np.sign(rate[e])) for e in ends]))
+    return iae, overshoot, lag
+
+
+def test_the_reference_plan_takes_out_the_lag_behind_the_shaped_ramp(vehicle):
+    """Issue #32: with its references held over the horizon (and led 70 ms along their rates) the
+    flight profile lags a 1 rad/s ramp by about 0.09 rad and integrates more error against the
+    set-point than the PID behind the same shaper. With the shaper's plan as the stage references
+    (tilt_preview, bench_tracking.RECOMMENDED) the lag is gone and the MPC's roll and pitch IAE
+    against the set-point are within the PID's, with at most 5 % overshoot (scripts/bench_tracking.py
+    measures it on random programs)."""
+    import bench_tracking
+    from orchestration import inprocess
+
+    scenario = _airborne_doublet()
+    pid = inprocess.fly(scenario.with_overrides(controller="pid"), vehicle=vehicle)
+    held = inprocess.fly(scenario, vehicle=vehicle)
+    planned = inprocess.fly(scenario, vehicle=vehicle, law_overrides=bench_tracking.RECOMMENDED)
+    for channel in ("roll", "pitch"):
+        pid_iae, _, _ = _doublet_figures(pid, channel)
+        held_iae, _, held_lag = _doublet_figures(held, channel)
+        iae, overshoot, lag = _doublet_figures(planned, channel)
+        assert held_lag > 0.06 and held_iae > pid_iae, (channel, held_lag, held_iae, pid_iae)
+        assert abs(lag) < 0.02 and iae <= pid_iae and overshoot <= 5.0, (channel, lag, iae, pid_iae, overshoot)
