@@ -378,8 +378,9 @@ def test_tilt_preview_reads_the_plan_the_lead_ahead_and_within_the_tilt_limits(v
     import dataclasses
 
     lead_steps = 4
+    # no lift-limited tilt (and so none of what rests on it: the braking curve, the tilt yielding)
     led = dataclasses.replace(FLIGHT, tilt_preview=True, tilt_reference_lead_s=lead_steps * FLIGHT.sample_time_s,
-                              thrust_margin=0.0)
+                              thrust_margin=0.0, descent_brake_share=0.0, tilt_yields_to_braking=False)
     plain = dataclasses.replace(led, tilt_reference_lead_s=0.0)
     N, Ts = FLIGHT.horizon, FLIGHT.sample_time_s
     x = np.array([0.15, 0.8, -0.05, -0.6, 0.4, 0.0, 5.0, 0.0])
