@@ -70,7 +70,9 @@ def observe_sim(sim_params: list[str], commander_args: list[str] | None, on_stat
 def test_lockstep_steps_once_per_answer_and_counts_bad_commands(ros_domain, tmp_path):
     states, statuses = [], []
     timing = tmp_path / "timing.csv"
-    observe_sim(["mode:=lockstep", "duration_s:=2.0", f"timing_log_file:={timing}"],
+    # the simulator flies once the observer and the commander read its states (else a fast lockstep
+    # run can end before this observer's subscription is matched: seen once in CI, no state read)
+    observe_sim(["mode:=lockstep", "duration_s:=2.0", f"timing_log_file:={timing}", "wait_for_subscribers:=2"],
                 [*HOVER_14V, "--bad-every", "10"], states.append, statuses.append)
     rows = np.loadtxt(timing, delimiter=",", comments="#", skiprows=2, ndmin=2)
     # the origin of wall_s on this machine's monotonic clock, so a benchmark's floor probe in
