@@ -38,7 +38,7 @@ from functools import cache
 import numpy as np
 from sixton_core.angles import wrap_angle
 from sixton_core.control_result import SOLVER_NONE, ControlResult
-from sixton_core.tilt import lift_tilt_scale
+from sixton_core.tilt import lift_tilt_scale, stopping_deceleration
 
 SAMPLE_TIME_S = 0.01  # the control period the cascade is discretised at [s] (the paper's Ts)
 
@@ -387,9 +387,8 @@ class CascadedPid:
     def braking_acceleration(self, altitude_m: float, climb_rate_mps: float) -> float:
         """The upward acceleration [m/s^2] that stops the present sink before the ground reading
         (the vehicle's altitude offset): sink^2 / (2 height left); 0 while climbing."""
-        sink = max(-climb_rate_mps, 0.0)
         # a millimetre at least: at the ground reading itself any sink asks for all the lift
-        return sink * sink / (2 * max(altitude_m - self._vehicle.altitude_offset_m, 1e-3))
+        return stopping_deceleration(climb_rate_mps, altitude_m - self._vehicle.altitude_offset_m, 1e-3)
 
     def lift_limited_reference(self, x, r, battery_voltage_v: float | None = None) -> np.ndarray:
         """The tilt cap: the reference r with its roll and pitch shrunk together, the tilt's

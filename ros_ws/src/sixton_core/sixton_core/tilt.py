@@ -1,8 +1,17 @@
-"""Tilt against lift: how far a tilt set-point may go before the rotors stop carrying the vehicle.
-Shared by both controllers (the MPC's lift-limited tilt rows, the PID's tilt cap)."""
+"""Tilt against lift: how far a tilt set-point may go before the rotors stop carrying the vehicle,
+and the lift a sink asks for. Shared by both controllers (the MPC's lift-limited tilt rows, the
+PID's tilt cap)."""
 from __future__ import annotations
 
 import math
+
+
+def stopping_deceleration(climb_rate_mps: float, height_m: float, least_height_m: float) -> float:
+    """The upward deceleration [m/s^2] that stops the present sink (-climb_rate [m/s]) within
+    ``height_m`` [m], taken as at least ``least_height_m`` (at the ground itself any sink would ask
+    for infinite lift): sink^2 / (2 height); 0 while climbing."""
+    sink = max(-climb_rate_mps, 0.0)
+    return sink * sink / (2 * max(height_m, least_height_m))
 
 
 def lift_tilt_scale(roll_rad: float, pitch_rad: float, cos_min: float) -> float:

@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import expm, solve_discrete_are
-from sixton_core.tilt import lift_tilt_scale
+from sixton_core.tilt import lift_tilt_scale, stopping_deceleration
 
 N_X, N_U = 8, 6
 STATE_NAMES = ("phi", "phi_dot", "theta", "theta_dot", "psi", "psi_dot", "h", "h_dot")
@@ -658,8 +658,7 @@ def braking_cos_min(cos_min: float, climb_rate_mps: float, height_m: float, grav
     """The lift-limited tilt's cosine (lift_cos_min's ``cos_min``) tightened so that full thrust
     also gives the deceleration v^2 / (2 h) that stops a sink of v = -climb_rate [m/s] within the
     height h [m] above the ground (at least BRAKING_HEIGHT_FLOOR_M); at most 1 (level)."""
-    sink = max(0.0, -climb_rate_mps)
-    need = sink * sink / (2 * max(height_m, BRAKING_HEIGHT_FLOOR_M))
+    need = stopping_deceleration(climb_rate_mps, height_m, BRAKING_HEIGHT_FLOOR_M)
     return min(1.0, cos_min * (1 + need / gravity_mps2))
 
 
