@@ -133,13 +133,18 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 # weight is what the delay margin allows (--ablation's "what-if: roll weight 14 -> 40": 2
 # periods of delay instead of 3), the lag compensation brakes the tilt earlier (the price of 3
 # periods of command delay on every sampled vehicle, scripts/campaigns/delay_sweep.yaml).
-# Listed since the PID's priorities under saturation (issue #32, sixton_baseline/pid.py): its
-# rate loops no longer integrate while the mixer cuts their torque at take-off (anti-windup),
-# which settles its pitch in the 0.5 rad cases sooner than the flight profile's (this script's
-# PID and flight rows); the flight profile itself did not change.
+# Listed since the shaper's plan (tilt_preview, issue #32): the flight profile was chosen on
+# scripts/bench_tracking.py's seed 1 programs, where the yaw limiter's faster accelerations
+# that would meet these (1.65-1.8 rad/s^2) put a program's yaw IAE above the PID's; with the
+# plan the 0.5 rad cases' tilt arrives as the plan says, not 70 ms early along r_dot, and the
+# yaw limiter, held within 0.1 rad of the heading while the rotors are busy, starts its turn
+# later (this script's yaw rows; bench_tracking --paper). The pitch settling gap of the PID's
+# anti-windup (issue #32, sixton_baseline/pid.py) closed with the plan.
 KNOWN_GAPS: dict = {
-    ("aggressive_wind", "pitch", "settling_time_s"): 1.05,
-    ("aggressive_battery", "pitch", "settling_time_s"): 1.05,
+    ("aggressive_wind", "yaw", "settling_time_s"): 1.05,
+    ("aggressive_battery", "yaw", "settling_time_s"): 1.05,
+    ("aggressive_wind", "yaw", "iae"): 1.05,
+    ("aggressive_battery", "yaw", "iae"): 1.05,
 }
 
 

@@ -43,43 +43,50 @@ def _weights(angle: float = 1.0, rate: float = 1.0) -> list[float]:
     return w
 
 
-RATE_WEIGHTED = _weights(rate=1.5)
-# the setting chosen for issue #32 on seed 1's random programs (judged on seeds 2 and 3 and on
-# --paper): the shaper's plan as the stage references, read 50 ms ahead, and the angle rates
-# weighted 1.5x (with the plan the rate references agree with the angles', so the rate weight no
-# longer holds the ramp back; it damps the stop at the ramp's end under command delay). The rule:
-# the least roll + pitch IAE against the set-point among the settings whose IAE against the
-# set-point (every channel, all programs and each) and against the shaped reference (all programs)
-# is within the PID's, with roll and pitch overshoot <= 5 % on clean and on noisy programs
-RECOMMENDED = {"tilt_preview": True, "tilt_reference_lead_s": 0.05, "state_weights": RATE_WEIGHTED}
-PLAN_ALONE = {"tilt_preview": True, "tilt_reference_lead_s": 0.05}
-PAPER_SETTINGS = {"flight profile": {}, "plan, lead 0.05 s": PLAN_ALONE,
-                  "plan, lead 0.05 s, rate weights x1.5": RECOMMENDED}
+# the setting chosen for issue #32 on seed 1's random programs is the flight profile's (judged on
+# seeds 2 and 3, on --paper and on the maneuvers campaign's held-out seed): the shaper's plan as
+# the stage references, read 60 ms ahead, the angle rates weighted 1.15x. The rule: the least
+# roll + pitch IAE against the set-point among the settings whose IAE against the set-point
+# (every channel, all programs and each) and against the shaped reference (all programs) is
+# within the PID's, with roll and pitch overshoot <= 5 % on clean and on noisy programs
+# the flight profile without the plan (its references held over the horizon, led along r_dot)
+WITHOUT_PLAN = {"tilt_preview": False}
+# the flight profile before the plan (issue #32's starting point)
+BEFORE_PLAN = {"tilt_preview": False, "tilt_reference_lead_s": 0.07,
+               "state_weights": [14.0, 1.3, 10.0, 0.91, 15.0, 1.5, 1.5, 0.5]}
+PAPER_SETTINGS = {"flight profile": {}, "without the plan": WITHOUT_PLAN, "before the plan": BEFORE_PLAN}
+def _before_weights(rate: float) -> list[float]:
+    """BEFORE_PLAN's state weights with roll's and pitch's rate weights scaled."""
+    w = list(BEFORE_PLAN["state_weights"])
+    w[1], w[3] = rate * w[1], rate * w[3]
+    return w
+
+
 # each lever of the lag taken alone (the flight profile otherwise)
 LEVERS = {
     "flight profile": {},
-    **{f"lead {lead:.2f} s along r_dot": {"tilt_reference_lead_s": lead} for lead in (0.0, 0.04, 0.10, 0.13, 0.16)},
-    "reference extrapolation (no yaw preview)": {"reference_extrapolation": True, "yaw_preview": False,
-                                                 "yaw_preview_drift": False},
+    "without the plan (lead along r_dot)": WITHOUT_PLAN,
+    "before the plan": BEFORE_PLAN,
+    **{f"without the plan, lead {lead:.2f} s along r_dot": {"tilt_preview": False, "tilt_reference_lead_s": lead}
+       for lead in (0.0, 0.10, 0.13)},
+    **{f"plan, lead {lead:.2f} s": {"tilt_reference_lead_s": lead} for lead in (0.0, 0.03, 0.09)},
     **{f"input rate weight {w:g}": {"input_rate_weight": w} for w in (0.1, 1.0)},
     **{f"observer roll/pitch random walk {s:g}": {"observer_disturbance_std": [s, s, 0.5, 10.0]}
        for s in (0.25, 2.0, 4.0)},
     **{f"lag compensation {n}": {"lag_compensation_steps": n} for n in (0, 1, 3)},
-    **{f"rate weights x{k:g}": {"state_weights": _weights(rate=k)} for k in (0.5, 1.5, 2.0)},
+    **{f"rate weights x{k:g}": {"state_weights": _weights(rate=k)} for k in (0.87, 1.3)},
     **{f"angle weights x{k:g}": {"state_weights": _weights(angle=k)} for k in (0.7, 1.5)},
-    **{f"plan, lead {lead:.2f} s": {"tilt_preview": True, "tilt_reference_lead_s": lead}
-       for lead in (0.0, 0.02, 0.04, 0.07)},
-    "plan, lead 0.05 s, rate weights x1.5 (chosen)": RECOMMENDED,
 }
+# the candidates the flight profile was chosen from (seed 1), the rate weights as multiples of
+# BEFORE_PLAN's; the yaw limiter's acceleration as a lever of the paper cases' yaw (it is not
+# within the PID's on every program of seed 1 at 1.65-1.8 rad/s^2)
 CANDIDATES = {
-    "flight profile": {},
-    **{f"plan, lead {lead:.2f} s": {"tilt_preview": True, "tilt_reference_lead_s": lead}
-       for lead in (0.0, 0.02, 0.05, 0.07)},
-    **{f"plan, lead {lead:.2f} s, rate weights x1.5": {"tilt_preview": True, "tilt_reference_lead_s": lead,
-                                                       "state_weights": RATE_WEIGHTED} for lead in (0.02, 0.04, 0.06)},
-    "plan, lead 0.05 s, rate weights x1.5 (chosen)": RECOMMENDED,
-    **{f"plan, lead 0.05 s, rate weights x{k:g}": {"tilt_preview": True, "tilt_reference_lead_s": 0.05,
-                                                   "state_weights": _weights(rate=k)} for k in (2.0, 3.0)},
+    "before the plan": BEFORE_PLAN,
+    **{f"plan, lead {lead:.2f} s, rate weights x{k:g}": {"tilt_reference_lead_s": lead,
+                                                        "state_weights": _before_weights(k)}
+       for lead in (0.04, 0.05, 0.06) for k in (1.0, 1.15, 1.3)},
+    **{f"plan, lead 0.06 s, rate weights x1.15, yaw limiter {a:g} rad/s^2": {"yaw_reference_limits": [0.96, a]}
+       for a in (1.65, 1.8)},
 }
 
 
@@ -306,7 +313,8 @@ def main() -> int:
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
     vehicle = VehicleParams.from_yaml(default_params_path())
-    payload = {"recommended": RECOMMENDED}
+    payload = {"flight_profile": {name: getattr(FLIGHT_SETTINGS, name) for name in
+                                  ("tilt_preview", "tilt_reference_lead_s", "state_weights", "yaw_reference_limits")}}
     if args.levers:
         payload["levers"] = run_levers(vehicle)
     for seed in args.seed:

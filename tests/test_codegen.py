@@ -27,9 +27,9 @@ class Shadow:
     def __getattr__(self, name):
         return getattr(self.law, name)
 
-    def step(self, x, r, battery_voltage_v=None):
-        a = self.law.step(x, r, battery_voltage_v=battery_voltage_v)
-        b = self.generated.step(x, r, battery_voltage_v=battery_voltage_v)
+    def step(self, x, r, battery_voltage_v=None, plan=None):
+        a = self.law.step(x, r, battery_voltage_v=battery_voltage_v, plan=plan)
+        b = self.generated.step(x, r, battery_voltage_v=battery_voltage_v, plan=plan)
         gap = float(np.max(np.abs(a.mv - b.mv) / self.law.model.mv_half_range))
         self.rows.append((gap, (a.iterations, a.polish_steps), (b.iterations, b.polish_steps), a.solver_status,
                           b.solver_status, a.failsafe_reason, b.failsafe_reason))
@@ -120,6 +120,23 @@ def test_failsafe_and_standby_tracking_match():
         a, b = law.step(*args), twin.step(*args)
         assert a.failsafe_reason == b.failsafe_reason == reason
         assert np.array_equal(a.mv, b.mv)
+    # the reference plan (tilt_preview): a NaN in the rows read is the failsafe, a short plan an error
+    assert law.plan_steps > 0
+    values = np.tile([0.1, 0.0, 0.2, 2.0], (law.plan_steps, 1))
+    rates = np.zeros_like(values)
+    bad = values.copy()
+    bad[law.plan_steps - 1, 1] = math.nan
+    a, b = law.step(x, r, plan=(bad, rates)), twin.step(x, r, plan=(bad, rates))
+    assert a.failsafe_reason == b.failsafe_reason == "reference plan has NaN/inf"
+    bad[law.plan_steps - 1, 1], bad[0, 3] = 0.0, math.nan      # altitude is not read
+    a, b = law.step(x, r, plan=(bad, rates)), twin.step(x, r, plan=(bad, rates))
+    assert a.failsafe_reason == b.failsafe_reason == ""
+    assert np.max(np.abs(a.mv - b.mv) / law.model.mv_half_range) < 1e-9
+    for controller in (law, twin):
+        with pytest.raises(ValueError, match="reference plan"):
+            controller.step(x, r, plan=(values[:-1], rates[:-1]))
+    law.reset()
+    twin.reset()
     hover = law.model.mv_trim * 1.02
     for _ in range(50):   # a standby tracking another controller's commands, then taking over
         law.step(x, r, 12.5)

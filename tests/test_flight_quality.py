@@ -66,8 +66,8 @@ def test_the_observers_rotor_model_keeps_the_motor_lag_out_of_the_disturbance(ve
         law = inprocess.build_law(scenario, vehicle, {"observer_motor_lag": motor_lag})
         step, seen = law.step, []
 
-        def recording(x, r, battery_voltage_v=None, step=step, seen=seen):
-            result = step(x, r, battery_voltage_v=battery_voltage_v)
+        def recording(x, r, battery_voltage_v=None, plan=None, step=step, seen=seen):
+            result = step(x, r, battery_voltage_v=battery_voltage_v, plan=plan)
             seen.append(abs(result.disturbance[:2]).max())
             return result
 
@@ -166,19 +166,19 @@ def _doublet_figures(data, channel):
 
 
 def test_the_reference_plan_takes_out_the_lag_behind_the_shaped_ramp(vehicle):
-    """Issue #32: with its references held over the horizon (and led 70 ms along their rates) the
-    flight profile lags a 1 rad/s ramp by about 0.09 rad and integrates more error against the
-    set-point than the PID behind the same shaper. With the shaper's plan as the stage references
-    (tilt_preview, bench_tracking.RECOMMENDED) the lag is gone and the MPC's roll and pitch IAE
-    against the set-point are within the PID's, with at most 5 % overshoot (scripts/bench_tracking.py
-    measures it on random programs)."""
+    """Issue #32: with its references held over the horizon (and led along their rates,
+    bench_tracking.WITHOUT_PLAN) the flight profile lags a 1 rad/s ramp by about 0.09 rad and
+    integrates more error against the set-point than the PID behind the same shaper. With the
+    shaper's plan as the stage references (tilt_preview, the flight profile) the lag is gone and
+    the MPC's roll and pitch IAE against the set-point are within the PID's, with at most 5 %
+    overshoot (scripts/bench_tracking.py measures it on random programs)."""
     import bench_tracking
     from orchestration import inprocess
 
     scenario = _airborne_doublet()
     pid = inprocess.fly(scenario.with_overrides(controller="pid"), vehicle=vehicle)
-    held = inprocess.fly(scenario, vehicle=vehicle)
-    planned = inprocess.fly(scenario, vehicle=vehicle, law_overrides=bench_tracking.RECOMMENDED)
+    held = inprocess.fly(scenario, vehicle=vehicle, law_overrides=bench_tracking.WITHOUT_PLAN)
+    planned = inprocess.fly(scenario, vehicle=vehicle)
     for channel in ("roll", "pitch"):
         pid_iae, _, _ = _doublet_figures(pid, channel)
         held_iae, _, held_lag = _doublet_figures(held, channel)

@@ -13,6 +13,7 @@ nodes' own functions, sixton_core.messages and sixton_sim.messages; stamped with
 """
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
@@ -94,9 +95,16 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
                 for sp in scenario.setpoints]
     rec = _Recorder(steps + 1)
     bag = _BagRecorder(bag_dir, scenario, law, sim) if bag_dir is not None else None
-    # a law that reads the reference's plan (MpcSettings.tilt_preview) gets the shaper's, as far
-    # ahead as it reads (the graph's FlightReference does not carry a plan yet)
-    plan_steps = law.plan_steps if getattr(getattr(law, "settings", None), "tilt_preview", False) else 0
+    # the shaper's plan, as its node publishes it (FlightReference's plan_*), for the bag and for a
+    # law that reads it (MpcSettings.tilt_preview); a plan shorter than the law reads is not given
+    # to it, as the controller node does (which says so)
+    published_steps = shaper.settings.plan_steps
+    law_steps = getattr(law, "plan_steps", 0)
+    plan_steps = published_steps if (bag is not None or law_steps) else 0
+    law_reads_plan = 0 < law_steps <= published_steps
+    if law_steps > published_steps:
+        print(f"inprocess: tilt_preview: the shaper's plan has {published_steps} periods, the law reads {law_steps}: "
+              "flying on the reference alone (raise the shaper's plan_steps)", file=sys.stderr)
     first = sim.measurement()
     shaper.reset([first.roll, first.pitch, first.yaw, first.altitude])
     target = None
@@ -115,16 +123,16 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
             target = active[-1] if active else (target if target is not None else shaper.value)
             value, rate = shaper.step(target, sim.period_s)
             reference = as_state_reference(value, rate)
+            plan = shaper.plan(target, plan_steps, sim.period_s) if plan_steps else None
             t2 = clock()
-            if plan_steps:
-                result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v,
-                                  plan=shaper.plan(target, plan_steps, sim.period_s))
+            if law_reads_plan:
+                result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v, plan=plan)
             else:
                 result = law.step(m.mpc_state(), reference, battery_voltage_v=m.battery_voltage_v)
             t3 = clock()
             rec.add(k, m, reference, target, result)
             if bag is not None:
-                bag.add(k, m, value, rate, target, result, t3 - t2)
+                bag.add(k, m, value, rate, target, result, t3 - t2, plan, sim.period_s)
             t4 = clock()
             if k < steps:
                 sim.step(result.mv)
@@ -176,7 +184,8 @@ class _BagRecorder:
     def _write(self, topic: str, msg, stamp_ns: int) -> None:
         self.bag.write(topic, self._serialize(msg), stamp_ns)
 
-    def add(self, k: int, m, value, rate, target, result, compute_time_s: float) -> None:
+    def add(self, k: int, m, value, rate, target, result, compute_time_s: float, plan=None,
+            period_s: float = 0.0) -> None:
         topics, messages = self._topics, self._messages
         state = self._fill_state(self._state, m, k, *self.applied)
         stamp = topics.stamp_nanoseconds(state.header.stamp)
@@ -186,7 +195,10 @@ class _BagRecorder:
         if self.target is None or not np.array_equal(target, self.target):
             self.target = np.array(target, dtype=float)
             self._write(topics.SETPOINT, messages.fill_setpoint(self._setpoint, stamp, target), stamp)
-        self._write(topics.REFERENCE, messages.fill_flight_reference(self._reference, stamp, value, rate), stamp)
+        messages.fill_flight_reference(self._reference, stamp, value, rate)
+        messages.fill_reference_plan(self._reference, *(plan if plan is not None else (np.empty((0, 4)),) * 2),
+                                     period_s)
+        self._write(topics.REFERENCE, self._reference, stamp)
         self._write(topics.MOTOR_COMMAND, messages.fill_command(self._command, state, self.source, result), stamp)
         self._write(topics.CONTROLLER_STATUS,
                     messages.fill_status(self._status, state, self.source, result, compute_time_s), stamp)

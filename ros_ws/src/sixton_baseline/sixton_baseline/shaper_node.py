@@ -16,7 +16,7 @@ import numpy as np
 from rclpy.node import Node
 from sixton_core import topics
 from sixton_core.controller_node_base import describe
-from sixton_core.messages import fill_flight_reference, fill_setpoint
+from sixton_core.messages import fill_flight_reference, fill_reference_plan, fill_setpoint
 from sixton_core.node_runner import run_node
 from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
 from sixton_core.schema import refuse_unknown_overrides
@@ -32,6 +32,9 @@ class ShaperNode(Node):
             "slew-rate limits roll, pitch, yaw [rad/s], altitude [m/s] (10 m/s: the paper's maximum climb)"))
         self.declare_parameter("acceleration_limits", list(d.acceleration_limits), describe(
             "second_order: acceleration limits roll, pitch, yaw [rad/s^2], altitude [m/s^2]"))
+        self.declare_parameter("plan_steps", d.plan_steps, describe(
+            "periods of the shaper's plan published with each reference (plan_* fields; the MPC's "
+            "tilt_preview reads lead + horizon of them); 0: none", 0, 1000, integer=True))
         self.declare_parameter("sample_time_s", 0.01, describe("step per state [s]", 1e-4, 1.0))
         self.declare_parameter("schedule", [0.0], describe(
             "setpoint schedule, flat [t [s], roll [rad], pitch [rad], yaw [rad], altitude [m], ...] applied "
@@ -40,7 +43,8 @@ class ShaperNode(Node):
         gp = self.get_parameter
         self.shaper = ReferenceShaper(ShaperSettings(mode=gp("mode").value,
                                                      rate_limits=tuple(gp("rate_limits").value),
-                                                     acceleration_limits=tuple(gp("acceleration_limits").value)))
+                                                     acceleration_limits=tuple(gp("acceleration_limits").value),
+                                                     plan_steps=gp("plan_steps").value))
         self.dt = gp("sample_time_s").value
         self.schedule = parse_schedule(list(gp("schedule").value))
         self.target = None
@@ -100,7 +104,10 @@ class ShaperNode(Node):
             self.follow_schedule(stamp_ns)
         target = self.target if self.target is not None else self.shaper.value
         value, rate = self.shaper.step(target, self.dt)
-        return fill_flight_reference(out, stamp_ns, value, rate)
+        fill_flight_reference(out, stamp_ns, value, rate)
+        if self.shaper.settings.plan_steps:
+            fill_reference_plan(out, *self.shaper.plan(target, self.shaper.settings.plan_steps, self.dt), self.dt)
+        return out
 
     def follow_schedule(self, stamp_ns: int) -> None:
         t = stamp_ns * 1e-9

@@ -21,7 +21,7 @@ from rclpy.lifecycle import LifecycleNode, State, TransitionCallbackReturn
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
 
-from . import topics
+from . import messages, topics
 from .control_result import iteration_bound_text
 from .messages import fill_command, fill_status
 from .node_runner import run_node
@@ -72,6 +72,7 @@ class ControllerNodeBase(LifecycleNode):
         self.declare_law_parameters()
         refuse_unknown_overrides(self)
         self.law = None
+        self._plan_problem = ""   # the last plan problem said (tilt_preview)
         self.active = False
         self.pairing = StateReferencePairing(sync=False)
         self.last_state = None
@@ -163,9 +164,36 @@ class ControllerNodeBase(LifecycleNode):
 
     # --- data -------------------------------------------------------------------------------
     def on_reference(self, msg: FlightReference) -> None:
-        reference = topics.reference_vector(msg)
+        reference = (topics.reference_vector(msg), self._plan_of(msg))
         for state, ref in self.pairing.add_reference(topics.stamp_nanoseconds(msg.header.stamp), reference):
             self.answer(state, ref)
+
+    def _plan_of(self, msg: FlightReference):
+        """The reference's plan (values, rates) as the law reads it (law.plan_steps periods of its
+        sample time), or None: the law reads none, or this one does not fit (said once, then the
+        law flies on the reference alone)."""
+        need = getattr(self.law, "plan_steps", 0) if self.law is not None else 0
+        if not need:
+            return None
+        try:
+            plan = messages.reference_plan(msg)
+        except ValueError as exc:
+            plan, problem = None, str(exc)
+        else:
+            problem = "" if plan is not None else "the reference carries no plan (shaper parameter plan_steps 0?)"
+            period = self.law.settings.sample_time_s
+            if plan is not None and len(plan[0]) < need:
+                problem = (f"the reference's plan has {len(plan[0])} periods, the law reads {need}: raise the "
+                           f"shaper's parameter plan_steps")
+            elif plan is not None and abs(plan[2] - period) > 1e-9:
+                problem = f"the reference's plan_period_s is {plan[2]} s, the law's sample time {period} s"
+        if problem:
+            if problem != self._plan_problem:
+                self.get_logger().warning(f"tilt_preview: {problem}; flying on the reference alone")
+                self._plan_problem = problem
+            return None
+        self._plan_problem = ""
+        return plan[0], plan[1]
 
     def on_state(self, msg: VehicleState) -> None:
         if not self.active:
@@ -210,7 +238,11 @@ class ControllerNodeBase(LifecycleNode):
                 # the step applied another controller's command (this one is a hot standby): the
                 # law tracks it, so that nothing of it winds up against commands that never acted
                 self.law.track(msg.command_mv)
-            result = self.law.step(topics.state_vector(msg), reference, battery_voltage_v=msg.battery_voltage)
+            r, plan = reference
+            if plan is None:
+                result = self.law.step(topics.state_vector(msg), r, battery_voltage_v=msg.battery_voltage)
+            else:
+                result = self.law.step(topics.state_vector(msg), r, battery_voltage_v=msg.battery_voltage, plan=plan)
         self.publish(msg, result)
 
     def watchdog(self) -> None:

@@ -3,6 +3,8 @@ node publishes and what an in-process flight records (scripts/orchestration/inpr
 the recorder's bag from the same functions, so both bags hold the same messages)."""
 from __future__ import annotations
 
+import numpy as np
+
 from . import topics
 
 
@@ -14,6 +16,35 @@ def fill_flight_reference(out, stamp_ns: int, value, rate):
     out.roll, out.pitch, out.yaw, out.altitude = (float(v) for v in value)
     out.roll_rate, out.pitch_rate, out.yaw_rate, out.climb_rate = (float(v) for v in rate)
     return out
+
+
+PLAN_VALUE_FIELDS = ("plan_roll", "plan_pitch", "plan_yaw", "plan_altitude")
+PLAN_RATE_FIELDS = ("plan_roll_rate", "plan_pitch_rate", "plan_yaw_rate", "plan_climb_rate")
+
+
+def fill_reference_plan(out, values, rates, period_s: float):
+    """FlightReference ``out``'s plan: values and rates (M, 4) in the channels' order after 1..M
+    more periods of period_s [s] (ReferenceShaper.plan); M = 0 clears it. Returns out."""
+    values, rates = np.asarray(values, dtype=float), np.asarray(rates, dtype=float)
+    out.plan_period_s = float(period_s) if len(values) else 0.0
+    for k, name in enumerate(PLAN_VALUE_FIELDS):
+        setattr(out, name, values[:, k].tolist() if len(values) else [])
+    for k, name in enumerate(PLAN_RATE_FIELDS):
+        setattr(out, name, rates[:, k].tolist() if len(rates) else [])
+    return out
+
+
+def reference_plan(msg) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """(values, rates, period_s) of a FlightReference's plan, each (M, 4); None without one (M = 0).
+    Arrays of unequal length are a ValueError naming them."""
+    names = (*PLAN_VALUE_FIELDS, *PLAN_RATE_FIELDS)
+    columns = [np.asarray(getattr(msg, name), dtype=float) for name in names]
+    lengths = {name: len(c) for name, c in zip(names, columns, strict=True)}
+    if len(set(lengths.values())) != 1:
+        raise ValueError(f"FlightReference plan arrays differ in length: {lengths}")
+    if not len(columns[0]):
+        return None
+    return np.stack(columns[:4], axis=1), np.stack(columns[4:], axis=1), float(msg.plan_period_s)
 
 
 def fill_setpoint(out, stamp_ns: int, target):

@@ -36,6 +36,9 @@ class ShaperSettings:
     mode: str = "slew"
     rate_limits: tuple = (1.0, 1.0, 1.0, 10.0)           # [rad/s, rad/s, rad/s, m/s]; 10 m/s: paper's climb
     acceleration_limits: tuple = (5.0, 5.0, 5.0, 10.0)   # [rad/s^2 ..., m/s^2], second_order only
+    # periods of the plan published with each reference (FlightReference's plan_*, plan()); the
+    # MPC's tilt_preview reads its lead's and its horizon's (MpcController.plan_steps); 0: none
+    plan_steps: int = 30
 
     def validate(self) -> None:
         if self.mode not in ("slew", "second_order", "off"):
@@ -45,6 +48,9 @@ class ShaperSettings:
             if len(values) != 4 or not all(math.isfinite(v) and v > 0 for v in values):
                 raise ShaperConfigError(f"shaper {name} must be 4 numbers > 0 (roll, pitch, yaw, altitude), "
                                         f"got {list(values)}")
+        steps = self.plan_steps
+        if isinstance(steps, bool) or not isinstance(steps, int) or not 0 <= steps <= 1000:
+            raise ShaperConfigError(f"shaper plan_steps must be an int in [0, 1000] [periods], got {steps!r}")
 
 
 class ReferenceShaper:

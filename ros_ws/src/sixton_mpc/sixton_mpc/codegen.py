@@ -34,7 +34,8 @@ CSRC = Path(__file__).resolve().parent / "csrc"
 STEP_SOURCES = ("sixton_mpc_step.c", "sixton_mpc_step.h", "gpad.c", "gpad.h", "gpad_config.h")
 REPLAY_SOURCE = "step_replay.c"   # the replay driver, beside the step in a generated bundle
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
-FAILSAFE_REASONS = {1: "state has NaN/inf", 2: "reference has NaN/inf", 3: "QP infeasible", 4: "solver failed"}
+FAILSAFE_REASONS = {1: "state has NaN/inf", 2: "reference has NaN/inf", 3: "QP infeasible", 4: "solver failed",
+                    5: "reference plan has NaN/inf"}
 
 
 class CodegenError(RuntimeError):
@@ -83,9 +84,6 @@ def step_data(controller: MpcController) -> tuple[str, str]:
     """(sixton_mpc_config.h, sixton_mpc_data.h) of ``controller`` as text."""
     if controller.solver_settings.solver != "gpad":
         raise CodegenError("the generated step solves with GPAD: set solver: gpad")
-    if controller.settings.tilt_preview:
-        raise CodegenError("the generated step has no tilt_preview (the reference plan is the Python law's "
-                           "alone so far): set tilt_preview false")
     qp, model, settings, vehicle = controller.qp, controller.model, controller.settings, controller._vehicle
     n, m = qp.n_var, qp.n_con
     workspace = _gpad_double.workspace_size(n, m) + 64  # LP64 double: the largest layout of any build
@@ -94,6 +92,8 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         "#ifndef SIXTON_MPC_CONFIG_H\n#define SIXTON_MPC_CONFIG_H\n"
         f"#define SIXTON_MPC_N_VAR {n}\n#define SIXTON_MPC_N_CON {m}\n"
         f"#define SIXTON_MPC_WORKSPACE_BYTES {workspace}u\n"
+        "/* periods of the reference plan sixton_mpc_step_planned reads (0: none, no tilt_preview) */\n"
+        f"#define SIXTON_MPC_PLAN_STEPS {controller.plan_steps}\n"
         "#endif\n")
     zeros = np.zeros
     cert = controller.certificate
@@ -108,6 +108,8 @@ def step_data(controller: MpcController) -> tuple[str, str]:
         "SMPC_TAKEOFF_HOLD_HEADING": int(settings.takeoff_hold_heading),
         "SMPC_TAKEOFF_CLIMB_ACCEL": settings.takeoff_climb_accel_mps2,
         "SMPC_TILT_LEAD_S": settings.tilt_reference_lead_s,
+        "SMPC_TILT_PREVIEW": int(settings.tilt_preview), "SMPC_PLAN_STEPS": "SIXTON_MPC_PLAN_STEPS",
+        "SMPC_LEAD_STEPS": controller.plan_steps - settings.horizon if settings.tilt_preview else 0,
         "SMPC_CLIMB_ACCEL_LIMIT": settings.acceleration_limits[3],
         "SMPC_YAW_RATE_LIMIT": settings.yaw_reference_limits[0] if yaw_on else 0.0,
         "SMPC_YAW_ACCEL_LIMIT": settings.yaw_reference_limits[1] if yaw_on else 0.0,
@@ -285,6 +287,8 @@ class GeneratedStep:
         lib.sixton_mpc_init.argtypes = [ctypes.c_void_p]
         lib.sixton_mpc_step.argtypes = [ctypes.c_void_p, _DOUBLES, _DOUBLES, ctypes.c_double, _DOUBLES,
                                         ctypes.POINTER(StepInfo)]
+        lib.sixton_mpc_step_planned.argtypes = [ctypes.c_void_p, _DOUBLES, _DOUBLES, ctypes.c_double, ctypes.c_void_p,
+                                                ctypes.c_void_p, ctypes.c_int, _DOUBLES, ctypes.POINTER(StepInfo)]
         lib.sixton_mpc_track.argtypes = [ctypes.c_void_p, _DOUBLES]
         lib.sixton_mpc_reset.argtypes = [ctypes.c_void_p]
         real = ctypes.c_double if precision == "double" else ctypes.c_float
@@ -301,8 +305,14 @@ class GeneratedStep:
         self.info = StepInfo()
         self._mv = np.zeros(N_U)
 
-    def step(self, x: np.ndarray, r: np.ndarray, voltage_v: float) -> tuple[np.ndarray, StepInfo]:
-        err = self._lib.sixton_mpc_step(self._ctx, x, r, voltage_v, self._mv, ctypes.byref(self.info))
+    def step(self, x: np.ndarray, r: np.ndarray, voltage_v: float, plan=None) -> tuple[np.ndarray, StepInfo]:
+        """plan: None, or (values, rates), each C-contiguous float64 (M, 4) (sixton_mpc_step_planned)."""
+        if plan is None:
+            err = self._lib.sixton_mpc_step(self._ctx, x, r, voltage_v, self._mv, ctypes.byref(self.info))
+        else:
+            values, rates = plan
+            err = self._lib.sixton_mpc_step_planned(self._ctx, x, r, voltage_v, values.ctypes.data, rates.ctypes.data,
+                                                    len(values), self._mv, ctypes.byref(self.info))
         if err != 0:
             raise CodegenError(f"sixton_mpc_step failed with GPAD error {err}")
         return self._mv.copy(), self.info
@@ -338,12 +348,17 @@ class GeneratedMpcController(MpcController):
         super().track(mv)
         self._step.track(np.asarray(mv, dtype=float))   # sixton_mpc_track clips to the hard limits
 
-    def step(self, x, r, battery_voltage_v: float | None = None) -> ControlResult:
+    def step(self, x, r, battery_voltage_v: float | None = None, plan=None) -> ControlResult:
         x = np.ascontiguousarray(x, dtype=float)
         r = np.ascontiguousarray(r, dtype=float)
         voltage = math.nan if battery_voltage_v is None else float(battery_voltage_v)
+        if plan is not None and self.settings.tilt_preview:
+            self._checked_plan(plan)   # the shape (a ValueError naming it); NaN/inf: the step's failsafe
+            plan = tuple(np.ascontiguousarray(p, dtype=float) for p in plan)
+        else:
+            plan = None
         t0 = time.perf_counter()
-        mv, info = self._step.step(x, r, voltage)
+        mv, info = self._step.step(x, r, voltage, plan)
         elapsed = time.perf_counter() - t0
         status = GPAD_STATUS.get(info.solver_status, SOLVER_INVALID_INPUT)
         if self.on_solve is not None and info.solver_status != 0:

@@ -161,8 +161,11 @@ FLIGHT_SETTINGS = MpcSettings(
     # weights found by scripts/tune_flight.py on scripts/bench_flight.py's targets (the altitude
     # error otherwise dominates the cost at take-off; pitch moves the heavier arm B), re-tuned
     # once the second move had its hard rotor rows (the yaw weight 21.6 -> 15 and the yaw rate
-    # 0.8 -> 0.96 rad/s: with a feasible second move the old ones overshot pitch by 9 %)
-    state_weights=(14.0, 1.3, 10.0, 0.91, 15.0, 1.5, 1.5, 0.5),
+    # 0.8 -> 0.96 rad/s: with a feasible second move the old ones overshot pitch by 9 %); with the
+    # shaper's plan (tilt_preview) the roll and pitch rate weights 1.15x theirs (1.3, 0.91): the
+    # rate references then agree with the angles', and the rate weight damps the stop at a ramp's
+    # end under command delay (chosen with the preview, below)
+    state_weights=(14.0, 1.495, 10.0, 1.0465, 15.0, 1.5, 1.5, 0.5),
     input_rate_weight=0.5,
     # landed phase: below 0.12 m (2 cm above the ground's reading) level tilt references, the
     # observer held and the heading held where the vehicle points (the gear's friction holds it;
@@ -173,10 +176,14 @@ FLIGHT_SETTINGS = MpcSettings(
     takeoff_altitude_m=0.12,
     takeoff_hold_heading=True,
     takeoff_tilt_rate_radps=3.0,
-    # the tilt references led by 70 ms along their rates (a feedforward: the delay margin stays):
-    # the 0.5 rad cases' roll IAE 0.222 -> 0.193 (the PID's 0.214), settling 0.87 -> 0.80 s; 80 ms
-    # and more slow the yaw past the PID's (scripts/bench_flight.py --ablation, scripts/tune_flight.py)
-    tilt_reference_lead_s=0.07,
+    # the shaper's plan (FlightReference's plan_*) as the roll and pitch stage references, read
+    # 60 ms ahead (a feedforward: the delay margin stays): the QP sees a ramp go on and stop, where
+    # one reference held over the horizon lagged every airborne ramp (issue #32). Without a plan
+    # the lead along r_dot. Chosen on scripts/bench_tracking.py's seed 1 programs by its stated
+    # rule, judged on seeds 2 and 3 and the maneuvers campaign's held-out seed (docs/results.md);
+    # its cost on the 0.5 rad paper cases' yaw is in scripts/bench_flight.py's KNOWN_GAPS
+    tilt_preview=True,
+    tilt_reference_lead_s=0.06,
     soft_stages="spread",             # the soft rows see the whole horizon, not its first 50 ms
     # the feasible target holds the soft limits in steady state, so the slacks need neither an
     # exact penalty nor the paper's rho = 1e4, which multiply GPAD's p99 on the stress scenarios
@@ -363,8 +370,9 @@ class MpcController:
 
     @property
     def plan_steps(self) -> int:
-        """How many periods of reference plan step() reads (tilt_preview): the lead's and the horizon's."""
-        return self._lead_steps + self.settings.horizon
+        """How many periods of reference plan step() reads: the lead's and the horizon's with
+        tilt_preview, 0 without (the plan is not read)."""
+        return self._lead_steps + self.settings.horizon if self.settings.tilt_preview else 0
 
     def observer_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(A_a, B_a, C, L) of the disturbance observer: x_a = [x; d], gain L (linear_law.py)."""
@@ -573,7 +581,13 @@ class MpcController:
             tilt_cos_min = cos_min
             if self.settings.tilt_yields_to_braking:
                 tilt_cos_min = braking_cos_min(cos_min, x[7], x[6] - self.settings.min_altitude_m, self._gravity)
-            tilt_limits = lift_limited_tilt(r[0:3:2], self.settings.max_tilt_rad, tilt_cos_min, TILT_FLOOR_RAD)
+            tilt_reference = r[0:3:2]
+            if preview is not None:
+                # the lift budget shared for the tilt the plan reaches within the horizon, not the
+                # present one's: a plan ramping on past the lift-limited tilt is held at it
+                tilt_reference = np.maximum(np.abs(tilt_reference), np.abs(preview[0]).max(axis=0))
+            tilt_limits = lift_limited_tilt(tilt_reference, self.settings.max_tilt_rad, tilt_cos_min,
+                                            TILT_FLOOR_RAD)
         if self.settings.feasible_target and (abs(r[0]) > tilt_limits[0] or abs(r[2]) > tilt_limits[1]):
             # the closest steady state the constraints allow (target calculation): a tilt beyond
             # the soft limit is held at the limit, not chased with the slack

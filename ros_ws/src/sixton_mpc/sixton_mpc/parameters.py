@@ -191,9 +191,6 @@ def settings_of(params: dict) -> tuple[MpcSettings, SolverSettings, ObserverSett
     settings.validate()
     solver.validate()
     envelope.validate()
-    if settings.tilt_preview and solver.implementation == "generated":
-        raise MpcConfigError("parameter 'tilt_preview' is the Python law's alone so far: the generated step "
-                             "(implementation: generated) reads no reference plan")
     return settings, solver, observer, envelope
 
 

@@ -62,8 +62,6 @@ def test_the_paper_profile_is_the_papers_formulation():
     # a yaw limit the rotors cannot reach either way (1.65 / 2.23 rad/s^2): rows that never bind
     ({"acceleration_limits": [0.0, 0.0, 2.5, 3.5]},
      r"'acceleration_limits' \[2\] = 2.5 is at or above what the rotors can give the yaw .* never bind"),
-    # the reference plan is read by the Python law only (the generated step has no tilt preview)
-    ({"tilt_preview": True, "implementation": "generated"}, "parameter 'tilt_preview' is the Python law's alone"),
 ])
 def test_bad_parameters_name_the_field(vehicle, params, message):
     with pytest.raises(MpcConfigError, match=message):

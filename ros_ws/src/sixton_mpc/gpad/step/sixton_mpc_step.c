@@ -209,6 +209,36 @@ static void yaw_preview(const sixton_mpc_context *ctx, const double r[N_X], doub
     }
 }
 
+/* c's part from the shaper's plan over stages 1..N (MpcController._tilt_preview_term): each
+ * stage's roll and pitch (rows SMPC_LEAD_STEPS.. of the plan) and their rates away from r's,
+ * within the target's tilt limits (a stage beyond one is held there at rest); the rates as body
+ * rates at the reference attitude. r: after the target calculation, its rates still Euler rates. */
+static void tilt_preview(const double r[N_X], const double *values, const double *rates, const double limits[2],
+                         double term[N_VAR]) {
+    int i, k, axis;
+    for (i = 0; i < N_VAR; ++i) term[i] = 0;
+    for (k = 0; k < SMPC_HORIZON; ++k) {
+        const int row = (SMPC_LEAD_STEPS + k) * 4;
+        double d_angle[2], euler[3] = {0, 0, 0}, body[3];
+        for (axis = 0; axis < 2; ++axis) {
+            const double value = values[row + axis];
+            const double held = SMPC_FEASIBLE_TARGET ? clip(value, -limits[axis], limits[axis]) : value;
+            d_angle[axis] = held - r[2 * axis];
+            euler[axis] = (held == value ? rates[row + axis] : 0.0) - r[2 * axis + 1];
+        }
+        if (SMPC_KINEMATICS_BODY)
+            euler_to_body(r[0], r[2], euler, body);
+        else
+            for (axis = 0; axis < 3; ++axis) body[axis] = euler[axis];
+        for (i = 0; i < N_VAR; ++i) {
+            const double *per_rate = &SMPC_C_RATE[(i * SMPC_HORIZON + k) * 3];
+            const double *per_tilt = &SMPC_C_TILT[(i * SMPC_HORIZON + k) * 2];
+            term[i] += per_tilt[0] * d_angle[0] + per_tilt[1] * d_angle[1] + per_rate[0] * body[0] +
+                       per_rate[1] * body[1] + per_rate[2] * body[2];
+        }
+    }
+}
+
 /* formulation.descent_bound_shift: the descent rows' b moved (<= 0) so that at the height above
  * the ground z [m] they ask h_dot >= -min(gain z, sqrt(2 a f)), f the height above the floor */
 static double descent_bound_shift(double height_m, double floor_height_m, double brake_accel) {
@@ -366,12 +396,33 @@ static void failsafe(sixton_mpc_context *ctx, int reason, double mv_out[N_U], si
 
 int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const double r_in[N_X], double voltage_v,
                     double mv_out[N_U], sixton_mpc_info *info) {
+    return sixton_mpc_step_planned(ctx, x_in, r_in, voltage_v, NULL, NULL, 0, mv_out, info);
+}
+
+/* the plan's roll and pitch values and rates in the rows the step reads */
+static int plan_finite(const double *values, const double *rates) {
+    int k;
+    for (k = 0; k < SMPC_PLAN_STEPS; ++k)
+        if (!isfinite(values[4 * k]) || !isfinite(values[4 * k + 1]) || !isfinite(rates[4 * k]) ||
+            !isfinite(rates[4 * k + 1]))
+            return 0;
+    return 1;
+}
+
+int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x_in[N_X], const double r_in[N_X], double voltage_v,
+                            const double *plan_values, const double *plan_rates, int plan_len, double mv_out[N_U],
+                            sixton_mpc_info *info) {
     double x[N_X], x_qp[N_X], r[N_X], limits[2], known[4] = {0, 0, 0, 0}, drift[3] = {0, 0, 0}, d[4];
-    double c[N_VAR], b[N_CON], mv_raw, cos_min = 1.0;
+    double c[N_VAR], c_preview[N_VAR], b[N_CON], mv_raw, cos_min = 1.0;
     gpad_info gi;
-    int i, k, err, ok;
+    int i, k, err, ok, planned = 0, previewing = 0;
     if (!ctx || !x_in || !r_in || !mv_out || !info) return GPAD_ERR_NULL_ARGUMENT;
     if (ctx->magic != STEP_MAGIC) return GPAD_ERR_NOT_SETUP;
+    if (SMPC_TILT_PREVIEW && (plan_values || plan_rates)) {
+        if (!plan_values || !plan_rates) return GPAD_ERR_NULL_ARGUMENT;
+        if (plan_len < SMPC_PLAN_STEPS) return GPAD_ERR_BAD_SIZE;
+        planned = 1;
+    }
     {
         sixton_mpc_info blank = {0, 0, 0, 0, 0, -1.0, 0, 0, 0, 0, {0, 0, 0, 0}, {0}, {0}};
         *info = blank;
@@ -383,6 +434,10 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
                                             : SIXTON_MPC_FAILSAFE_STATE_NOT_FINITE, mv_out, info);
         return GPAD_OK;
     }
+    if (planned && !plan_finite(plan_values, plan_rates)) {
+        failsafe(ctx, SIXTON_MPC_FAILSAFE_PLAN_NOT_FINITE, mv_out, info);
+        return GPAD_OK;
+    }
     for (i = 0; i < N_X; ++i) {
         x[i] = x_in[i];
         r[i] = r_in[i];
@@ -391,9 +446,19 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
     ctx->yaw_reference = r[4];
     ctx->yaw_reference_valid = 1;
     x[4] = r[4] + wrap_angle(x[4] - r[4]);
-    /* phase 2: the reference (landed phase, tilt lead, yaw limiter, lift-limited tilt, target calculation) */
+    /* phase 2: the reference (landed phase, the plan or the tilt lead, yaw limiter, lift-limited tilt, target calculation) */
     if (SMPC_TAKEOFF_ALTITUDE_M > 0) landed_phase(ctx, x, r);
-    if (SMPC_TILT_LEAD_S > 0) { /* the tilt references led along their rates (a feedforward) */
+    if (planned && !ctx->released_valid && x[6] >= SMPC_TAKEOFF_ALTITUDE_M) {
+        /* the plan's stages lead SMPC_LEAD_STEPS.. periods ahead of r: the QP sees the ramp go on and stop */
+        previewing = 1;
+        if (SMPC_LEAD_STEPS > 0) {
+            const int row = (SMPC_LEAD_STEPS - 1) * 4;
+            r[0] = plan_values[row];
+            r[2] = plan_values[row + 1];
+            r[1] = plan_rates[row];
+            r[3] = plan_rates[row + 1];
+        }
+    } else if (SMPC_TILT_LEAD_S > 0) { /* the tilt references led along their rates (a feedforward) */
         r[0] += SMPC_TILT_LEAD_S * r[1];
         r[2] += SMPC_TILT_LEAD_S * r[3];
     }
@@ -408,10 +473,18 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
             }
             cos_min = ctx->cos_min_value;
         }
+        double tilt_reference[N_X];
+        for (i = 0; i < N_X; ++i) tilt_reference[i] = r[i];
+        if (previewing) /* the lift budget shared for the tilt the plan reaches within the horizon */
+            for (k = 0; k < SMPC_HORIZON; ++k) {
+                const int row = (SMPC_LEAD_STEPS + k) * 4;
+                tilt_reference[0] = max2(fabs(tilt_reference[0]), fabs(plan_values[row]));
+                tilt_reference[2] = max2(fabs(tilt_reference[2]), fabs(plan_values[row + 1]));
+            }
         if (SMPC_TILT_YIELDS_TO_BRAKING) /* formulation.braking_cos_min: level out to stop a sink */
-            lift_limited_tilt(r, braking_cos_min(cos_min, x[7], x[6] - SMPC_MIN_ALTITUDE_M), limits);
+            lift_limited_tilt(tilt_reference, braking_cos_min(cos_min, x[7], x[6] - SMPC_MIN_ALTITUDE_M), limits);
         else
-            lift_limited_tilt(r, cos_min, limits);
+            lift_limited_tilt(tilt_reference, cos_min, limits);
     }
     if (SMPC_FEASIBLE_TARGET && (fabs(r[0]) > limits[0] || fabs(r[2]) > limits[1])) {
         for (i = 0; i < 2; ++i)
@@ -422,6 +495,7 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
     }
     if (SMPC_ALTITUDE_ERROR_LIMIT_M > 0 && fabs(r[6] - x[6]) > SMPC_ALTITUDE_ERROR_LIMIT_M)
         r[6] = x[6] + copysign(SMPC_ALTITUDE_ERROR_LIMIT_M, r[6] - x[6]);
+    if (previewing) tilt_preview(r, plan_values, plan_rates, limits, c_preview);
     /* phase 3: the model's state (body rates) and the disturbance the prediction carries */
     if (SMPC_KINEMATICS_BODY) body_terms(x, r, known, drift);
     observe(ctx, x, known, drift, d);
@@ -442,6 +516,8 @@ int sixton_mpc_step(sixton_mpc_context *ctx, const double x_in[N_X], const doubl
     add_mat_vec(c, SMPC_C_V, drift, N_VAR, 3);
     for (i = 0; i < N_VAR; ++i) c[i] += SMPC_C0[i];
     if (SMPC_YAW_PREVIEW && ctx->yaw_valid) yaw_preview(ctx, r, c);
+    if (previewing)
+        for (i = 0; i < N_VAR; ++i) c[i] += c_preview[i];
     for (i = 0; i < N_CON; ++i) b[i] = SMPC_B0[i];
     add_mat_vec(b, SMPC_B_X, x_qp, N_CON, N_X);
     add_mat_vec(b, SMPC_B_D, d, N_CON, 4);

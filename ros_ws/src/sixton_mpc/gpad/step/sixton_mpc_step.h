@@ -14,6 +14,7 @@
  *     sixton_mpc_context ctx;
  *     sixton_mpc_init(&ctx);                        once: GPAD's setup from the generated H, G
  *     every period: sixton_mpc_step(&ctx, x, r, voltage_v, mv, &info);
+ *     or, with the shaper's plan: sixton_mpc_step_planned(&ctx, x, r, voltage_v, values, rates, M, mv, &info);
  */
 #ifndef SIXTON_MPC_STEP_H
 #define SIXTON_MPC_STEP_H
@@ -37,7 +38,8 @@ typedef enum {
     SIXTON_MPC_FAILSAFE_STATE_NOT_FINITE = 1,     /* NaN/inf in the measured state */
     SIXTON_MPC_FAILSAFE_REFERENCE_NOT_FINITE = 2, /* NaN/inf in the reference */
     SIXTON_MPC_FAILSAFE_INFEASIBLE = 3,           /* GPAD found the QP primal infeasible */
-    SIXTON_MPC_FAILSAFE_SOLVER_FAILED = 4         /* GPAD rejected the data, or w not finite */
+    SIXTON_MPC_FAILSAFE_SOLVER_FAILED = 4,        /* GPAD rejected the data, or w not finite */
+    SIXTON_MPC_FAILSAFE_PLAN_NOT_FINITE = 5       /* NaN/inf in the reference plan's roll or pitch */
 } sixton_mpc_failsafe;
 
 /* What a step reports (the Python law's ControlResult). */
@@ -95,6 +97,17 @@ int sixton_mpc_init(sixton_mpc_context *ctx);
 int sixton_mpc_step(sixton_mpc_context *ctx, const double x[SIXTON_MPC_N_STATE],
                     const double r[SIXTON_MPC_N_STATE], double battery_voltage_v,
                     double mv_out[SIXTON_MPC_N_MV], sixton_mpc_info *info);
+
+/* sixton_mpc_step with the shaped reference's plan (ReferenceShaper.plan, FlightReference's plan_*
+ * fields): plan_values and plan_rates, row-major plan_len x 4 (roll, pitch, yaw, altitude [rad,
+ * m] and their rates [rad/s, m/s]) after 1..plan_len more periods. Read when the law was generated
+ * with tilt_preview (SIXTON_MPC_PLAN_STEPS > 0): roll and pitch as the stage references; then
+ * plan_len < SIXTON_MPC_PLAN_STEPS returns GPAD_ERR_BAD_SIZE (nothing written) and a NaN/inf in
+ * the rows read is the PLAN_NOT_FINITE failsafe. NULL plan: as sixton_mpc_step. */
+int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x[SIXTON_MPC_N_STATE],
+                            const double r[SIXTON_MPC_N_STATE], double battery_voltage_v,
+                            const double *plan_values, const double *plan_rates, int plan_len,
+                            double mv_out[SIXTON_MPC_N_MV], sixton_mpc_info *info);
 
 /* The plant's last command was another controller's (hot standby): predict with it. */
 void sixton_mpc_track(sixton_mpc_context *ctx, const double mv[SIXTON_MPC_N_MV]);
