@@ -36,6 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import campaign as campaigns
 from orchestration import inprocess
 from orchestration import scenario as scenarios
+from sixton_core import jsonio
 
 REPO = Path(__file__).resolve().parents[1]
 PHASES = ("simulator", "shaper", "controller", "solve", "loop")
@@ -113,7 +114,7 @@ def fly_campaign(name: str, holdout: bool, count: int | None, workers: int, out_
     wall = time.monotonic() - started
     document = campaigns.summary_document(camp, table)
     summary = document["controllers"]
-    (out / "summary.json").write_text(json.dumps(document, indent=1, allow_nan=False))
+    (out / "summary.json").write_text(jsonio.dumps(document, indent=1))
     campaigns.plot_summary(table, out)
     flights = sum(s["runs"] for s in summary.values())
     flight_s = camp.duration_s or camp.scenarios[0].duration_s
@@ -192,9 +193,9 @@ def main() -> int:
                                                    args.seeds, report.get("campaigns", {}))}
         except KeyboardInterrupt:
             print("bench_campaign: interrupted; the finished campaigns are kept", file=sys.stderr)
-            path.write_text(json.dumps(campaigns.json_safe(report), indent=1, allow_nan=False))
+            path.write_text(jsonio.dumps(report, indent=1))
             return 130
-    path.write_text(json.dumps(campaigns.json_safe(report), indent=1, default=float, allow_nan=False))
+    path.write_text(jsonio.dumps(report, indent=1))
     print(f"wrote {path}")
     return 0
 

@@ -25,7 +25,6 @@ included). Writes bench_out/codegen.json and bench_out/codegen_instructions.png.
 from __future__ import annotations
 
 import argparse
-import json
 import re
 import shutil
 import subprocess
@@ -34,6 +33,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from sixton_core import jsonio
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "scripts"))
@@ -264,7 +264,7 @@ def main() -> int:
             "arm_cc": subprocess.run([ARM_CC, "--version"], capture_output=True, text=True).stdout.splitlines()[0],
             "arm_flags": ARM_FLAGS, "host_flags": HOST_FLAGS, "cpi_low": CPI_LOW, "cpi_high_integer": CPI_HIGH_INTEGER,
             "cycles_high_vfp": CYCLES_HIGH_VFP, "clock_hz": CLOCK_HZ}
-    (out / "codegen.json").write_text(json.dumps({"meta": meta, "configs": results}, indent=1))
+    (out / "codegen.json").write_text(jsonio.dumps({"meta": meta, "configs": results}, indent=1))
     print(f"\n{'configuration':22s} {'rows':>4} | {'iterations p50/p99/max':>22} | "
           f"{'A8 instructions p50/p99/max':>28} |"
           f" {'A8 1 GHz ms p50 / p99 / max (low-high)':>40} | paper ms | x86 us p50/p99")

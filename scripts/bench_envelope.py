@@ -22,7 +22,6 @@ difference, per climb size).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from multiprocessing import Pool
@@ -33,6 +32,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import campaign, inprocess
 from orchestration import scenario as scenarios
+from sixton_core import jsonio
 
 TILTS_RAD = tuple(round(float(v), 2) for v in np.linspace(0.1, 1.2, 12))
 VOLTAGES_V = (11.0, 12.0, 13.0, 14.0)
@@ -136,7 +136,7 @@ def main() -> int:
     payload = {"tilts_rad": tilts, "voltages_v": voltages, "climbs_m": climbs, "duration_s": DURATION_S,
                "success_rate": rate, "only_mpc": only_mpc, "only_pid": only_pid, "points": results,
                "plots": [str(p) for p in plots]}
-    (out / "envelope.json").write_text(json.dumps(payload, indent=1))
+    (out / "envelope.json").write_text(jsonio.dumps(payload, indent=1))
     print(f"wrote {out / 'envelope.json'} and {len(plots)} plots")
     return 0
 

@@ -35,7 +35,6 @@ Writes bench_out/feasible_envelope.json and bench_out/feasible_envelope.png; pri
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
@@ -47,6 +46,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
 from results import feasible_edge_table
+from sixton_core import jsonio
 
 VOLTAGES_V = tuple(round(float(v), 3) for v in np.linspace(11.9, 14.0, 43))
 CLIMBS_MPS = (0.0, 2.0, 5.0, 10.0)
@@ -228,7 +228,7 @@ def main() -> int:
                         "tilt_tol_rad": TILT_TOL_RAD, "tilt_window_start_s": TILT_WINDOW_START_S,
                         "flights": rows},
                "plot": "bench_out/feasible_envelope.png"}
-    (out / "feasible_envelope.json").write_text(json.dumps(payload, indent=1, allow_nan=False))
+    (out / "feasible_envelope.json").write_text(jsonio.dumps(payload, indent=1))
     print(f"wrote {out / 'feasible_envelope.json'} and {out / 'feasible_envelope.png'}")
     return 0
 

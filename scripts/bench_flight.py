@@ -17,7 +17,6 @@ Writes bench_out/flight.json (read by scripts/results.py) and prints tables.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -27,6 +26,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
+from sixton_core import jsonio
 from sixton_mpc.controller import FLIGHT_SETTINGS
 
 PAPER_CASES = ("nominal", "wind", "battery", "aggressive_wind", "aggressive_battery")
@@ -191,6 +191,14 @@ HEADER = (f"{'run':28s} " + " | ".join(f"{ch + ' ov/settle/IAE':^22s}" for ch in
           + " | its p50/p99/max | envelope")
 
 
+def write_flight(payload: dict, out: Path) -> Path:
+    """``payload`` as <out>/flight.json: standard JSON, a figure a run has not (nan: never
+    settled, no disturbance window, no certified bound) as null; returns the path."""
+    path = Path(out) / "flight.json"
+    path.write_text(jsonio.dumps(payload, indent=1))
+    return path
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--scenarios", nargs="*", help="case names (default: the paper cases and every envelope_*)")
@@ -251,8 +259,7 @@ def main() -> int:
     payload = {"cases": results, "targets_missed": verdicts, "ablation": ablation, "ablation_delay": ablation_delay,
                "gap_anatomy": anatomy,
                "overshoot_target_pct": OVERSHOOT_TARGET_PCT, "tolerance": TOLERANCE}
-    (out / "flight.json").write_text(json.dumps(payload, indent=1, default=float))
-    print(f"\nwrote {out / 'flight.json'}")
+    print(f"\nwrote {write_flight(payload, out)}")
     return 0
 
 

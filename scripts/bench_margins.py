@@ -21,7 +21,6 @@ Writes bench_out/margins.json, bench_out/margins_bode.png, bench_out/margins_nyq
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -31,6 +30,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
+from sixton_core import jsonio
 
 
 def laws(vehicle) -> dict:
@@ -275,7 +275,7 @@ def main() -> int:
     out = Path(args.out)
     out.mkdir(exist_ok=True)
     payload = {"analytic": results, "nonlinear_delay_check": check, "plots": plots(systems, out)}
-    (out / "margins.json").write_text(json.dumps(payload, indent=1))
+    (out / "margins.json").write_text(jsonio.dumps(payload, indent=1))
     print(f"wrote {out / 'margins.json'}")
     return 0
 

@@ -50,6 +50,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration.host_steal import QUIET_STEAL_PCT, host_steal, read_cpu_times, steal_over
 from orchestration.runner import Orchestrator, RunError, Scheduling
 from orchestration.scenario import load
+from sixton_core import jsonio
 from sixton_tools.run_data import load_run
 
 NODE_LABELS = {"sim_node": "sim", "mpc_node": "controller", "pid_node": "controller",
@@ -382,7 +383,7 @@ def bench_realtime(args, out_dir: Path) -> None:
     print(f"  (the bare loop, for comparison: a period or more late {floor['deadline_misses']} of {floor['steps']} "
           f"ticks, {floor['miss_rate_pct']:.2f} %; "
           f"period p99 {floor['period_p99_ms']:.2f} ms)")
-    (out_dir / "realtime.json").write_text(json.dumps({"floor": floor, "runs": rows}, indent=1))
+    (out_dir / "realtime.json").write_text(jsonio.dumps({"floor": floor, "runs": rows}, indent=1))
     print_table("CPU [% of one core, mean] and RSS [MB, max] per node", rows, [
         ("controller", "ctl", "s"), ("cpu_sim", "sim %", ".1f"), ("cpu_controller", "ctl %", ".1f"),
         ("cpu_shaper", "shaper %", ".1f"), ("cpu_recorder", "rec %", ".1f"), ("cpu_rerun_bridge", "rerun %", ".1f"),
@@ -501,8 +502,8 @@ def bench_levers(args, out_dir: Path) -> int:
         print(f"  lever {k}: {row['lever']}: {verdict}")
     print(f"  floor (bare loop) before: {before['deadline_misses']} of {before['steps']} ticks late by a period; "
           f"after: {after['deadline_misses']} of {after['steps']}")
-    (out_dir / "levers.json").write_text(json.dumps({"floor_before": before, "floor_after": after,
-                                                     "duration_s": args.duration, "levers": rows}, indent=1))
+    (out_dir / "levers.json").write_text(jsonio.dumps({"floor_before": before, "floor_after": after,
+                                                       "duration_s": args.duration, "levers": rows}, indent=1))
     return 0
 
 
@@ -532,7 +533,7 @@ def bench_lockstep(args, out_dir: Path) -> None:
                     ("startup_stop_s", "start+stop s", ".1f"), ("step_ms", "step ms", ".2f"),
                     ("sim_ms", "sim ms", ".2f"), ("round_trip_ms", "trip ms", ".2f"), ("ctl_ms", "ctl ms", ".2f"),
                     ("solve_ms", "solve ms", ".3f"), ("transport_ms", "DDS+sched", ".2f")])
-    (out_dir / "lockstep.json").write_text(json.dumps({"duration_s": 30.0, "runs": rows}, indent=1))
+    (out_dir / "lockstep.json").write_text(jsonio.dumps({"duration_s": 30.0, "runs": rows}, indent=1))
 
 
 def soak_scheduling(args) -> tuple[Scheduling, dict]:
@@ -578,7 +579,9 @@ def bench_soak(args, out_dir: Path) -> int:
     if benchmark.exists():
         recorded = json.loads(benchmark.read_text())
         runs = {r["controller"]: r for r in recorded["runs"]}
-        if "mpc" in runs:
+        if "mpc" in runs and None in (runs["mpc"].get("miss_rate_pct"), recorded["floor"].get("miss_rate_pct")):
+            print(f"  ({benchmark} holds no miss rate (null) to compare misses with)")
+        elif "mpc" in runs:
             # the benchmark's figure, plus how much the machine's own floor moved between the two
             then = recorded["floor"]["miss_rate_pct"]
             allowed = runs["mpc"]["miss_rate_pct"] + abs(floor_rate - then)
@@ -590,7 +593,7 @@ def bench_soak(args, out_dir: Path) -> int:
                   f"{'ok' if ok else 'MORE MISSES THAN THE BENCHMARK'}")
     else:
         print(f"  (no {benchmark}: run the real-time benchmark first to compare misses with its figure)")
-    (out_dir / "soak.json").write_text(json.dumps({
+    (out_dir / "soak.json").write_text(jsonio.dumps({
         "floor": floor, "floor_before": before, "floor_after": after, "scheduling": vars(scheduling), "mpc": mpc,
         "run": row, "targets": verdict, "rss_growth_mb": growths, "rss_bound_mb": args.rss_bound_mb,
         "failed": failed}, indent=1))
@@ -681,7 +684,7 @@ def bench_failsafe(args, out_dir: Path) -> int:
                "delay_max_ms": float(np.nanmax(delays)) if np.isfinite(delays).any() else float("nan"),
                "reported_gap_p50_ms": pct(gaps, 50), "reported_gap_max_ms": float(np.nanmax(gaps)),
                "within_40_ms": int(np.sum(np.asarray(delays) <= 40.0)), "stale_timeout_ms": 30.0}
-    (out_dir / "failsafe.json").write_text(json.dumps({"floor": floor, "summary": summary, "rows": rows}, indent=1))
+    (out_dir / "failsafe.json").write_text(jsonio.dumps({"floor": floor, "summary": summary, "rows": rows}, indent=1))
     print(f"failsafe: {summary['heard']} of {summary['stops']} stops answered with a failsafe; heard after "
           f"p50 {summary['delay_p50_ms']:.1f} / p90 {summary['delay_p90_ms']:.1f} / max {summary['delay_max_ms']:.1f} "
           f"ms, {summary['within_40_ms']} within 40 ms; wrote {out_dir / 'failsafe.json'}")

@@ -11,10 +11,10 @@ and writes bench_out/shaping_iterations.png.
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
+from sixton_core import jsonio
 from sixton_core.paper import EQ7_SETPOINT
 from sixton_sim.vehicle import VehicleParams, default_params_path
 
@@ -77,7 +77,7 @@ def main() -> int:
     payload = {"profile": args.profile, "duration_s": args.duration,
                "rows": [dict(zip(keys, (r[0], r[1], r[2], float(r[3]), float(r[4]), int(r[5]), r[6]), strict=True))
                         for r in rows]}
-    (out / "shaping.json").write_text(json.dumps(payload, indent=1))
+    (out / "shaping.json").write_text(jsonio.dumps(payload, indent=1))
     print(f"plot: {out / 'shaping_iterations.png'}; table: {out / 'shaping.json'}")
     return 0
 

@@ -29,7 +29,6 @@ Writes bench_out/fig2_solver_times.png, bench_out/mpc_qp_times.png and bench_out
 from __future__ import annotations
 
 import argparse
-import json
 import subprocess
 import tempfile
 import time
@@ -40,6 +39,7 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_mpc" / "gpad"
 from c_peers import DAQP_VERSION, PeerError, build_peers  # noqa: E402  (scripts/c_peers.py)
+from sixton_core import jsonio  # noqa: E402
 from sixton_mpc.controller import MpcController, SolverSettings  # noqa: E402
 from sixton_mpc.formulation import MpcSettings  # noqa: E402
 from sixton_mpc.qp_data import mpc_closed_loop_qps, paper_random_qp  # noqa: E402
@@ -462,8 +462,8 @@ def main() -> int:
         return 1
     fig2 = part_fig2(args.sizes, bench, peers)
     mpc, switches, certified, c_level = part_mpc(bench, peers, args.seconds)
-    (out / "solvers.json").write_text(json.dumps({"fig2": fig2, "mpc": mpc, "mpc_switches": switches,
-                                                  "mpc_certified": certified, "c_level": c_level}, indent=2))
+    (out / "solvers.json").write_text(jsonio.dumps({"fig2": fig2, "mpc": mpc, "mpc_switches": switches,
+                                                    "mpc_certified": certified, "c_level": c_level}, indent=2))
     plots(fig2, mpc, out)
     print(f"\nwrote {out / 'fig2_solver_times.png'}, {out / 'mpc_qp_times.png'}, {out / 'solvers.json'}")
     return 0

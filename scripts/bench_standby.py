@@ -23,7 +23,6 @@ by scripts/results.py) and prints a table.
 from __future__ import annotations
 
 import argparse
-import json
 import shutil
 import sys
 import tempfile
@@ -34,6 +33,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import faults
 from orchestration import scenario as scenarios
 from orchestration.host_steal import read_cpu_times, steal_over
+from sixton_core import jsonio
 
 GAP_GOAL_PERIODS, ALTITUDE_GOAL_M = 3, 0.05
 
@@ -80,7 +80,7 @@ def main() -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     report = {"goals": {"gap_periods": GAP_GOAL_PERIODS, "altitude_lost_m": ALTITUDE_GOAL_M},
               "fault_at_s": args.at, "duration_s": args.duration, "window_s": faults.WINDOW_S, "runs": rows}
-    (args.out / "standby.json").write_text(json.dumps(report, indent=1))
+    (args.out / "standby.json").write_text(jsonio.dumps(report, indent=1))
     print("\n| mode | fault | standby | gap [periods] | altitude lost [m] | attitude excursion [rad] | "
           "host steal [%] | goals |")
     print("|---|---|---|---|---|---|---|---|")

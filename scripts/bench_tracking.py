@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import math
 import sys
 from pathlib import Path
@@ -30,6 +29,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
+from sixton_core import jsonio
 from sixton_mpc.controller import FLIGHT_SETTINGS
 
 CHANNELS = ("roll", "pitch", "yaw")
@@ -283,19 +283,6 @@ def run_paper(vehicle) -> dict:
     return out
 
 
-def _finite(value):
-    """value with every NaN as None (JSON without NaN)."""
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    if isinstance(value, (float, np.floating)):
-        return float(value) if math.isfinite(value) else None
-    if isinstance(value, np.integer):
-        return int(value)
-    return value
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--levers", action="store_true", help="the diagnostic programs, lever by lever")
@@ -315,7 +302,7 @@ def main() -> int:
         payload["paper"] = run_paper(vehicle)
     out = Path(args.out)
     out.mkdir(exist_ok=True)
-    (out / "tracking.json").write_text(json.dumps(_finite(payload), indent=1, allow_nan=False))
+    (out / "tracking.json").write_text(jsonio.dumps(payload, indent=1))
     print(f"\nwrote {out / 'tracking.json'}")
     return 0
 

@@ -29,6 +29,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from sixton_core import jsonio
+
 REPO = Path(__file__).resolve().parents[1]
 PROFILE = REPO / "scripts" / "fastdds_localhost.xml"
 SHM = "<transport_id>sixton_shm</transport_id>"
@@ -108,15 +110,19 @@ def main() -> int:
     current = "shared memory + loopback UDP" if SHM in re.search(
         r"<userTransports>.*?</userTransports>", PROFILE.read_text(), flags=re.S).group(0) else "loopback UDP"
     report = {"stack_profile": current, "variants": results}
-    (args.out / "transport.json").write_text(json.dumps(report, indent=1))
+    (args.out / "transport.json").write_text(jsonio.dumps(report, indent=1))
     print(f"\n{'variant':30s} | hold-ups | worst publish [ms] | latency p50/p99 [ms] | misses % (floor) | "
           f"lockstep wall [s] | recorder stall | failsafe")
     for r in results:
         rt, ls = r.get("realtime", {}), r.get("lockstep", {})
+
+        def num(d: dict, key: str, fmt: str = "{:.2f}") -> str:   # "-": not measured, or null in its JSON
+            return "-" if d.get(key) is None else fmt.format(d[key])
+
         print(f"{r['profile']:30s} | {r['holdup']['held']}/{r['holdup']['runs']} | "
-              f"{r['holdup']['worst_publish_ms']:.0f} | {rt.get('latency_p50_ms', float('nan')):.2f}/"
-              f"{rt.get('latency_p99_ms', float('nan')):.2f} | {rt.get('miss_rate_pct', float('nan')):.2f} "
-              f"({rt.get('floor_miss_rate_pct', float('nan')):.2f}) | {ls.get('total_s', float('nan')):.1f} | "
+              f"{r['holdup']['worst_publish_ms']:.0f} | {num(rt, 'latency_p50_ms')}/"
+              f"{num(rt, 'latency_p99_ms')} | {num(rt, 'miss_rate_pct')} "
+              f"({num(rt, 'floor_miss_rate_pct')}) | {num(ls, 'total_s', '{:.1f}')} | "
               + " | ".join(f"{r[k]['passed']}/{r[k]['runs']}" if k in r else "-"
                            for k in ("recorder_stall", "failsafe")))
     print(f"the stack's profile now: {current}; wrote {args.out / 'transport.json'}")

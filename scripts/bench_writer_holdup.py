@@ -24,6 +24,8 @@ import subprocess
 import sys
 import time
 
+from sixton_core import jsonio
+
 PHASES = ("live", "stopped 1", "resumed 1", "stopped 2", "resumed 2", "stopped 3", "resumed 3", "killed")
 BLOCKED_S = 0.5  # a publish() this slow is a hold-up, not scheduling noise (the VM's is < 0.1 s)
 
@@ -121,7 +123,7 @@ def main() -> int:
     print(f"runs with a publish() blocked >= {BLOCKED_S} s: {held} of {args.runs}")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"profile": profile, "blocked_s": BLOCKED_S, "held": held, "runs": runs}, f, indent=1)
+            f.write(jsonio.dumps({"profile": profile, "blocked_s": BLOCKED_S, "held": held, "runs": runs}, indent=1))
     return 0
 
 

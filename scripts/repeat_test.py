@@ -13,12 +13,13 @@ Fast DDS profile in FASTDDS_DEFAULT_PROFILES_FILE is the one the runs use).
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+from sixton_core import jsonio
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -60,8 +61,8 @@ def main() -> int:
     print(f"[repeat] {args.node_id}: {passed} of {args.count} passed (Fast DDS profile: {profile or 'default'})")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps({"node_id": args.node_id, "count": args.count, "passed": passed,
-                                         "profile": profile, "runs": runs}, indent=1))
+        args.json.write_text(jsonio.dumps({"node_id": args.node_id, "count": args.count, "passed": passed,
+                                           "profile": profile, "runs": runs}, indent=1))
     return 0 if passed == args.count else 1
 
 

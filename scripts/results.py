@@ -33,8 +33,26 @@ def _load(bench: Path, name: str):
     return json.loads(path.read_text()) if path.is_file() else None
 
 
+def _missing(v) -> bool:
+    """No figure: null in the JSON (the benchmarks write a figure they have not as null), or NaN
+    in a file written before they did."""
+    return v is None or (isinstance(v, float) and math.isnan(v))
+
+
 def _num(v, fmt="{:.2f}") -> str:
-    return "-" if v is None or (isinstance(v, float) and math.isnan(v)) else fmt.format(v)
+    return "-" if _missing(v) else fmt.format(v)
+
+
+def _present(values) -> list:
+    """The figures of ``values`` that are there (neither null nor NaN)."""
+    return [v for v in values if not _missing(v)]
+
+
+def _least(values, fmt="{:.2f}", none="-") -> str:
+    """The smallest of the figures that are there, or ``none`` where none is (a loop-at-a-time
+    gain margin is null where its loop has no phase crossing: unbounded, "inf")."""
+    present = _present(values)
+    return fmt.format(min(present)) if present else none
 
 
 def channel_table(rows: list[tuple[str, dict]]) -> list[str]:
@@ -73,11 +91,12 @@ def flight_section(flight) -> list[str]:
             [("MPC flight", runs["mpc_flight"]), ("MPC paper", runs["mpc_paper"]), ("PID", runs["pid"])]
         )
         dev = {k: runs[k]["channels"]["altitude"]["disturbance_deviation"] for k in ("mpc_flight", "mpc_paper", "pid")}
-        if not math.isnan(dev["pid"]):
+        if not _missing(dev["pid"]):
             lines += [
                 "",
                 "Largest altitude deviation while the wind or the battery changes [m]: "
-                f"MPC flight {dev['mpc_flight']:.4f}, MPC paper {dev['mpc_paper']:.4f}, PID {dev['pid']:.4f}.",
+                f"MPC flight {_num(dev['mpc_flight'], '{:.4f}')}, MPC paper {_num(dev['mpc_paper'], '{:.4f}')}, "
+                f"PID {_num(dev['pid'], '{:.4f}')}.",
             ]
         e = {k: runs[k]["envelope"] for k in ("mpc_flight", "mpc_paper", "pid")}
         lines += [
@@ -104,10 +123,12 @@ def flight_section(flight) -> list[str]:
         for case, rows in flight["ablation"].items():
             lines += [f"{case}:", "", *channel_table(list(rows.items())), ""]
     if flight.get("gap_anatomy"):
-        slower = [f"{label} ({ch} {laws['mpc']['channels'][ch]['settling_time_s']:.2f} s against "
-                  f"{laws['pid']['channels'][ch]['settling_time_s']:.2f} s)"
-                  for label, laws in flight["gap_anatomy"].items() for ch in ("roll", "pitch")
-                  if laws["mpc"]["channels"][ch]["settling_time_s"] > laws["pid"]["channels"][ch]["settling_time_s"]]
+        slower = []
+        for label, laws in flight["gap_anatomy"].items():
+            for ch in ("roll", "pitch"):
+                mpc, pid = (laws[law]["channels"][ch]["settling_time_s"] for law in ("mpc", "pid"))
+                if not _missing(mpc) and not _missing(pid) and mpc > pid:   # compared where both settled
+                    slower.append(f"{label} ({ch} {mpc:.2f} s against {pid:.2f} s)")
         lines += ["### The 0.5 rad set-point taken apart (`--anatomy`)", "",
                   "aggressive_wind's set-point with the yaw turn left out and/or a 1 m climb instead of 5 m; "
                   "2 % settling [s] / IAE of roll and pitch, both laws. These set-points are not shipped "
@@ -116,7 +137,7 @@ def flight_section(flight) -> list[str]:
                      else "the MPC settles no slower than the PID in any of them."), "",
                   "| set-point | MPC roll | PID roll | MPC pitch | PID pitch |", "|---|---|---|---|---|"]
         for label, laws in flight["gap_anatomy"].items():
-            cells = [f"{laws[c]['channels'][ch]['settling_time_s']:.2f} / {laws[c]['channels'][ch]['iae']:.3f}"
+            cells = [f"{_num(laws[c]['channels'][ch]['settling_time_s'])} / {laws[c]['channels'][ch]['iae']:.3f}"
                      for ch in ("roll", "pitch") for c in ("mpc", "pid")]
             lines.append(f"| {label} | " + " | ".join(cells) + " |")
         lines.append("")
@@ -226,8 +247,10 @@ def margins_section(mar) -> list[str]:
     for name, m in mar["analytic"].items():
         lat = m["loop_at_a_time"]
         lines.append(
-            f"| {name} | {m['disk_margin']:.3f} | {m['disk_gain_margin']:.2f} | {m['disk_phase_margin_deg']:.1f} | "
-            f"{min(c['gain_margin'] for c in lat):.2f} | {min(c['phase_margin_deg'] for c in lat):.1f} | "
+            f"| {name} | {_num(m['disk_margin'], '{:.3f}')} | {_num(m['disk_gain_margin'])} | "
+            f"{_num(m['disk_phase_margin_deg'], '{:.1f}')} | "
+            f"{_least([c['gain_margin'] for c in lat], '{:.2f}', 'inf')} | "
+            f"{_least([c['phase_margin_deg'] for c in lat], '{:.1f}')} | "
             f"{m['delay_margin_extra_steps']} | {m['delay_margin_extra_steps_with_motor_lag']} |"
         )
     lines += ["", "The mode that loses stability first, one period beyond each margin: " + "; ".join(
@@ -247,7 +270,8 @@ def margins_section(mar) -> list[str]:
             beyond = f["delay_steps"] > 1 + mar["analytic"][name]["delay_margin_extra_steps_with_motor_lag"]
             lines.append(
                 f"  At {f['delay_steps']} periods, the last that flies, the last 3 s hold an altitude oscillation "
-                f"of {1e3 * f['altitude_tail_ptp_m']:.1f} mm peak to peak at {f['altitude_tail_hz']:.1f} Hz "
+                f"of {1e3 * f['altitude_tail_ptp_m']:.1f} mm peak to peak at "
+                f"{_num(f['altitude_tail_hz'], '{:.1f}')} Hz "
                 f"(roll {f['roll_tail_ptp_rad']:.4f} rad)" + (
                     ": the linear loop with the motors' lag is unstable there; in the nonlinear flight that mode "
                     "is this small oscillation, inside the verdict's settling bands." if beyond else "."))
@@ -280,7 +304,8 @@ def c_level_section(sol) -> list[str]:
         for name, r in block["rows"].items():
             lines.append(f"| {size} | {name} | {r['median_us']:.2f} | {r['p99_us']:.2f} | {r['max_us']:.1f} | "
                          f"{r['median_it']:.0f} / {r['p99_it']:.0f} / {r['max_it']:.0f} | "
-                         f"{r['max_violation_rel']:.1e} / {r['max_suboptimality_rel']:.1e} | {r['not_solved']} |")
+                         f"{_num(r['max_violation_rel'], '{:.1e}')} / {_num(r['max_suboptimality_rel'], '{:.1e}')} | "
+                         f"{r['not_solved']} |")
     lines += ["", "| size | precision | GPAD / DAQP median (target <= 1) | GPAD / DAQP p99 (target <= 2) | met |",
               "|---|---|---|---|---|"]
     for size, block in c_level.items():
@@ -414,9 +439,10 @@ def realtime_section(rt, ls, soak) -> list[str]:
             ratio = r["miss_rate_pct"] / fl["miss_rate_pct"] if fl["miss_rate_pct"] > 0 else float("nan")
             cpu = " / ".join(_num(r.get(f"cpu_{k}"), "{:.0f}") for k in
                              ("controller", "sim", "shaper", "recorder", "rerun_bridge"))
-            lines.append(f"| {r['controller']} | {r['period_p50_ms']:.2f} / {r['period_p99_ms']:.1f} / "
-                         f"{r['period_max_ms']:.0f} | {r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / "
-                         f"{r['latency_max_ms']:.1f} | {r['miss_rate_pct']:.2f} | {_num(ratio, '{:.2f}')} | "
+            lines.append(f"| {r['controller']} | {_num(r['period_p50_ms'])} / {_num(r['period_p99_ms'], '{:.1f}')} / "
+                         f"{_num(r['period_max_ms'], '{:.0f}')} | {_num(r['latency_p50_ms'])} / "
+                         f"{_num(r['latency_p99_ms'])} / {_num(r['latency_max_ms'], '{:.1f}')} | "
+                         f"{r['miss_rate_pct']:.2f} | {_num(ratio, '{:.2f}')} | "
                          f"{_steal(r)} | {cpu} |")
         lines.append("")
     if ls is not None:
@@ -427,20 +453,21 @@ def realtime_section(rt, ls, soak) -> list[str]:
                   "[ms] | ctl [ms] | solve [ms] | DDS + scheduling [ms] |", "|---|---|---|---|---|---|---|---|---|"]
         for r in ls["runs"]:
             lines.append(f"| {r['controller']} | {r['total_s']:.1f} | {r['speed_total']:.1f} / {r['speed_loop']:.1f} | "
-                         f"{r['startup_stop_s']:.1f} | {r['sim_ms']:.2f} | {r['round_trip_ms']:.2f} | "
-                         f"{r['ctl_ms']:.2f} | {r['solve_ms']:.3f} | {r['transport_ms']:.2f} |")
+                         f"{r['startup_stop_s']:.1f} | {_num(r['sim_ms'])} | {_num(r['round_trip_ms'])} | "
+                         f"{_num(r['ctl_ms'])} | {_num(r['solve_ms'], '{:.3f}')} | {_num(r['transport_ms'])} |")
         lines.append("")
     if soak is not None:
         r, (fl, _) = soak["run"], soak_floor(soak)
-        growth = ", ".join(f"{k} {v:+.1f}" for k, v in sorted(soak.get("rss_growth_mb", {}).items()))
+        growth = ", ".join(f"{k} {_num(v, '{:+.1f}')}" for k, v in sorted(soak.get("rss_growth_mb", {}).items()))
         levers = soak.get("scheduling")
         held = f" ({scheduling_words(levers, soak.get('mpc'))})" if levers else ""
         lines += [f"Soak, real time, MPC, {r['steps'] / 100:.0f} s{held}: deadline misses {r['deadline_misses']} "
                   f"({r['miss_rate_pct']:.2f} %; floor {fl['miss_rate_pct']:.2f} %"
                   + (f"; host steal / misses at steal {_steal(r)}" if _steal(r) != "-" else "")
                   + "), latency p50 / p99 / max "
-                  f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms"
-                  + (f", ctl p99 {r['compute_p99_ms']:.2f} ms, rest p99 {r['transport_wake_p99_ms']:.2f} ms"
+                  f"{_num(r['latency_p50_ms'])} / {_num(r['latency_p99_ms'])} / "
+                  f"{_num(r['latency_max_ms'], '{:.1f}')} ms"
+                  + (f", ctl p99 {_num(r['compute_p99_ms'])} ms, rest p99 {_num(r['transport_wake_p99_ms'])} ms"
                      if "compute_p99_ms" in r else "")
                   + (f"; targets: {soak['targets']}" if "targets" in soak else "")
                   + f"; RSS growth from the second minute to the last [MB]: {growth or '-'}; "
@@ -469,7 +496,7 @@ def _steal_summary(rows) -> str:
         return ""
     lo, hi = min(r["control_steal_pct"] for r in seen), max(r["control_steal_pct"] for r in seen)
     misses, at = sum(r["deadline_misses"] for r in seen), sum(r["misses_at_steal"] for r in seen)
-    ticks = [r["floor_beside"]["steal_tick_share_pct"] for r in seen if "steal_tick_share_pct" in r["floor_beside"]]
+    ticks = _present(r["floor_beside"].get("steal_tick_share_pct") for r in seen)
     share = f" (as were {min(ticks):.0f}-{max(ticks):.0f} % of all ticks)" if ticks else ""
     return (f" The host stole {lo:.1f}-{hi:.1f} % of the control CPU's runnable time beside the rows (the "
             f"kernel's steal time); {at} of the rows' {misses} misses had steal within 20 ms before or 10 ms "
@@ -488,11 +515,15 @@ def _quiet_rows_summary(rows) -> str:
     if not quiet:
         return ""
     misses = [r["deadline_misses"] for r in quiet]
-    p99, peak = [r["latency_p99_ms"] for r in quiet], [r["latency_max_ms"] for r in quiet]
+    p99, peak = _present(r["latency_p99_ms"] for r in quiet), _present(r["latency_max_ms"] for r in quiet)
+
+    def span(values: list, fmt: str) -> str:
+        return f"{fmt.format(min(values))}-{fmt.format(max(values))}" if values else "-"
+
     return (f" On the {len(quiet)} rows where the host stole under {QUIET_STEAL_PCT:g} % of the control CPU's "
             f"runnable time: {min(misses)}-{max(misses)} misses of {quiet[0]['steps']} "
-            f"({sum(m == 0 for m in misses)} rows without one), latency p99 {min(p99):.2f}-{max(p99):.2f} ms and "
-            f"max {min(peak):.1f}-{max(peak):.1f} ms against 2 and 5 ms: "
+            f"({sum(m == 0 for m in misses)} rows without one), latency p99 {span(p99, '{:.2f}')} ms and "
+            f"max {span(peak, '{:.1f}')} ms against 2 and 5 ms: "
             f"{sum(r['latency_met'] for r in quiet)} of them meet the latency targets.")
 
 
@@ -526,10 +557,11 @@ def levers_section(lv) -> list[str]:
         beside = (f"{r['floor_beside_misses']} of {r['floor_beside']['steps']} / {r['misses_at_floor_stalls']}"
                   if "floor_beside" in r else "-")
         lines.append(f"| {r['lever']} | {r['deadline_misses']} ({r['miss_rate_pct']:.2f} %) | {beside} | {_steal(r)} | "
-                     f"{r['latency_p50_ms']:.2f} / {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} | "
-                     f"{r['compute_p50_ms']:.2f} / {r['compute_p99_ms']:.2f} | "
-                     f"{r['transport_wake_p50_ms']:.2f} / {r['transport_wake_p99_ms']:.2f} | "
-                     f"{r['period_p99_ms']:.2f} | {met} |")
+                     f"{_num(r['latency_p50_ms'])} / {_num(r['latency_p99_ms'])} / "
+                     f"{_num(r['latency_max_ms'], '{:.1f}')} | "
+                     f"{_num(r['compute_p50_ms'])} / {_num(r['compute_p99_ms'])} | "
+                     f"{_num(r['transport_wake_p50_ms'])} / {_num(r['transport_wake_p99_ms'])} | "
+                     f"{_num(r['period_p99_ms'])} | {met} |")
     return [*lines, ""]
 
 
@@ -693,11 +725,12 @@ def failsafe_section(fs) -> list[str]:
     s, fl = fs["summary"], fs["floor"]
     return [*lines, f"MPC node and simulator in real time, the simulator stopped (SIGSTOP) {s['stops']} times: "
             f"a failsafe status was heard after {s['heard']} of them, p50 / p90 / max "
-            f"{s['delay_p50_ms']:.1f} / {s['delay_p90_ms']:.1f} / {s['delay_max_ms']:.1f} ms after the stop "
+            f"{_num(s['delay_p50_ms'], '{:.1f}')} / {_num(s['delay_p90_ms'], '{:.1f}')} / "
+            f"{_num(s['delay_max_ms'], '{:.1f}')} ms after the stop "
             f"({s['within_40_ms']} within 40 ms: 3 periods of stale_timeout_s plus a 10 ms watchdog tick), "
-            f"reporting a state gap of {s['reported_gap_p50_ms']:.0f} ms at the median, at most "
-            f"{s['reported_gap_max_ms']:.0f} ms. The machine's floor in the same run: a bare 100 Hz loop woke "
-            f"a period or more late at {fl['miss_rate_pct']:.2f} % of its ticks.", ""]
+            f"reporting a state gap of {_num(s['reported_gap_p50_ms'], '{:.0f}')} ms at the median, at most "
+            f"{_num(s['reported_gap_max_ms'], '{:.0f}')} ms. The machine's floor in the same run: a bare 100 Hz "
+            f"loop woke a period or more late at {fl['miss_rate_pct']:.2f} % of its ticks.", ""]
 
 
 def standby_section(sb) -> list[str]:
@@ -745,8 +778,8 @@ def transport_section(tr, repeat=None) -> list[str]:
         h, rt, ls = r["holdup"], r.get("realtime"), r.get("lockstep")
         rep = [f"{r[k]['passed']} / {r[k]['runs']}" if k in r else "-" for k in ("recorder_stall", "failsafe")]
         lines.append(f"| {r['profile']} | {h['held']} / {h['runs']} | {h['worst_publish_ms']:.0f} | "
-                     + (f"{rt['latency_p50_ms']:.2f} / {rt['latency_p99_ms']:.2f} | {rt['miss_rate_pct']:.2f} "
-                        f"({rt['floor_miss_rate_pct']:.2f}) | {ls['total_s']:.1f} / {ls['round_trip_ms']:.2f}"
+                     + (f"{_num(rt['latency_p50_ms'])} / {_num(rt['latency_p99_ms'])} | {rt['miss_rate_pct']:.2f} "
+                        f"({rt['floor_miss_rate_pct']:.2f}) | {ls['total_s']:.1f} / {_num(ls['round_trip_ms'])}"
                         if rt and ls else "- | - | -") + f" | {rep[0]} | {rep[1]} |")
     stall_tests = {f"`{r['recorder_stall']['test']}`" if "test" in r["recorder_stall"]
                    else "a recorder stopped for 1 s of wall time (the test before 2026-12-15)"
@@ -792,6 +825,8 @@ def readme_causes_block(flight) -> str:
             for ch in CHANNELS:
                 for key in labels:
                     a, b = other["channels"][ch][key], base["channels"][ch][key]
+                    if _missing(a) or _missing(b):     # a figure one of the runs has not (never settled)
+                        continue
                     score = (a - b) / 5.0 if key == "overshoot_pct" else (
                         math.log(a / b) if a > 0 and b > 0 else 0.0)
                     if best is None or score > best[0]:
@@ -889,8 +924,8 @@ def readme_realtime_block(lv, soak=None) -> str:
         rows.append(f"| {r['lever']} | could not run | | | | |" if met is None else
                     f"| {r['lever']} | {r['deadline_misses']} of {r['steps']} | {r.get('floor_beside_misses', '-')} | "
                     f"{_steal(r)} | "
-                    f"{r['latency_p99_ms']:.2f} / "
-                    f"{r['latency_max_ms']:.1f} | {met} |")
+                    f"{_num(r['latency_p99_ms'])} / "
+                    f"{_num(r['latency_max_ms'], '{:.1f}')} | {met} |")
         if met == "met":
             met_by.append(r["lever"])
     rows.append("")
@@ -908,7 +943,8 @@ def readme_realtime_block(lv, soak=None) -> str:
                     + (f"; host steal on the control CPU {r['control_steal_pct']:.1f} % of its runnable time, "
                        f"{r['misses_at_steal']} of the misses at steal" if _steal(r) != "-" else "")
                     + "), "
-                    f"latency p99 / max {r['latency_p99_ms']:.2f} / {r['latency_max_ms']:.1f} ms: targets "
+                    f"latency p99 / max {_num(r['latency_p99_ms'])} / {_num(r['latency_max_ms'], '{:.1f}')} ms: "
+                    "targets "
                     f"{soak['targets'] if soak['targets'] == 'met' else '**not met**'}.")
     return "\n".join(rows)
 

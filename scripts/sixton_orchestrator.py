@@ -115,9 +115,8 @@ def cmd_report(args) -> int:
 
 
 def cmd_campaign(args) -> int:
-    import json
-
     from orchestration import campaign as campaigns
+    from sixton_core import jsonio
 
     try:
         camp = campaigns.load(args.campaign)
@@ -134,7 +133,7 @@ def cmd_campaign(args) -> int:
         print("[campaign] interrupted: every finished run is kept; --resume continues", file=sys.stderr)
         return 130
     document = campaigns.summary_document(camp, results)
-    (out / "summary.json").write_text(json.dumps(document, indent=1, allow_nan=False))
+    (out / "summary.json").write_text(jsonio.dumps(document, indent=1))
     plots = campaigns.plot_summary(results, out)
     print(f"[campaign] {results} ({camp.flown} {camp.seed})")
     print(f"{'controller':>10} | {'runs':>5} {'success':>8} {'rate':>7} {'95 % Wilson':>16} | crashed")

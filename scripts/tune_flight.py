@@ -28,6 +28,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_flight
+from sixton_core import jsonio
 
 STRESS = ("envelope_tilt", "envelope_climb", "envelope_battery", "envelope_descent", "envelope_yaw")
 ITERATION_ALLOWANCE = 80        # GPAD's worst step: no penalty up to this many iterations
@@ -139,7 +140,7 @@ def main() -> int:
         jobs = pool.imap_unordered(evaluate, [(c, args.delay_weight) for c in candidates])
         for k, result in enumerate(jobs, 1):
             results.append(result)
-            out.write(json.dumps(result, default=float) + "\n")
+            out.write(jsonio.dumps(result) + "\n")
             out.flush()
             elapsed = time.monotonic() - started
             print(f"[tune] {k}/{len(candidates)} candidates, {elapsed:.0f} s, ETA "

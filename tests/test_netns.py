@@ -16,7 +16,6 @@ test output): tracking, deadline misses and failsafe steps against the loss rate
 """
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import subprocess
@@ -25,6 +24,7 @@ import sys
 import numpy as np
 import pytest
 from bag_check import final_errors, read_topics, tracks
+from sixton_core import jsonio
 from testenv import REPO, child_env, require
 
 RESULTS = REPO / "runs" / "test_netns"
@@ -139,7 +139,7 @@ def fly_apart(link: Link, out_dir, percent: int) -> dict:
 def test_stack_holds_the_nominal_scenario_across_a_lossy_link(link, tmp_path):
     results = [fly_apart(link, tmp_path / f"loss{p}", p) for p in LOSSES_PERCENT]
     RESULTS.mkdir(parents=True, exist_ok=True)
-    (RESULTS / "loss.json").write_text(json.dumps(results, indent=2))
+    (RESULTS / "loss.json").write_text(jsonio.dumps(results, indent=2))
     print("\nloss % | tracks | max |roll| |pitch| |yaw| err [rad] | |h| err [m] | misses | failsafe steps")
     for r in results:
         e = r["errors"]

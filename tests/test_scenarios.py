@@ -12,6 +12,7 @@ import sys
 import numpy as np
 import pytest
 from bag_check import ALT_TOL, final_errors, read_topics, tracks
+from sixton_core import jsonio
 from testenv import REPO
 
 sys.path.insert(0, str(REPO / "scripts"))
@@ -81,8 +82,8 @@ def test_aggressive_cases_mpc_tracks_and_the_baseline_is_reported(flown, case):
     # The paper reports the baseline failing here; ours does not (scripts/bench_flight.py's
     # aggressive rows): it tracks too, and a change that breaks it shows here
     RESULTS.mkdir(parents=True, exist_ok=True)
-    (RESULTS / f"{case}.json").write_text(json.dumps({"mpc": mpc_errors, "pid": pid_errors,
-                                                      "pid_tracks": tracks(pid_errors)}, indent=2))
+    (RESULTS / f"{case}.json").write_text(jsonio.dumps({"mpc": mpc_errors, "pid": pid_errors,
+                                                        "pid_tracks": tracks(pid_errors)}, indent=2))
     assert tracks(pid_errors), pid_errors
 
 

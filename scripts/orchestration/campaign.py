@@ -56,6 +56,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from sixton_core import jsonio
+from sixton_core.jsonio import finite_json
 
 from . import programs
 from . import scenario as scenarios
@@ -585,7 +587,7 @@ def run_campaign(source: str | Path, out: Path, workers: int = 2, resume: bool =
     if resume and marker.is_file() and json.loads(marker.read_text()) != flown:
         raise CampaignError(f"{out} holds the runs of {json.loads(marker.read_text())}, not of {flown}: "
                             "another --out for these")
-    marker.write_text(json.dumps(flown))
+    marker.write_text(jsonio.dumps(flown))
     parts.mkdir(exist_ok=True)
     done = set()
     for part in sorted(parts.glob("*.parquet")):
@@ -757,22 +759,11 @@ def maneuver_words(m: dict) -> str:
                f"{yaw['seam']['runs']})"))
 
 
-def json_safe(value):
-    """``value`` with every NaN or infinity as None: JSON written with allow_nan=False."""
-    if isinstance(value, dict):
-        return {k: json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [json_safe(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def summary_document(campaign: Campaign, results: Path) -> dict:
     """summary.json: which seed was flown (``flown``: seed or holdout_seed) and its value, and
     the per-controller summary (summarise)."""
-    return json_safe({"campaign": campaign.name, "flown": campaign.flown, "seed": campaign.seed,
-                      "controllers": summarise(results)})
+    return finite_json({"campaign": campaign.name, "flown": campaign.flown, "seed": campaign.seed,
+                        "controllers": summarise(results)})
 
 
 def plot_summary(results: Path, out: Path) -> list[Path]:

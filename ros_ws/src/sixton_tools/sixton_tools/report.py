@@ -5,12 +5,12 @@ iterations and solve-time percentiles beside the cap and GPAD's certified bound)
 JSON."""
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+from sixton_core import jsonio
 from sixton_core.angles import unwrap, unwrap_near, wrap_angle
 from sixton_core.control_result import iteration_bound_text
 
@@ -275,6 +275,11 @@ def _table(metrics: list[RunMetrics]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def metrics_json(metrics: list[RunMetrics]) -> str:
+    """metrics.json's text: standard JSON, a figure the run has not (nan) as null."""
+    return jsonio.dumps([asdict(m) for m in metrics], indent=2)
+
+
 def write_report(run_dirs: list[Path], out: Path | None = None) -> Path:
     """Figures and metrics of the runs into ``out`` (default: <first run>/report); returns it."""
     runs = [(Path(r).name, load_run(r)) for r in run_dirs]
@@ -283,5 +288,5 @@ def write_report(run_dirs: list[Path], out: Path | None = None) -> Path:
     metrics = [run_metrics(d, name) for name, d in runs]
     _figure(runs, out / "states_and_mvs.png")
     (out / "metrics.md").write_text(_table(metrics))
-    (out / "metrics.json").write_text(json.dumps([asdict(m) for m in metrics], indent=2))
+    (out / "metrics.json").write_text(metrics_json(metrics))
     return out
