@@ -9,8 +9,6 @@
 
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>lifecycle_msgs</exec_depend>
-  <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>sixton_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 

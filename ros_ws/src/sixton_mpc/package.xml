@@ -7,15 +7,13 @@
   <maintainer email="flightstack@sixton-robotics.org">Sixton flight stack team</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>rclpy</exec_depend>
-  <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>lifecycle_msgs</exec_depend>
-  <exec_depend>sixton_msgs</exec_depend>
   <exec_depend>sixton_core</exec_depend>
   <exec_depend>sixton_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- PyPI only (rosdep's -pip keys); the venv installs them from requirements.lock -->
+  <exec_depend>python3-osqp-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

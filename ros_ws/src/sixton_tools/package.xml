@@ -13,7 +13,13 @@
   <exec_depend>sixton_msgs</exec_depend>
   <exec_depend>sixton_core</exec_depend>
   <exec_depend>sixton_sim</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- PyPI only (rosdep's -pip keys); the venv installs them from requirements.lock -->
+  <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-mcap-ros2-support-pip</exec_depend>
+  <exec_depend>python3-rerun-sdk-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -28,7 +28,7 @@ from sixton_core.control_result import SOLVER_INVALID_INPUT, ControlResult
 
 from . import _gpad_double
 from .controller import GPAD_STATUS, TILT_FLOOR_RAD, MpcController
-from .formulation import BRAKING_HEIGHT_FLOOR_M, N_U, N_X, MpcConfigError
+from .formulation import BRAKING_HEIGHT_FLOOR_M, N_U, N_X
 
 CSRC = Path(__file__).resolve().parent / "csrc"
 STEP_SOURCES = ("sixton_mpc_step.c", "sixton_mpc_step.h", "gpad.c", "gpad.h", "gpad_config.h")
@@ -367,40 +367,9 @@ class GeneratedMpcController(MpcController):
                              suboptimality_bound=info.gap if info.gap != -1 else -1.0)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """``python -m sixton_mpc.codegen --out DIR [--set NAME=VALUE ...]``: the step of one MPC
-    configuration (the node's parameters, YAML values) as a buildable C bundle."""
-    import argparse
-    import sys
-
-    import yaml
-    from sixton_sim.vehicle import load_vehicle
-
-    from .parameters import build_controller
-
-    parser = argparse.ArgumentParser(prog="python -m sixton_mpc.codegen", description=main.__doc__)
-    parser.add_argument("--out", required=True, help="directory for the generated bundle")
-    parser.add_argument("--vehicle", default="", help="vehicle YAML (default: the installed sixton_vehicle.yaml)")
-    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                        help="an MPC parameter, e.g. profile=paper, precision=float, constraint_horizon=20")
-    args = parser.parse_args(argv)
-    params = {}
-    for item in args.set:
-        name, sep, value = item.partition("=")
-        if not sep or not name:
-            print(f"codegen: --set needs NAME=VALUE, got {item!r}", file=sys.stderr)
-            return 2
-        params[name] = yaml.safe_load(value)
-    try:
-        law = build_controller(load_vehicle(args.vehicle), params)
-        out = generate(law, args.out)
-    except (MpcConfigError, CodegenError, OSError) as exc:
-        print(f"codegen: {exc}", file=sys.stderr)
-        return 2
-    print(f"codegen: wrote the {law.qp.n_var}-variable, {law.qp.n_con}-row MPC step to {out} "
-          f"({law.solver_settings.precision}); build it with: make -C {out} [arm]")
-    return 0
-
-
 if __name__ == "__main__":
+    # python -m sixton_mpc.codegen: the command line lives in codegen_cli (it builds the law
+    # through parameters.build_controller, which imports this module for implementation: generated)
+    from sixton_mpc.codegen_cli import main
+
     raise SystemExit(main())
