@@ -84,7 +84,8 @@ def loops(K, plant, ts):
 def crossover_margins(Lj, ts) -> dict:
     """Classical margins of a SISO discrete loop from its frequency response on a fine grid: the
     gain margin at the first phase crossing of -180 deg, the phase margin (wrapped to
-    (-180, 180]) at the highest gain crossover, and the delay margin there (phase / frequency)."""
+    (-180, 180]) at the highest gain crossover, and the delay margin there (phase / frequency).
+    inf (no phase crossing) and nan (no gain crossover) are null in margins.json."""
     omega = np.logspace(-3, math.log10(math.pi / ts * 0.999), 20000)
     resp = np.array([complex(Lj(np.exp(1j * w * ts))) for w in omega])
     mag = np.abs(resp)

@@ -57,7 +57,6 @@ from pathlib import Path
 
 import numpy as np
 from sixton_core import jsonio
-from sixton_core.jsonio import finite_json
 
 from . import programs
 from . import scenario as scenarios
@@ -762,8 +761,8 @@ def maneuver_words(m: dict) -> str:
 def summary_document(campaign: Campaign, results: Path) -> dict:
     """summary.json: which seed was flown (``flown``: seed or holdout_seed) and its value, and
     the per-controller summary (summarise)."""
-    return finite_json({"campaign": campaign.name, "flown": campaign.flown, "seed": campaign.seed,
-                        "controllers": summarise(results)})
+    return jsonio.finite_json({"campaign": campaign.name, "flown": campaign.flown, "seed": campaign.seed,
+                               "controllers": summarise(results)})
 
 
 def plot_summary(results: Path, out: Path) -> list[Path]:
