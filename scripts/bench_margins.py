@@ -21,7 +21,6 @@ Writes bench_out/margins.json, bench_out/margins_bode.png, bench_out/margins_nyq
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -31,6 +30,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
+from sixton_core import jsonio
 
 
 def laws(vehicle) -> dict:
@@ -84,7 +84,8 @@ def loops(K, plant, ts):
 def crossover_margins(Lj, ts) -> dict:
     """Classical margins of a SISO discrete loop from its frequency response on a fine grid: the
     gain margin at the first phase crossing of -180 deg, the phase margin (wrapped to
-    (-180, 180]) at the highest gain crossover, and the delay margin there (phase / frequency)."""
+    (-180, 180]) at the highest gain crossover, and the delay margin there (phase / frequency).
+    inf (no phase crossing) and nan (no gain crossover) are null in margins.json."""
     omega = np.logspace(-3, math.log10(math.pi / ts * 0.999), 20000)
     resp = np.array([complex(Lj(np.exp(1j * w * ts))) for w in omega])
     mag = np.abs(resp)
@@ -275,7 +276,7 @@ def main() -> int:
     out = Path(args.out)
     out.mkdir(exist_ok=True)
     payload = {"analytic": results, "nonlinear_delay_check": check, "plots": plots(systems, out)}
-    (out / "margins.json").write_text(json.dumps(payload, indent=1))
+    (out / "margins.json").write_text(jsonio.dumps(payload, indent=1))
     print(f"wrote {out / 'margins.json'}")
     return 0
 
