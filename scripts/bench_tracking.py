@@ -11,7 +11,9 @@ of a step [% of the step] (until the next set-point change of any channel), on t
 true attitude (the sensors' noise left out); GPAD's iterations and exact-finish row changes.
 
   scripts/bench_tracking.py --levers             # the diagnostic programs, each lever of the lag
-  scripts/bench_tracking.py --seed 1 [--seed 2]  # random programs: candidates against the PID
+  scripts/bench_tracking.py --seed 1 --judge-seed 2 --judge-seed 3
+                                                 # random programs: candidates against the PID on the
+                                                 # choosing seed, the choice on the judging ones
   scripts/bench_tracking.py --paper              # PAPER_SETTINGS on bench_flight's targets
 
 Writes bench_out/tracking.json.
@@ -81,13 +83,17 @@ LEVERS = {
 # BEFORE_PLAN's; the yaw limiter's acceleration as a lever of the paper cases' yaw (it is not
 # within the PID's on every program of seed 1 at 1.65-1.8 rad/s^2)
 CANDIDATES = {
+    "flight profile": {},
     "before the plan": BEFORE_PLAN,
     **{f"plan, lead {lead:.2f} s, rate weights x{k:g}": {"tilt_reference_lead_s": lead,
                                                         "state_weights": _before_weights(k)}
-       for lead in (0.04, 0.05, 0.06) for k in (1.0, 1.15, 1.3)},
+       for lead in (0.04, 0.05, 0.06) for k in (1.0, 1.15, 1.3) if (lead, k) != (0.06, 1.15)},
     **{f"plan, lead 0.06 s, rate weights x1.15, yaw limiter {a:g} rad/s^2": {"yaw_reference_limits": [0.96, a]}
        for a in (1.65, 1.8)},
 }
+
+# the judging seeds fly the choice against where it started
+JUDGED = {"flight profile": {}, "before the plan": BEFORE_PLAN}
 
 
 def _setpoint(t: float, roll: float = 0.0, pitch: float = 0.0, yaw: float = 0.0) -> dict:
@@ -230,14 +236,14 @@ def summary(per_program: dict, label: str) -> dict:
     return out
 
 
-def run_seed(seed: int, vehicle) -> dict:
+def run_seed(seed: int, vehicle, candidates: dict) -> dict:
     per = {}
     for name, program in random_programs(seed).items():
         per[name] = {"PID": fly(program, None, vehicle)}
-        per[name].update({label: fly(program, overrides, vehicle) for label, overrides in CANDIDATES.items()})
+        per[name].update({label: fly(program, overrides, vehicle) for label, overrides in candidates.items()})
     print(f"\nseed {seed}: roll | pitch | yaw: MPC / PID IAE against the set-point (all programs, worst one), against "
           "the shaped reference, overshoot clean / noisy")
-    table = {label: summary(per, label) for label in ["PID", *CANDIDATES]}
+    table = {label: summary(per, label) for label in ["PID", *candidates]}
     for label, s in table.items():
         print(f"{label:40s} " + " | ".join(
             f"{s[ch]['setpoint_ratio']:.3f} {s[ch]['setpoint_ratio_worst']:.3f} {s[ch]['shaped_ratio']:.3f} "
@@ -293,7 +299,10 @@ def run_paper(vehicle) -> dict:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--levers", action="store_true", help="the diagnostic programs, lever by lever")
-    parser.add_argument("--seed", type=int, action="append", default=[], help="random programs of this seed")
+    parser.add_argument("--seed", type=int, action="append", default=[],
+                        help="random programs of this seed: every candidate (the choosing seed)")
+    parser.add_argument("--judge-seed", type=int, action="append", default=[],
+                        help="random programs of this seed: the flight profile and where it started (judging)")
     parser.add_argument("--paper", action="store_true", help="PAPER_SETTINGS on bench_flight's targets")
     parser.add_argument("--out", default="bench_out")
     args = parser.parse_args()
@@ -305,7 +314,9 @@ def main() -> int:
     if args.levers:
         payload["levers"] = run_levers(vehicle)
     for seed in args.seed:
-        payload[f"seed_{seed}"] = run_seed(seed, vehicle)
+        payload[f"seed_{seed}"] = {"role": "choose", **run_seed(seed, vehicle, CANDIDATES)}
+    for seed in args.judge_seed:
+        payload[f"seed_{seed}"] = {"role": "judge", **run_seed(seed, vehicle, JUDGED)}
     if args.paper:
         payload["paper"] = run_paper(vehicle)
     out = Path(args.out)

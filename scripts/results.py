@@ -229,6 +229,81 @@ def feasible_section(fe) -> list[str]:
     return lines
 
 
+def tracking_section(tr) -> list[str]:
+    """Airborne tracking against the PID behind the same shaper, the lag's causes lever by lever,
+    the choosing and the judging seeds (scripts/bench_tracking.py)."""
+    lines = ["## Airborne tracking (scripts/bench_tracking.py)", ""]
+    if tr is None:
+        return [*lines, "(no bench_out/tracking.json: run scripts/bench_tracking.py --levers --seed 1 "
+                "--judge-seed 2 --judge-seed 3 --paper)", ""]
+    profile = tr.get("flight_profile", {})
+    lines += ["Programs at 5 m, in process, both laws behind the same shaper; IAE [rad s] from 5 s against the "
+              "set-point the user gave and against the shaped reference, on the true attitude; overshoot of a step "
+              "[% of the step]. Flight profile: " + ", ".join(f"`{k}` {v}" for k, v in profile.items()) + ".", ""]
+    levers = tr.get("levers")
+    if levers:
+        lines += ["### The lag's causes, lever by lever (the diagnostic programs)", "",
+                  "Against the shaped reference split into while it ramps and after its ramps: a lag that is "
+                  "all in the ramps is the reference held over the horizon (the QP does not see the ramp go on), "
+                  "not the observer or the loop's bandwidth.", ""]
+        for program, rows in levers.items():
+            lines += [f"**{program}** (roll / pitch)", "",
+                      "| law | IAE vs set-point | vs shaped | while ramping | after ramps | overshoot [%] |",
+                      "|---|---|---|---|---|---|"]
+            for label, f in rows.items():
+                cells = [" / ".join(_num(f[ch][key], "{:.3f}") for ch in ("roll", "pitch"))
+                         for key in ("iae_setpoint", "iae_shaped", "iae_shaped_ramping", "iae_shaped_after_ramps")]
+                cells.append(" / ".join(_num(f[ch]["overshoot_pct"], "{:.1f}") for ch in ("roll", "pitch")))
+                lines.append(f"| {label} | " + " | ".join(cells) + " |")
+            lines.append("")
+    seeds = sorted((k for k in tr if k.startswith("seed_")), key=lambda k: int(k.split("_")[1]))
+    if seeds:
+        lines += ["### Random programs: the choosing seed and the judging seeds", "",
+                  "MPC IAE over the PID's (all programs summed; the worst program), against the shaped reference "
+                  "(all programs), and the largest overshoot on clean / noisy programs. The flight profile was "
+                  "chosen on the choosing seed by bench_tracking.py's stated rule; the judging seeds were not "
+                  "looked at for the choice.", "",
+                  "| seed | law | roll vs set-point (worst) | pitch (worst) | yaw (worst) | roll / pitch vs shaped "
+                  "| roll / pitch overshoot clean, noisy [%] |", "|---|---|---|---|---|---|---|"]
+        for key in seeds:
+            seed = tr[key]
+            for label, s in seed["summary"].items():
+                if label == "PID":
+                    continue
+                worse = any(s[ch]["setpoint_ratio"] > 1 for ch in ("roll", "pitch", "yaw"))
+                cells = [f"{s[ch]['setpoint_ratio']:.3f} ({s[ch]['setpoint_ratio_worst']:.3f})"
+                         for ch in ("roll", "pitch", "yaw")]
+                lines.append(f"| {key.split('_')[1]} ({seed.get('role', '?')}) | {label}"
+                             f"{' (worse than the PID)' if worse and label == 'flight profile' else ''} | "
+                             + " | ".join(cells)
+                             + f" | {s['roll']['shaped_ratio']:.3f} / {s['pitch']['shaped_ratio']:.3f} | "
+                             f"{s['roll']['overshoot_clean_pct']:.1f}, {s['roll']['overshoot_noisy_pct']:.1f} / "
+                             f"{s['pitch']['overshoot_clean_pct']:.1f}, {s['pitch']['overshoot_noisy_pct']:.1f} |")
+        lines.append("")
+    paper = tr.get("paper")
+    if paper:
+        lines += ["### On the paper's scenarios (bench_flight.py's targets)", "",
+                  "| case | law | misses |", "|---|---|---|"]
+        for case, rows in paper.items():
+            if case == "longest_delay_periods":
+                continue
+            for label, row in rows.items():
+                if label == "PID":
+                    continue
+                if "misses" in row:
+                    text = "; ".join(f"{m['channel']} {m['metric']} {m['value']:.3f} > {m['against']} "
+                                     f"{m['bound']:.3f}" for m in row["misses"]) or "all met"
+                else:
+                    text = "stress checks " + ("hold" if row.get("stress_checks_hold") else "BREAK")
+                lines.append(f"| {case} | {label} | {text} |")
+        delays = paper.get("longest_delay_periods")
+        if delays:
+            lines += ["", "Longest command delay flown (nominal, slower motors, bench_flight.longest_delay) "
+                      "[periods]: " + ", ".join(f"{k} {v}" for k, v in delays.items()) + "."]
+        lines.append("")
+    return lines
+
+
 def margins_section(mar) -> list[str]:
     if mar is None:
         return ["## Margins", "", "(no bench_out/margins.json: run scripts/bench_margins.py)", ""]
@@ -974,7 +1049,8 @@ def main() -> int:
     transport = _load(bench, "transport.json")
     repeat = _load(bench, "failsafe_repeat.json")
     lines += (flight_section(flight) + envelope_section(env)
-              + feasible_section(_load(bench, "feasible_envelope.json")) + margins_section(mar) + c_level_section(sol)
+              + feasible_section(_load(bench, "feasible_envelope.json"))
+              + tracking_section(_load(bench, "tracking.json")) + margins_section(mar) + c_level_section(sol)
               + solver_section(sol) + codegen_section(_load(bench, "codegen.json")) + shaping_section(sh)
               + campaigns_section(camp) + realtime_section(*realtime)
               + levers_section(_load(bench / "realtime", "levers.json"))
