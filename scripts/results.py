@@ -8,10 +8,9 @@ and a reviewer reads the raw figures; a benchmark re-run overwrites its own file
   scripts/bench_feasible.py
   scripts/results.py [--bench bench_out] [--out docs/results.md]
 
-Also rewrites README's blocks between <!-- results:NAME --> and <!-- /results:NAME -->: flight (the
-paper profile beside the flight profile and the PID, nominal case), campaigns, solver (GPAD against
-DAQP in C), target (the generated step on the Cortex-A8), realtime (the scheduling levers). A
-section whose JSON is missing says which benchmark writes it.
+Also rewrites README's one table between <!-- results:headline --> and <!-- /results:headline -->
+(headline_block); the tables README once carried are the page's "At a glance". A section whose
+JSON is missing says which benchmark writes it.
 """
 
 from __future__ import annotations
@@ -862,25 +861,6 @@ def transport_section(tr, repeat=None) -> list[str]:
     return [*lines, "", *(f"Recorder stall test: {t}." for t in sorted(stall_tests)), ""]
 
 
-def readme_block(flight) -> str:
-    if flight is None:
-        return "(run scripts/bench_flight.py, then scripts/results.py)"
-    runs = flight["cases"]["nominal"]
-    rows = ["| nominal, eq. 7 from the ground | " + " | ".join(CHANNELS) + " |", "|---|---|---|---|---|"]
-    for key, label in (
-        ("mpc_paper", "MPC `paper` profile"),
-        ("mpc_flight", "MPC `flight` profile (default)"),
-        ("pid", "cascaded PID"),
-    ):
-        ch = runs[key]["channels"]
-        rows.append(
-            f"| {label}: overshoot / 2 % settling | "
-            + " | ".join(f"{ch[c]['overshoot_pct']:.1f} % / {_num(ch[c]['settling_time_s'])} s" for c in CHANNELS)
-            + " |"
-        )
-    return "\n".join(rows)
-
-
 def readme_causes_block(flight) -> str:
     """Per flight-profile change: the figure it moves most when taken back (bench_flight.py
     --ablation, nominal and aggressive_wind), beside the flight profile's."""
@@ -923,6 +903,13 @@ def readme_causes_block(flight) -> str:
     return "\n".join(rows)
 
 
+def _success_cell(s: dict | None) -> str:
+    """A success rate with its 95 % Wilson interval, in per cent; "-" without one."""
+    if not s or s.get("success_rate") is None:
+        return "-"
+    return f"{100 * s['success_rate']:.1f} % [{100 * s['wilson95'][0]:.1f}, {100 * s['wilson95'][1]:.1f}]"
+
+
 def readme_campaigns_block(camp) -> str:
     if camp is None or not camp.get("campaigns"):
         return "(run scripts/bench_campaign.py, then scripts/results.py)"
@@ -936,17 +923,14 @@ def readme_campaigns_block(camp) -> str:
                 cells = []
                 for controller in ("mpc", "pid"):
                     m = e["summary"].get(controller, {}).get("maneuvers")
-                    cells.append("-" if m is None or m["success_rate"] is None else
-                                 f"{100 * m['success_rate']:.1f} % [{100 * m['wilson95'][0]:.1f}, "
-                                 f"{100 * m['wilson95'][1]:.1f}]")
+                    cells.append(_success_cell(m))
                 rows.append(f"| `{name}` ({e['count']}), {label} ({e.get('flown', 'seed')} {e.get('seed', '?')}) | "
                             + " | ".join(cells) + " |")
             continue
         cells = []
         for controller in ("mpc", "pid"):
             sm = c["summary"].get(controller)
-            cells.append("-" if sm is None else f"{100 * sm['success_rate']:.1f} % [{100 * sm['wilson95'][0]:.1f}, "
-                         f"{100 * sm['wilson95'][1]:.1f}]")
+            cells.append(_success_cell(sm))
         rows.append(f"| `{name}` ({c['count']}){_earlier_law(c)} | " + " | ".join(cells) + " |")
     return "\n".join(rows)
 
@@ -1029,6 +1013,58 @@ def _replace_block(text: str, name: str, body: str) -> str:
     return re.sub(rf"<!-- results:{name} -->.*?<!-- /results:{name} -->", lambda _: block, text, flags=re.S)
 
 
+def headline_block(flight, camp, sol, cg) -> str:
+    """README's one table: the nominal flight, the held-out maneuvers campaign, a step's solve
+    against DAQP's C core and the generated step on the Cortex-A8 (each from its benchmark)."""
+    rows = ["| figure (benchmark) | MPC, flight profile | cascaded PID / peer |", "|---|---|---|"]
+    if flight:
+        runs = flight["cases"]["nominal"]
+        cells = [" / ".join(_num(runs[k]["channels"][c]["settling_time_s"]) for c in CHANNELS) + " s"
+                 for k in ("mpc_flight", "pid")]
+        rows.append("| nominal scenario, 2 % settling roll / pitch / yaw / altitude (bench_flight.py) | "
+                    + " | ".join(cells) + " |")
+    man = next((c for c in (camp or {}).get("campaigns", {}).values() if _is_maneuvers(c)), None)
+    if man and man.get("holdout"):
+        cells = []
+        for controller in ("mpc", "pid"):
+            m = man["holdout"]["summary"].get(controller, {}).get("maneuvers")
+            cells.append(_success_cell(m))
+        rows.append(f"| `maneuvers` campaign, held-out seed, success [95 % Wilson] of {man['holdout']['count']} "
+                    "set-point programs (bench_campaign.py) | " + " | ".join(cells) + " |")
+    c_level = (sol or {}).get("c_level")
+    if c_level:
+        size, block = next(iter(c_level.items()))
+        g, d = block["rows"]["GPAD double"], block["rows"]["DAQP double"]
+        rows.append(f"| a step's QP ({size}), median / p99 solve, double, warm, one C program (bench_solvers.py) | "
+                    f"GPAD {g['median_us']:.2f} / {g['p99_us']:.2f} us | DAQP {d['median_us']:.2f} / "
+                    f"{d['p99_us']:.2f} us |")
+    block = readme_target_block(cg)
+    line = next((r for r in block.splitlines() if r.startswith("| `flight_double`")), None)
+    if line:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        rows.append(f"| the generated flight step on the Cortex-A8 under qemu, instructions p50 / max "
+                    f"(bench_codegen.py) | {cells[1]} ({cells[2]} at 1 GHz) | - |")
+    return "\n".join(rows)
+
+
+def glance_section(flight, camp, sol, cg, lv, soak) -> list[str]:
+    """The tables README once carried: the flight profile's changes taken back, every campaign,
+    the solvers, the generated step, real time."""
+    return ["## At a glance", "",
+            "What each of the flight profile's changes does, taken back alone (`scripts/bench_flight.py "
+            "--ablation` on the nominal and the aggressive_wind scenario):", "", readme_causes_block(flight), "",
+            "Success over sampled vehicles, batteries, winds, sensors, delays and set-point programs "
+            "(`scripts/sixton_orchestrator.py campaign NAME`):", "", readme_campaigns_block(camp), "",
+            "A step's QP, median / p99 per solve: GPAD against DAQP's C core in one C program, the same closed-loop "
+            "QPs, warm-started (`scripts/bench_solvers.py`):", "", readme_solver_block(sol), "",
+            "The MPC step generated as freestanding C (`python -m sixton_mpc.codegen --out DIR`), built for the "
+            "Cortex-A8 and counted under qemu-arm on the paper scenarios (`scripts/bench_codegen.py`):", "",
+            readme_target_block(cg), "",
+            "Real time, 100 Hz through every process, each scheduling lever measured beside a bare 100 Hz loop "
+            "(`scripts/bench_realtime.py --levers`, `--soak`; docs/guide.md says what each lever is):", "",
+            readme_realtime_block(lv, soak), ""]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--bench", default=str(REPO / "bench_out"))
@@ -1048,7 +1084,9 @@ def main() -> int:
     camp = _load(bench, "campaigns.json")
     transport = _load(bench, "transport.json")
     repeat = _load(bench, "failsafe_repeat.json")
-    lines += (flight_section(flight) + envelope_section(env)
+    cg = _load(bench, "codegen.json")
+    lv, soak = _load(bench / "realtime", "levers.json"), _load(bench / "realtime", "soak.json")
+    lines += (glance_section(flight, camp, sol, cg, lv, soak) + flight_section(flight) + envelope_section(env)
               + feasible_section(_load(bench, "feasible_envelope.json"))
               + tracking_section(_load(bench, "tracking.json")) + margins_section(mar) + c_level_section(sol)
               + solver_section(sol) + codegen_section(_load(bench, "codegen.json")) + shaping_section(sh)
@@ -1061,13 +1099,7 @@ def main() -> int:
     out.write_text("\n".join(lines) + "\n")
     readme = REPO / "README.md"
     text = readme.read_text()
-    new = _replace_block(_replace_block(text, "flight", readme_block(flight)), "campaigns",
-                         readme_campaigns_block(camp))
-    new = _replace_block(new, "causes", readme_causes_block(flight))
-    new = _replace_block(new, "solver", readme_solver_block(sol))
-    new = _replace_block(new, "target", readme_target_block(_load(bench, "codegen.json")))
-    new = _replace_block(new, "realtime", readme_realtime_block(_load(bench / "realtime", "levers.json"),
-                                                                _load(bench / "realtime", "soak.json")))
+    new = _replace_block(text, "headline", headline_block(flight, camp, sol, cg))
     if new != text:
         readme.write_text(new)
     print(f"wrote {out}" + (" and README's results block" if new != text else ""))
