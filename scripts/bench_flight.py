@@ -124,22 +124,16 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 
 
 # Where the flight profile does not (yet) meet a target, measured and stated rather than hidden:
-# (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept. Empty
-# since the observer's rotor model (observer_motor_lag): the last entry was the roll settling of
-# the 0.5 rad cases (0.80 s against the PID's 0.66 s), where the roll stalled 0.012 rad short of
-# its 2 % band for 0.2 s because the observer had read the rotors' lag while the tilt braked as
-# a disturbance of 0.8 rad/s^2 that the prediction then carried (--ablation's "without the
-# observer's rotor model" row). The trade-offs behind the rest of the profile stay: the roll
-# weight is what the delay margin allows (--ablation's "what-if: roll weight 14 -> 40": 2
-# periods of delay instead of 3), the lag compensation brakes the tilt earlier (the price of 3
-# periods of command delay on every sampled vehicle, scripts/campaigns/delay_sweep.yaml).
+# (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept. The
+# trade-offs behind the rest of the profile: the roll weight is what the delay margin allows
+# (--ablation's "what-if: roll weight 14 -> 40" row), the lag compensation brakes the tilt earlier
+# (the price of the command delay flown on every sampled vehicle, scripts/campaigns/delay_sweep.yaml).
 # Listed since the shaper's plan (tilt_preview, issue #32): the flight profile was chosen on
-# scripts/bench_tracking.py's seed 1 programs, where the yaw limiter's faster accelerations
-# that would meet these (1.65-1.8 rad/s^2) put a program's yaw IAE above the PID's; with the
-# plan the 0.5 rad cases' tilt arrives as the plan says, not 70 ms early along r_dot, and the
-# yaw limiter, held within 0.1 rad of the heading while the rotors are busy, starts its turn
-# later (this script's yaw rows; bench_tracking --paper). The pitch settling gap of the PID's
-# anti-windup (issue #32, sixton_baseline/pid.py) closed with the plan.
+# scripts/bench_tracking.py's seed 1 programs, where the yaw limiter's faster accelerations that
+# would meet these put a program's yaw IAE above the PID's (its yaw-limiter candidates); with the
+# plan the 0.5 rad cases' tilt arrives as the plan says, not early along r_dot, and the yaw
+# limiter, held near the heading while the rotors are busy, starts its turn later (this script's
+# yaw rows; bench_tracking --paper).
 KNOWN_GAPS: dict = {
     ("aggressive_wind", "yaw", "settling_time_s"): 1.05,
     ("aggressive_battery", "yaw", "settling_time_s"): 1.05,

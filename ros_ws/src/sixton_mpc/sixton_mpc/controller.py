@@ -116,7 +116,8 @@ def motor_lag_weights(time_constant_s: float, sample_time_s: float) -> tuple[flo
 FLIGHT_SETTINGS = MpcSettings(
     # two moves: the first held 50 ms, the second for the rest of the horizon (move blocking), each
     # within the rotors' hard limits. One move for 0.2 s cannot both start and brake a tilt; a
-    # 10 ms first move made GPAD's worst step 840 iterations (scripts/bench_flight.py)
+    # 10 ms first move multiplies GPAD's worst step (scripts/bench_flight.py --ablation, "control
+    # horizon 1" and the iteration columns)
     control_horizon=2,
     move_block_steps=5,
     # the infinite-horizon cost-to-go after x(N): without it the 0.2 s horizon does not see the
@@ -129,42 +130,41 @@ FLIGHT_SETTINGS = MpcSettings(
     kinematics="body",
     # priority under saturation: the climb may take only part of the rotors' range, the rest stays
     # for roll and pitch (a climb with every rotor at its upper limit cannot tilt). No yaw rows:
-    # the rotors give yaw at most 1.65 / 2.23 rad/s^2 (one way / the other; condense refuses a
-    # limit that cannot bind: the last profile's 2.5 never did), and a row that binds costs the
-    # yaw turn its braking (1.2 rad/s^2: nominal yaw overshoot 0.4 -> 5.4 %, issue #13's notes)
+    # the rotors' yaw authority is below any useful limit one way (condense refuses a limit that
+    # cannot bind and names the authorities), and a row that binds costs the yaw turn its braking
+    # (scripts/bench_flight.py --ablation, "without acceleration rows"; issue #13's notes)
     acceleration_limits=(0.0, 0.0, 0.0, 3.5),
     # target calculation: the altitude aimed at is at most 6 m away (a long climb while tilted
     # otherwise holds the collective at its limit until the vehicle rolls over: the envelope_climb
     # scenario, scripts/bench_flight.py)
     altitude_error_limit_m=6.0,
     # the heading followed within what the drag torques can brake inside the horizon [rad/s,
-    # rad/s^2]; faster limits overshoot the yaw target (scripts/bench_flight.py's yaw figures). The
-    # acceleration 1.224 -> 1.5 with the tilt lead: the tilt arrives sooner, the turn can start
-    # sooner (yaw settling 2.19 -> 2.13 s in the 0.5 rad cases; the PID's 2.16)
+    # rad/s^2]; faster limits overshoot the yaw target (scripts/bench_flight.py's yaw figures);
+    # faster accelerations put random programs' yaw behind the PID's (scripts/bench_tracking.py's
+    # yaw-limiter candidates)
     yaw_reference_limits=(0.96, 1.5),
     # the limiter's plan over the horizon as the stage references (its braking seen in time), and
     # its heading kept within 0.1 rad of the vehicle's: while the rotors are busy with lift and
     # tilt the limiter waits instead of running ahead and having the vehicle catch up at a rate it
-    # cannot brake (the 2.6 % yaw overshoot of the last profile; scripts/bench_flight.py --ablation)
+    # cannot brake (scripts/bench_flight.py --ablation, "without yaw lead limit")
     yaw_preview=True,
     yaw_reference_lead_rad=0.1,
     # and the roll and pitch the plan's yaw rate moves through W(eta) as the turn speeds up: the
-    # 0.5 rad cases' roll settles in 0.61 s instead of 0.86, the nominal's in 0.45 s instead of
-    # 0.49 (scripts/bench_flight.py --ablation)
+    # QP otherwise holds the present angle drift over the horizon and the roll settles late in a
+    # turn (scripts/bench_flight.py --ablation, "without the yaw plan's drift")
     yaw_preview_drift=True,
     # the QP starts from the state two periods ahead (the last command held): the rotors' 20 ms
-    # lag as dead time. Without it the two-move law flew with 2 periods of extra command delay on
-    # 1.5x slower motors where the PID flies with 3 (scripts/campaigns/delay_sweep.yaml); with it
-    # the MPC flies every sampled vehicle at 3 and some at 4, for a slower 0.5 rad roll (0.61 s
-    # against 0.57 s without it; scripts/bench_flight.py --ablation, scripts/bench_margins.py)
+    # lag as dead time: it buys periods of command delay on slower motors (scripts/campaigns/
+    # delay_sweep.yaml, scripts/bench_margins.py) for a slightly slower large roll
+    # (scripts/bench_flight.py --ablation, "without lag compensation")
     lag_compensation_steps=2,
     # weights found by scripts/tune_flight.py on scripts/bench_flight.py's targets (the altitude
     # error otherwise dominates the cost at take-off; pitch moves the heavier arm B), re-tuned
-    # once the second move had its hard rotor rows (the yaw weight 21.6 -> 15 and the yaw rate
-    # 0.8 -> 0.96 rad/s: with a feasible second move the old ones overshot pitch by 9 %); with the
-    # shaper's plan (tilt_preview) the roll and pitch rate weights 1.15x theirs (1.3, 0.91): the
-    # rate references then agree with the angles', and the rate weight damps the stop at a ramp's
-    # end under command delay (chosen with the preview, below)
+    # once the second move had its hard rotor rows (with a feasible second move the old ones
+    # overshot pitch); with the shaper's plan (tilt_preview) the roll and pitch rate weights
+    # 1.15x the tuned ones: the rate references then agree with the angles', and the rate weight
+    # damps the stop at a ramp's end under command delay (chosen with the preview, below;
+    # scripts/bench_tracking.py's candidates)
     state_weights=(14.0, 1.495, 10.0, 1.0465, 15.0, 1.5, 1.5, 0.5),
     input_rate_weight=0.5,
     # landed phase: below 0.12 m (2 cm above the ground's reading) level tilt references, the
@@ -208,15 +208,14 @@ FLIGHT_SETTINGS = MpcSettings(
     descent_floor_band_m=0.05,
     tilt_yields_to_braking=True,
 )
-# the observer predicts with the rotors' lag (motor_lag): without it the 0.5 rad cases' roll
-# disturbance estimate swings +-0.8 rad/s^2 while the tilt starts and brakes, the prediction
-# carries that after the lag is over and the roll stalls 0.012 rad short of its band for 0.2 s
-# (settling 0.80 s against 0.61 s with it; scripts/bench_flight.py --ablation). Its vertical
-# disturbance random walk is 20x the paper profile's: the wind gust's altitude error near the
-# paper profile's (scripts/bench_flight.py, disturbance window; with the lag modelled the observer
-# no longer takes the collective's lag for a disturbance, which had sped its response: 16x left
-# 2.6 mm against 1.4 mm); 32x (without the lag model) made the altitude loop the first to lose
-# stability under command delay (a 4 Hz h_dot mode, scripts/bench_margins.py)
+# the observer predicts with the rotors' lag (motor_lag): without it the roll disturbance
+# estimate swings while a large tilt starts and brakes, the prediction carries that after the lag
+# is over and the roll stalls short of its band (scripts/bench_flight.py --ablation, "without the
+# observer's rotor model"; tests/test_flight_quality.py). Its vertical disturbance random walk is
+# 20x the paper profile's: the wind gust's altitude error near the paper profile's (with the lag
+# modelled the observer no longer takes the collective's lag for a disturbance, which had sped its
+# response: --ablation's "16x" rows); a larger walk makes the altitude loop the first to lose
+# stability under command delay (scripts/bench_margins.py, --ablation's "32x" row)
 FLIGHT_OBSERVER = ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 10.0), motor_lag=True)
 PROFILES = {"paper": (MpcSettings(), SolverSettings(), ObserverSettings()),
             # variable scaling on: with the flight profile's rows it lowers GPAD's p99 on the stress
