@@ -44,7 +44,7 @@ PHASES = ("simulator", "shaper", "controller", "solve", "loop")
 
 def step_cost(controller: str, repeats: int = 3, overrides: dict | None = None, label: str | None = None) -> dict:
     """Per-step wall time by phase [us] of a 30 s nominal flight (the fastest of ``repeats``);
-    ``overrides``: law parameters (e.g. the MPC's implementation: generated)."""
+    ``overrides``: law parameters (e.g. the MPC's precision: float)."""
     sc = scenarios.load(f"nominal_{controller}").with_overrides(duration_s=30.0)
     best = None
     for _ in range(repeats):
@@ -172,12 +172,7 @@ def main() -> int:
     path = args.out / "campaigns.json"
     report = json.loads(path.read_text()) if path.is_file() else {}
     if args.only in (None, "steps"):
-        rows = [step_cost("mpc")]
-        try:   # the same law as the generated C step (sixton_mpc/codegen.py), what a campaign can fly
-            rows.append(step_cost("mpc", overrides={"implementation": "generated"}, label="mpc, generated C step"))
-        except Exception as exc:  # reported; the rest of the benchmark goes on
-            print(f"bench_campaign: the generated step could not fly: {exc}", file=sys.stderr)
-        rows.append(step_cost("pid"))
+        rows = [step_cost("mpc"), step_cost("pid")]
         print("\nIn process, 30 s nominal, one core (the fastest of 3). Per step [us]:")
         print(f"{'ctl':>4} | {'step':>6} | {'sim':>6} {'shaper':>6} {'ctl':>6} {'(solve)':>7} {'loop':>6} | "
               f"{'x real time':>11} | {'with build':>10} | build [s]")

@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
 from sixton_core import jsonio
-from sixton_mpc.controller import FLIGHT_SETTINGS
+from sixton_mpc.design import FLIGHT_SETTINGS
 
 PAPER_CASES = ("nominal", "wind", "battery", "aggressive_wind", "aggressive_battery")
 CHANNELS = ("roll", "pitch", "yaw", "altitude")

@@ -394,7 +394,6 @@ def bench_realtime(args, out_dir: Path) -> None:
 
 # The levers of issue #20, each flown with the recorder on (the Rerun bridge as named), the MPC
 # law as the node's default unless named: (label, scheduling, Rerun bridge, MPC parameters)
-GENERATED = {"implementation": "generated"}
 LEVERS = [
     ("equal priorities: every node at nice 0", Scheduling(off_path_niceness=0), True, {}),
     ("recorder, shaper and Rerun bridge at nice 10 (the default)", Scheduling(), True, {}),
@@ -402,13 +401,10 @@ LEVERS = [
     ("+ simulator and controller pinned to the last CPU, the rest to the others",
      Scheduling(fifo_priority=50, pin=True), True, {}),
     ("SCHED_FIFO, not pinned, without the Rerun bridge", Scheduling(fifo_priority=50), False, {}),
-    ("SCHED_FIFO + the generated C step (implementation: generated)", Scheduling(fifo_priority=50), True,
-     GENERATED),
-    ("SCHED_FIFO + generated C step + pinned", Scheduling(fifo_priority=50, pin=True), True, GENERATED),
-    ("SCHED_FIFO + generated C step, recorder and Rerun bridge reading every 50 ms",
-     Scheduling(fifo_priority=50, logging_wake_period_s=0.05), True, GENERATED),
-    ("every lever: SCHED_FIFO, generated C step, pinned, logging reading every 50 ms",
-     Scheduling(fifo_priority=50, pin=True, logging_wake_period_s=0.05), True, GENERATED),
+    ("SCHED_FIFO, recorder and Rerun bridge reading every 50 ms",
+     Scheduling(fifo_priority=50, logging_wake_period_s=0.05), True, {}),
+    ("every lever: SCHED_FIFO, pinned, logging reading every 50 ms",
+     Scheduling(fifo_priority=50, pin=True, logging_wake_period_s=0.05), True, {}),
 ]
 
 
@@ -540,7 +536,7 @@ def soak_scheduling(args) -> tuple[Scheduling, dict]:
     """The soak's scheduling and MPC parameters from the command line (the levers to hold)."""
     scheduling = Scheduling(fifo_priority=args.fifo_priority, pin=args.pin_cpus,
                             logging_wake_period_s=args.logging_wake_period)
-    return scheduling, ({"implementation": args.mpc_implementation} if args.mpc_implementation else {})
+    return scheduling, {}
 
 
 def bench_soak(args, out_dir: Path) -> int:
@@ -701,15 +697,13 @@ def main() -> int:
     parser.add_argument("--soak-duration", type=float, default=600.0, help="soak flight [s]")
     parser.add_argument("--failsafe", action="store_true", help="the failsafe latency instead")
     parser.add_argument("--levers", action="store_true",
-                        help="the scheduling levers (niceness, SCHED_FIFO, CPU pinning, Rerun off, generated step, "
+                        help="the scheduling levers (niceness, SCHED_FIFO, CPU pinning, Rerun off, "
                              "batched logging) instead, MPC")
     parser.add_argument("--fifo-priority", type=int, default=0,
                         help="soak: simulator (P + 1) and controller (P) under SCHED_FIFO; 0: off")
     parser.add_argument("--pin-cpus", action="store_true", help="soak: the control path on the last CPU")
     parser.add_argument("--logging-wake-period", type=float, default=0.0,
                         help="soak: the recorder and the Rerun bridge read in batches every this many s; 0: off")
-    parser.add_argument("--mpc-implementation", choices=["python", "generated"],
-                        help="soak: the MPC law's implementation (default: the node's)")
     parser.add_argument("--failsafe-rounds", type=int, default=4, help="simulator/controller pairs started")
     parser.add_argument("--failsafe-stops", type=int, default=5, help="simulator stops per pair")
     parser.add_argument("--floor-duration", type=float, default=30.0, help="the bare-loop probe [s]")

@@ -10,7 +10,7 @@ family of the paper's QPKWIK), ProxQP (proxsuite) and Clarabel. Log-log plot of 
 Part 2, the MPC's own QPs (8 x 87 and 8 x 343), logged from closed loops on the nonlinear
 simulator (nominal, wind, battery): median/p99/max time and iterations per solver, warm-started
 in sequence where the solver can; GPAD cold vs warm, double vs float, with the MPC's solver
-settings (sixton_mpc.controller.SolverSettings), with every speed-up switch (scaling, merging,
+settings (sixton_mpc.design.SolverSettings), with every speed-up switch (scaling, merging,
 Jacobi, restart) and with none; then GPAD's iterations with each switch off alone and on alone
 (which ones pay off on these QPs); and GPAD's certified iteration bound over the MPC's operating
 envelope beside the measured worst case. GPAD's C-level numbers come from the pure C
@@ -40,7 +40,8 @@ REPO = Path(__file__).resolve().parents[1]
 GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_mpc" / "gpad"
 from c_peers import DAQP_VERSION, PeerError, build_peers  # noqa: E402  (scripts/c_peers.py)
 from sixton_core import jsonio  # noqa: E402
-from sixton_mpc.controller import MpcController, SolverSettings  # noqa: E402
+from sixton_mpc.controller import MpcController  # noqa: E402
+from sixton_mpc.design import SolverSettings  # noqa: E402
 from sixton_mpc.formulation import MpcSettings  # noqa: E402
 from sixton_mpc.qp_data import mpc_closed_loop_qps, paper_random_qp  # noqa: E402
 

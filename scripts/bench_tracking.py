@@ -32,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
 from sixton_core import jsonio
-from sixton_mpc.controller import FLIGHT_SETTINGS
+from sixton_mpc.design import FLIGHT_SETTINGS
 
 CHANNELS = ("roll", "pitch", "yaw")
 START_S = 5.0                 # the programs start at 5 m from here; the figures count from here

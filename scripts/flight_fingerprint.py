@@ -6,8 +6,8 @@ command array, for "every flight figure bit-identical before and after" a restru
   ... restructure, rebuild (scripts/setup.sh) ...
   scripts/flight_fingerprint.py | diff before.txt -      # no output: the same flights
 
-Flies the paper scenarios with both controllers, the seam and the low-voltage descent, and
-the paper and wind scenarios with the generated C step (implementation: generated).
+Flies the paper scenarios with both controllers, the seam, the low-voltage descent, the tilt
+envelope and the paper profile.
 """
 from __future__ import annotations
 
@@ -25,9 +25,7 @@ from orchestration import scenario as scenarios
 PAPER = ("nominal", "wind", "battery", "aggressive_wind", "aggressive_battery")
 FLIGHTS = ([(f"{name}_{c}", {}) for name in PAPER for c in ("mpc", "pid")]
            + [("yaw_seam_mpc", {}), ("yaw_seam_pid", {}), ("envelope_low_voltage_descent_mpc", {}),
-              ("envelope_tilt_mpc", {}), ("nominal_mpc", {"profile": "paper"}),
-              ("wind_mpc", {"implementation": "generated"}),
-              ("aggressive_wind_mpc", {"implementation": "generated"})])
+              ("envelope_tilt_mpc", {}), ("nominal_mpc", {"profile": "paper"})])
 
 
 def fingerprint(data) -> str:

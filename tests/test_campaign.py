@@ -530,7 +530,7 @@ def test_a_reused_law_flies_each_run_as_a_new_one_does():
 
 
 def test_a_campaigns_controller_block_reaches_each_runs_controller_and_only_it():
-    c = campaigns.parse({**BASE, "mpc": {"implementation": "generated"}}, "blocks")
+    c = campaigns.parse({**BASE, "mpc": {"precision": "float"}}, "blocks")
     params = c.sample(0)
-    assert campaigns.run_scenario(c, params, "mpc", 0).mpc["implementation"] == "generated"
-    assert "implementation" not in campaigns.run_scenario(c, params, "pid", 0).pid
+    assert campaigns.run_scenario(c, params, "mpc", 0).mpc["precision"] == "float"
+    assert "precision" not in campaigns.run_scenario(c, params, "pid", 0).pid

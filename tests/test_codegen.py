@@ -1,9 +1,10 @@
-"""The generated MPC step (sixton_mpc/codegen.py, gpad/step/sixton_mpc_step.c) is the Python law:
-on every paper scenario, both profiles, the generated step fed the Python law's own closed loop
-(the same state, reference and voltage every period, each keeping its own observer, filters and
-warm start) gives the same command within 1e-9 of the rotors' half range in double and 1e-3 in
-float, with the same GPAD iteration counts and statuses; flown alone through the scenario's MPC
-parameter `implementation: generated`, it flies the same flight."""
+"""The law of the product (sixton_mpc.controller.MpcController: the generated C step,
+sixton_mpc/codegen.py, gpad/step/sixton_mpc_step.c) is its Python oracle's
+(ros_ws/src/sixton_mpc/test/python_law.py): on every paper scenario, both profiles, the C step
+fed the oracle's own closed loop (the same state, reference, plan and voltage every period, each
+keeping its own observer, filters and warm start) gives the same command within 1e-9 of the
+rotors' half range in double and 1e-3 in float, with the same GPAD iteration counts and statuses;
+flown alone, it flies the oracle's flight."""
 import math
 import sys
 
@@ -12,6 +13,7 @@ import pytest
 from testenv import REPO
 
 sys.path.insert(0, str(REPO / "scripts"))
+sys.path.insert(0, str(REPO / "ros_ws" / "src" / "sixton_mpc" / "test"))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
 
@@ -36,17 +38,18 @@ class Shadow:
         return a
 
 
-def generated_twin(law):
-    from sixton_mpc.codegen import GeneratedMpcController
+def python_twin(law):
+    """The oracle of a product law: the same design, the Python step."""
+    from python_law import PythonMpcLaw
 
-    return GeneratedMpcController(law._vehicle, law.settings, law.solver_settings, law.observer_settings,
-                                  failsafe_mv_scale=0.97, envelope=law.envelope)
+    return PythonMpcLaw(law._vehicle, law.settings, law.solver_settings, law.observer_settings,
+                        failsafe_mv_scale=0.97, envelope=law.envelope)
 
 
 def shadow_flight(name: str, overrides: dict) -> list[tuple]:
     scenario = scenarios.load(name)
     law = inprocess.build_law(scenario, inprocess_vehicle(), overrides)
-    shadow = Shadow(law, generated_twin(law))
+    shadow = Shadow(python_twin(law), law)
     inprocess.fly(scenario, vehicle=inprocess_vehicle(), law=shadow)
     return shadow.rows
 
@@ -90,28 +93,28 @@ def test_a_generated_step_of_another_configuration_is_told_apart():
     # the comparison can fail: a step generated with one state weight changed differs
     from sixton_mpc.parameters import build_controller
 
-    law = build_controller(inprocess_vehicle(), {})
-    other = generated_twin(build_controller(inprocess_vehicle(), {"state_weights": [10, 0.2, 10, 0.6, 20, 1, 2, 1.1]}))
+    law = python_twin(build_controller(inprocess_vehicle(), {}))
+    other = build_controller(inprocess_vehicle(), {"state_weights": [10, 0.2, 10, 0.6, 20, 1, 2, 1.1]})
     shadow = Shadow(law, other)
     inprocess.fly(scenarios.load("nominal_mpc"), vehicle=inprocess_vehicle(), law=shadow)
     assert max(row[0] for row in shadow.rows) > 1e-6
 
 
-def test_the_scenario_parameter_flies_the_generated_step_to_the_same_flight():
+def test_the_product_law_flies_the_oracles_flight():
     scenario = scenarios.load("wind_mpc")
-    python = inprocess.fly(scenario)
-    generated_law = inprocess.build_law(scenario, inprocess_vehicle(), {"implementation": "generated"})
-    assert type(generated_law).__name__ == "GeneratedMpcController"
-    generated = inprocess.fly(scenario, law=generated_law)
+    product_law = inprocess.build_law(scenario, inprocess_vehicle())
+    assert type(product_law).__name__ == "MpcController"
+    product = inprocess.fly(scenario, law=product_law)
+    oracle = inprocess.fly(scenario, law=python_twin(product_law))
     for key in ("roll", "pitch", "yaw", "altitude"):
-        assert np.max(np.abs(python.state[key] - generated.state[key])) < 1e-9, key
+        assert np.max(np.abs(oracle.state[key] - product.state[key])) < 1e-9, key
 
 
 def test_failsafe_and_standby_tracking_match():
     from sixton_mpc.parameters import build_controller
 
-    law = build_controller(inprocess_vehicle(), {})
-    twin = generated_twin(law)
+    twin = build_controller(inprocess_vehicle(), {})
+    law = python_twin(twin)
     x = np.array([0.02, 0.0, -0.01, 0.0, 0.1, 0.0, 1.0, 0.0])
     r = np.array([0.1, 0.0, 0.0, 0.0, 0.2, 0.0, 2.0, 0.0])
     for bad, reason in ((0, "state has NaN/inf"), (1, "reference has NaN/inf")):
@@ -148,11 +151,11 @@ def test_failsafe_and_standby_tracking_match():
     assert a.iterations == b.iterations
 
 
-def test_implementation_is_validated():
+def test_the_law_solves_with_gpad():
     from sixton_mpc.formulation import MpcConfigError
     from sixton_mpc.parameters import build_controller
 
+    with pytest.raises(MpcConfigError, match="parameter 'solver'.*GPAD"):
+        build_controller(inprocess_vehicle(), {"solver": "osqp"})
     with pytest.raises(MpcConfigError, match="implementation"):
-        build_controller(inprocess_vehicle(), {"implementation": "rust"})
-    with pytest.raises(MpcConfigError, match="implementation"):
-        build_controller(inprocess_vehicle(), {"implementation": "generated", "solver": "osqp"})
+        build_controller(inprocess_vehicle(), {"implementation": "generated"})   # one law: no such parameter

@@ -31,8 +31,8 @@ def test_motor_command_rotor_geometry_matches_the_model():
 
 
 def test_solver_status_codes_are_the_message_constants():
-    from sixton_mpc import controller
+    from sixton_core import control_result
     from sixton_msgs.msg import ControllerStatus
 
     for name in ("SOLVER_NONE", "SOLVER_SOLVED", "SOLVER_MAX_ITERATIONS", "SOLVER_INFEASIBLE", "SOLVER_INVALID_INPUT"):
-        assert getattr(controller, name) == getattr(ControllerStatus, name), name
+        assert getattr(control_result, name) == getattr(ControllerStatus, name), name

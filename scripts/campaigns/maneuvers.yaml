@@ -14,9 +14,6 @@ seed: 4
 holdout_seed: 104
 duration_s: 30.0
 program: {}            # every ProgramSettings default (programs.py)
-# the MPC flies its generated C step: the flight artifact, the same law as the node's default
-# Python step (tests/test_codegen.py checks they agree), which flies a run in process faster
-mpc: {implementation: generated}
 parameters:
   vehicle.mass_scale: {uniform: [0.9, 1.1]}
   vehicle.inertia_scale: {uniform: [0.9, 1.1]}

@@ -22,7 +22,7 @@ A campaign file (YAML, validated: a wrong key or distribution is an error naming
       sensors.altitude_noise_m:     {choice: [0.0, 0.01]}
       loop.command_delay_steps:     {grid: [0, 1, 2, 3]}
       setpoint.tilt_rad:            {uniform: [0.1, 1.0]}       # roll = +tilt, pitch = -tilt
-    mpc: {implementation: generated}  # optional: node parameters over the scenarios' mpc: / pid: blocks
+    mpc: {precision: float}           # optional: node parameters over the scenarios' mpc: / pid: blocks
 
     program: {...}                    # optional: each run flies a sampled set-point program (programs.py)
 

@@ -1,41 +1,34 @@
-"""The flight artifact (no ROS): one configured MpcController written out as a freestanding C99
-step, built, and run from Python.
+"""The flight artifact (no ROS): one configured MpcDesign written out as a freestanding C99 step,
+and built.
 
 ``generate(controller, out_dir)`` writes the step's sources: ``sixton_mpc_config.h`` (sizes),
 ``sixton_mpc_data.h`` (every matrix, the observer gain, scaling, limits and GPAD's settings and
 certificate as ``static const`` data, each number as a C99 hexadecimal literal: the exact double
 the Python law holds) beside the hand-written ``sixton_mpc_step.[ch]`` and GPAD's core, copied from
 this package's ``csrc`` (setup.py installs them). ``build_library`` compiles them into a shared
-library (cached by content); ``GeneratedStep`` calls it through ctypes; ``GeneratedMpcController``
-is an MpcController whose ``step`` is the generated one (the MPC parameter
-``implementation: generated``). scripts/bench_codegen.py builds the same sources for the paper's
+library (cached by content), which the product's law (controller.MpcController) calls through
+ctypes every period. scripts/bench_codegen.py builds the same sources for the paper's
 Cortex-A8 and counts their instructions under qemu.
 """
 from __future__ import annotations
 
-import ctypes
 import hashlib
 import math
 import os
 import shutil
 import subprocess
-import time
-import types
 from pathlib import Path
 
 import numpy as np
-from sixton_core.control_result import SOLVER_INVALID_INPUT, ControlResult
 
 from . import _gpad_double
-from .controller import GPAD_STATUS, TILT_FLOOR_RAD, MpcController
+from .design import TILT_FLOOR_RAD, MpcDesign
 from .formulation import BRAKING_HEIGHT_FLOOR_M, N_U, N_X
 
 CSRC = Path(__file__).resolve().parent / "csrc"
 STEP_SOURCES = ("sixton_mpc_step.c", "sixton_mpc_step.h", "gpad.c", "gpad.h", "gpad_config.h")
 REPLAY_SOURCE = "step_replay.c"   # the replay driver, beside the step in a generated bundle
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
-FAILSAFE_REASONS = {1: "state has NaN/inf", 2: "reference has NaN/inf", 3: "QP infeasible", 4: "solver failed",
-                    5: "reference plan has NaN/inf"}
 
 
 class CodegenError(RuntimeError):
@@ -80,7 +73,7 @@ def _gpad_settings_macro(settings: dict) -> str:
     return "#define SMPC_GPAD_SETTINGS(s) do { " + " ".join(fields) + " } while (0)\n"
 
 
-def step_data(controller: MpcController) -> tuple[str, str]:
+def step_data(controller: MpcDesign) -> tuple[str, str]:
     """(sixton_mpc_config.h, sixton_mpc_data.h) of ``controller`` as text."""
     if controller.solver_settings.solver != "gpad":
         raise CodegenError("the generated step solves with GPAD: set solver: gpad")
@@ -207,7 +200,7 @@ clean:
 """
 
 
-def generate(controller: MpcController, out_dir: str | Path) -> Path:
+def generate(controller: MpcDesign, out_dir: str | Path) -> Path:
     """Write the step of ``controller``, the sources it needs, the replay driver and a Makefile
     into ``out_dir``; returns it."""
     return _write_bundle(Path(out_dir), *step_data(controller), controller.solver_settings.precision)
@@ -233,7 +226,7 @@ def _cache_root() -> Path:
     return Path(base)
 
 
-def build_library(controller: MpcController, cc: str = "cc") -> Path:
+def build_library(controller: MpcDesign, cc: str = "cc") -> Path:
     """The generated step of ``controller`` as a shared library in GPAD's precision, built once
     per content (sources + flags) in the cache directory ($SIXTON_CODEGEN_CACHE, else
     ~/.cache/sixton/codegen)."""
@@ -265,126 +258,3 @@ def build_library(controller: MpcController, cc: str = "cc") -> Path:
     return library
 
 
-class StepInfo(ctypes.Structure):
-    """sixton_mpc_info of sixton_mpc_step.h."""
-
-    _fields_ = [("failsafe", ctypes.c_int), ("solver_status", ctypes.c_int), ("iterations", ctypes.c_int),
-                ("polish_steps", ctypes.c_int), ("saturated", ctypes.c_int), ("gap", ctypes.c_double),
-                ("cost", ctypes.c_double), ("violation", ctypes.c_double), ("slack_stage", ctypes.c_double),
-                ("slack_terminal", ctypes.c_double), ("disturbance", ctypes.c_double * 4),
-                ("state_used", ctypes.c_double * N_X), ("reference_used", ctypes.c_double * N_X)]
-
-
-_DOUBLES = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
-
-
-class GeneratedStep:
-    """One context of a built step library: ``step(x, r, voltage_v)`` -> (mv, StepInfo)."""
-
-    def __init__(self, library: str | Path, n_var: int, n_con: int, precision: str):
-        self._lib = lib = ctypes.CDLL(str(library))
-        lib.sixton_mpc_context_size.restype = ctypes.c_size_t
-        lib.sixton_mpc_init.argtypes = [ctypes.c_void_p]
-        lib.sixton_mpc_step.argtypes = [ctypes.c_void_p, _DOUBLES, _DOUBLES, ctypes.c_double, _DOUBLES,
-                                        ctypes.POINTER(StepInfo)]
-        lib.sixton_mpc_step_planned.argtypes = [ctypes.c_void_p, _DOUBLES, _DOUBLES, ctypes.c_double, ctypes.c_void_p,
-                                                ctypes.c_void_p, ctypes.c_int, _DOUBLES, ctypes.POINTER(StepInfo)]
-        lib.sixton_mpc_track.argtypes = [ctypes.c_void_p, _DOUBLES]
-        lib.sixton_mpc_reset.argtypes = [ctypes.c_void_p]
-        real = ctypes.c_double if precision == "double" else ctypes.c_float
-        for name in ("sixton_mpc_last_c", "sixton_mpc_last_b"):
-            getattr(lib, name).argtypes = [ctypes.c_void_p]
-            getattr(lib, name).restype = ctypes.POINTER(real)
-        size = lib.sixton_mpc_context_size()
-        self._buffer = ctypes.create_string_buffer(size + 64)
-        self._ctx = ctypes.c_void_p((ctypes.addressof(self._buffer) + 63) // 64 * 64)  # 64-byte aligned
-        err = lib.sixton_mpc_init(self._ctx)
-        if err != 0:
-            raise CodegenError(f"sixton_mpc_init of {library} failed with GPAD error {err}")
-        self.n_var, self.n_con = n_var, n_con
-        self.info = StepInfo()
-        self._mv = np.zeros(N_U)
-
-    def step(self, x: np.ndarray, r: np.ndarray, voltage_v: float, plan=None) -> tuple[np.ndarray, StepInfo]:
-        """plan: None, or (values, rates), each C-contiguous float64 (M, 4) (sixton_mpc_step_planned)."""
-        if plan is None:
-            err = self._lib.sixton_mpc_step(self._ctx, x, r, voltage_v, self._mv, ctypes.byref(self.info))
-        else:
-            values, rates = plan
-            err = self._lib.sixton_mpc_step_planned(self._ctx, x, r, voltage_v, values.ctypes.data, rates.ctypes.data,
-                                                    len(values), self._mv, ctypes.byref(self.info))
-        if err != 0:
-            raise CodegenError(f"sixton_mpc_step failed with GPAD error {err}")
-        return self._mv.copy(), self.info
-
-    def track(self, mv: np.ndarray) -> None:
-        self._lib.sixton_mpc_track(self._ctx, np.ascontiguousarray(mv, dtype=float))
-
-    def reset(self) -> None:
-        self._lib.sixton_mpc_reset(self._ctx)
-
-    def last_qp(self) -> tuple[np.ndarray, np.ndarray]:
-        """(c, b) the last step gave GPAD, in its precision (copies)."""
-        c = np.ctypeslib.as_array(self._lib.sixton_mpc_last_c(self._ctx), shape=(self.n_var,))
-        b = np.ctypeslib.as_array(self._lib.sixton_mpc_last_b(self._ctx), shape=(self.n_con,))
-        return c.copy(), b.copy()
-
-
-class GeneratedMpcController(MpcController):
-    """An MpcController whose every step runs the generated C step (``implementation:
-    generated``); configuration, certificate and reporting as the Python law's."""
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self.library = build_library(self)   # step_data refuses a law that does not solve with GPAD
-        self._step = GeneratedStep(self.library, self.qp.n_var, self.qp.n_con, self.solver_settings.precision)
-
-    def reset(self) -> None:
-        super().reset()
-        if getattr(self, "_step", None) is not None:
-            self._step.reset()
-
-    def track(self, mv) -> None:
-        super().track(mv)
-        self._step.track(np.asarray(mv, dtype=float))   # sixton_mpc_track clips to the hard limits
-
-    def step(self, x, r, battery_voltage_v: float | None = None, plan=None) -> ControlResult:
-        x = np.ascontiguousarray(x, dtype=float)
-        r = np.ascontiguousarray(r, dtype=float)
-        voltage = math.nan if battery_voltage_v is None else float(battery_voltage_v)
-        if plan is not None and self.settings.tilt_preview:
-            self._checked_plan(plan)   # the shape (a ValueError naming it); NaN/inf: the step's failsafe
-            plan = tuple(np.ascontiguousarray(p, dtype=float) for p in plan)
-        else:
-            plan = None
-        t0 = time.perf_counter()
-        mv, info = self._step.step(x, r, voltage, plan)
-        elapsed = time.perf_counter() - t0
-        status = GPAD_STATUS.get(info.solver_status, SOLVER_INVALID_INPUT)
-        if self.on_solve is not None and info.solver_status != 0:
-            c, b = self._step.last_qp()
-            self.on_solve(c, b, None, types.SimpleNamespace(status=info.solver_status, iterations=info.iterations,
-                                                            polish_steps=info.polish_steps, gap=info.gap))
-        if info.failsafe:
-            result = super().failsafe(FAILSAFE_REASONS.get(info.failsafe, "solver failed"))
-            if info.solver_status != 0:
-                result.solver_status, result.iterations = status, int(info.iterations)
-                result.polish_steps = int(info.polish_steps)
-            return result
-        self.u_prev = self.model.normalised_from_mv(mv)
-        d = np.array(info.disturbance)
-        return ControlResult(mv=mv, solver_status=status, iterations=int(info.iterations),
-                             polish_steps=int(info.polish_steps), solve_time_s=elapsed,
-                             cost=info.cost, violation=info.violation, slack_stage=info.slack_stage,
-                             slack_terminal=info.slack_terminal, saturated=bool(info.saturated), disturbance=d,
-                             within_envelope=self.envelope.contains(np.array(info.state_used),
-                                                                    np.array(info.reference_used), d),
-                             suboptimality_bound=info.gap if info.gap != -1 else -1.0)
-
-
-if __name__ == "__main__":
-    # python -m sixton_mpc.codegen: the command line lives in codegen_cli (it builds the law
-    # through parameters.build_controller, which imports this module for implementation: generated)
-    from sixton_mpc.codegen_cli import main
-
-    raise SystemExit(main())

@@ -1,666 +1,155 @@
-"""The MPC control law around the condensed QP (no ROS): disturbance observer, per-step c and b,
-the solver call (GPAD in C, or OSQP as the reference), and the failsafe rules.
-
-Offset-free tracking: the wind gust and the battery drop are not in the model. A steady-state
-Kalman filter on the model augmented with four constant acceleration disturbances
-d = [roll, pitch, yaw, vertical] estimates them from the measured state; the prediction then
-carries E d, so the MPC settles on the reference instead of an offset.
+"""The MPC law (no ROS): the generated C step of a configured design (design.MpcDesign,
+codegen.py, gpad/step/sixton_mpc_step.c) run through ctypes every period. One implementation of
+the law in the product; its Python twin, the test oracle, is test/python_law.py.
 """
 from __future__ import annotations
 
+import ctypes
 import math
-from dataclasses import dataclass
+import time
+import types
+from pathlib import Path
 
 import numpy as np
-from scipy.linalg import solve_discrete_are
-from sixton_core.angles import unwrap_near, wrap_angle
-from sixton_core.control_result import (
-    SOLVER_INFEASIBLE,
-    SOLVER_INVALID_INPUT,
-    SOLVER_MAX_ITERATIONS,
-    SOLVER_NONE,
-    SOLVER_SOLVED,
-    SOLVER_SOLVED_INACCURATE,
-    ControlResult,
-)
-from sixton_core.reference_shaper import second_order_plan, second_order_step
+from sixton_core.control_result import SOLVER_INVALID_INPUT, ControlResult
 
-from . import gpad
-from .certification import OperatingEnvelope, certify_solver
-from .formulation import (
-    N_U,
-    N_X,
-    CondensedQP,
-    MpcConfigError,
-    MpcSettings,
-    body_rates,
-    braking_cos_min,
-    condense,
-    descent_bound_shift,
-    descent_brake_accel,
-    lag_prediction,
-    lift_limited_tilt,
-    prediction_model,
-    rigid_body_terms,
-)
+from .codegen import CodegenError, build_library
+from .design import GPAD_STATUS, MpcDesign
+from .formulation import N_U, N_X, MpcConfigError
+
+FAILSAFE_REASONS = {1: "state has NaN/inf", 2: "reference has NaN/inf", 3: "QP infeasible", 4: "solver failed",
+                    5: "reference plan has NaN/inf"}
 
 
-@dataclass(frozen=True)
-class SolverSettings:
-    """QP solver choice and tolerances."""
+class StepInfo(ctypes.Structure):
+    """sixton_mpc_info of sixton_mpc_step.h."""
 
-    solver: str = "gpad"            # "gpad" | "osqp"
-    precision: str = "double"       # GPAD build: "double" | "float"
-    eps: float = 1e-3               # eps_g = eps_v (GPAD), eps_abs = eps_rel (OSQP)
-    max_iter: int = 2000
-    warm_start: bool = True
-    # Off in the paper profile (the C core's defaults keep them on): the decision variables are
-    # already normalised MVs (formulation.py), and with rows scaled and merged variable scaling
-    # only adds iterations on the paper's QPs (scripts/bench_solvers.py measures each switch).
-    scale_variables: bool = False
-    scale_rows: bool = True
-    remove_duplicates: bool = True
-    # Off for the MPC too: with duplicate rows merged, they raise GPAD's warm-started p99 on the
-    # closed-loop QPs (scripts/bench_solvers.py).
-    jacobi: bool = False
-    adaptive_restart: bool = False
-    # GPAD's exact finish: the QP on the rows the duals hold active, solved directly and kept
-    # only if the exact certificate holds; GPAD's median and p99 solve times fall below 2x
-    # DAQP's in C with it (scripts/bench_solvers.py, "GPAD against DAQP in C").
-    polish: bool = True
-    # "python": this module's step; "generated": the same law as generated C (codegen.py), the
-    # flight artifact, run through ctypes (tests/test_codegen.py checks they agree)
-    implementation: str = "python"
-
-    def validate(self) -> None:
-        if self.solver not in ("gpad", "osqp"):
-            raise MpcConfigError(f"solver must be 'gpad' or 'osqp', got {self.solver!r}")
-        if self.implementation not in ("python", "generated"):
-            raise MpcConfigError(f"implementation must be 'python' or 'generated', got {self.implementation!r}")
-        if self.implementation == "generated" and self.solver != "gpad":
-            raise MpcConfigError("implementation 'generated' solves with GPAD: set solver to 'gpad'")
-        if self.precision not in ("double", "float"):
-            raise MpcConfigError(f"precision must be 'double' or 'float', got {self.precision!r}")
-        if not (math.isfinite(self.eps) and 0 < self.eps < 1):
-            raise MpcConfigError(f"eps must be in (0, 1), got {self.eps!r}")
-        if not (isinstance(self.max_iter, int) and self.max_iter >= 1):
-            raise MpcConfigError(f"max_iter must be an int >= 1, got {self.max_iter!r}")
+    _fields_ = [("failsafe", ctypes.c_int), ("solver_status", ctypes.c_int), ("iterations", ctypes.c_int),
+                ("polish_steps", ctypes.c_int), ("saturated", ctypes.c_int), ("gap", ctypes.c_double),
+                ("cost", ctypes.c_double), ("violation", ctypes.c_double), ("slack_stage", ctypes.c_double),
+                ("slack_terminal", ctypes.c_double), ("disturbance", ctypes.c_double * 4),
+                ("state_used", ctypes.c_double * N_X), ("reference_used", ctypes.c_double * N_X)]
 
 
-@dataclass(frozen=True)
-class ObserverSettings:
-    """Disturbance observer tuning: random-walk std of d per step vs measurement noise std."""
-
-    enabled: bool = True
-    disturbance_std: tuple = (0.5, 0.5, 0.5, 0.5)    # per step [rad/s^2 or m/s^2]
-    measurement_std: float = 0.01                     # per state [rad, rad/s, m, m/s]
-    # predict with the thrust the rotors deliver, not the one commanded: each rotor's speed follows
-    # its command with the vehicle's motor time constant (motor_lag_weights). Off, the observer
-    # reads the lag of every fast command change as a disturbance and the prediction carries it
-    motor_lag: bool = False
+_DOUBLES = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 
 
-def motor_lag_weights(time_constant_s: float, sample_time_s: float) -> tuple[float, float, float]:
-    """(a, w1, w2) of a rotor speed s that follows a held command c with the time constant tau
-    (the simulator's and the ESC's first-order lag, on the speed): over one period Ts from s0,
-    s(Ts) = c + a (s0 - c), and the period's mean of s^2 (the thrust) is c^2 + 2 w1 c e + w2 e^2
-    with e = s0 - c. Dimensionless; speeds in any one unit (sqrt of MV here)."""
-    a = math.exp(-sample_time_s / time_constant_s)
-    return a, time_constant_s / sample_time_s * (1 - a), time_constant_s / (2 * sample_time_s) * (1 - a * a)
+class GeneratedStep:
+    """One context of a built step library: ``step(x, r, voltage_v)`` -> (mv, StepInfo)."""
 
+    def __init__(self, library: str | Path, n_var: int, n_con: int, precision: str):
+        self._lib = lib = ctypes.CDLL(str(library))
+        lib.sixton_mpc_context_size.restype = ctypes.c_size_t
+        lib.sixton_mpc_init.argtypes = [ctypes.c_void_p]
+        lib.sixton_mpc_step.argtypes = [ctypes.c_void_p, _DOUBLES, _DOUBLES, ctypes.c_double, _DOUBLES,
+                                        ctypes.POINTER(StepInfo)]
+        lib.sixton_mpc_step_planned.argtypes = [ctypes.c_void_p, _DOUBLES, _DOUBLES, ctypes.c_double, ctypes.c_void_p,
+                                                ctypes.c_void_p, ctypes.c_int, _DOUBLES, ctypes.POINTER(StepInfo)]
+        lib.sixton_mpc_track.argtypes = [ctypes.c_void_p, _DOUBLES]
+        lib.sixton_mpc_reset.argtypes = [ctypes.c_void_p]
+        real = ctypes.c_double if precision == "double" else ctypes.c_float
+        for name in ("sixton_mpc_last_c", "sixton_mpc_last_b"):
+            getattr(lib, name).argtypes = [ctypes.c_void_p]
+            getattr(lib, name).restype = ctypes.POINTER(real)
+        size = lib.sixton_mpc_context_size()
+        self._buffer = ctypes.create_string_buffer(size + 64)
+        self._ctx = ctypes.c_void_p((ctypes.addressof(self._buffer) + 63) // 64 * 64)  # 64-byte aligned
+        err = lib.sixton_mpc_init(self._ctx)
+        if err != 0:
+            raise CodegenError(f"sixton_mpc_init of {library} failed with GPAD error {err}")
+        self.n_var, self.n_con = n_var, n_con
+        self.info = StepInfo()
+        self._mv = np.zeros(N_U)
 
-# The two named profiles (README, "MPC profiles"; scripts/bench_flight.py measures each change).
-# paper: eqs. 3-6 with the paper's N, Nu, Ncy, weights and limits (and our documented input
-# weights), kept for fidelity. flight: the node's default; the same condensed QP solved by GPAD,
-# grown the way MPC practice does:
-FLIGHT_SETTINGS = MpcSettings(
-    # two moves: the first held 50 ms, the second for the rest of the horizon (move blocking), each
-    # within the rotors' hard limits. One move for 0.2 s cannot both start and brake a tilt; a
-    # 10 ms first move multiplies GPAD's worst step (scripts/bench_flight.py --ablation, "control
-    # horizon 1" and the iteration columns)
-    control_horizon=2,
-    move_block_steps=5,
-    # the infinite-horizon cost-to-go after x(N): without it the 0.2 s horizon does not see the
-    # overshoot it causes
-    terminal_cost="lqr",
-    # the shaper's reference stops at the set-point: extrapolating its rate over 0.2 s aims past it
-    reference_extrapolation=False,
-    # body rates as the rate states, the rest of the rigid-body kinematics as eq. 4's f: a yaw turn
-    # while tilted moves roll and pitch, pitching while rolled moves the heading
-    kinematics="body",
-    # priority under saturation: the climb may take only part of the rotors' range, the rest stays
-    # for roll and pitch (a climb with every rotor at its upper limit cannot tilt). No yaw rows:
-    # the rotors' yaw authority is below any useful limit one way (condense refuses a limit that
-    # cannot bind and names the authorities), and a row that binds costs the yaw turn its braking
-    # (scripts/bench_flight.py --ablation, "without acceleration rows"; issue #13's notes)
-    acceleration_limits=(0.0, 0.0, 0.0, 3.5),
-    # target calculation: the altitude aimed at is at most 6 m away (a long climb while tilted
-    # otherwise holds the collective at its limit until the vehicle rolls over: the envelope_climb
-    # scenario, scripts/bench_flight.py)
-    altitude_error_limit_m=6.0,
-    # the heading followed within what the drag torques can brake inside the horizon [rad/s,
-    # rad/s^2]; faster limits overshoot the yaw target (scripts/bench_flight.py's yaw figures);
-    # faster accelerations put random programs' yaw behind the PID's (scripts/bench_tracking.py's
-    # yaw-limiter candidates)
-    yaw_reference_limits=(0.96, 1.5),
-    # the limiter's plan over the horizon as the stage references (its braking seen in time), and
-    # its heading kept within 0.1 rad of the vehicle's: while the rotors are busy with lift and
-    # tilt the limiter waits instead of running ahead and having the vehicle catch up at a rate it
-    # cannot brake (scripts/bench_flight.py --ablation, "without yaw lead limit")
-    yaw_preview=True,
-    yaw_reference_lead_rad=0.1,
-    # and the roll and pitch the plan's yaw rate moves through W(eta) as the turn speeds up: the
-    # QP otherwise holds the present angle drift over the horizon and the roll settles late in a
-    # turn (scripts/bench_flight.py --ablation, "without the yaw plan's drift")
-    yaw_preview_drift=True,
-    # the QP starts from the state two periods ahead (the last command held): the rotors' 20 ms
-    # lag as dead time: it buys periods of command delay on slower motors (scripts/campaigns/
-    # delay_sweep.yaml, scripts/bench_margins.py) for a slightly slower large roll
-    # (scripts/bench_flight.py --ablation, "without lag compensation")
-    lag_compensation_steps=2,
-    # weights found by scripts/tune_flight.py on scripts/bench_flight.py's targets (the altitude
-    # error otherwise dominates the cost at take-off; pitch moves the heavier arm B), re-tuned
-    # once the second move had its hard rotor rows (with a feasible second move the old ones
-    # overshot pitch); with the shaper's plan (tilt_preview) the roll and pitch rate weights
-    # 1.15x the tuned ones: the rate references then agree with the angles', and the rate weight
-    # damps the stop at a ramp's end under command delay (chosen with the preview, below;
-    # scripts/bench_tracking.py's candidates)
-    state_weights=(14.0, 1.495, 10.0, 1.0465, 15.0, 1.5, 1.5, 0.5),
-    input_rate_weight=0.5,
-    # landed phase: below 0.12 m (2 cm above the ground's reading) level tilt references, the
-    # observer held and the heading held where the vehicle points (the gear's friction holds it;
-    # a yaw demand there takes the lift: heavier vehicles of the robustness campaign never lifted
-    # off, scripts/bench_campaign.py); after lift-off the tilt references return at 3 rad/s (a
-    # faster return takes the reference rates out of the certified operating envelope,
-    # certification.py; tests/test_scenarios.py checks every step is inside it)
-    takeoff_altitude_m=0.12,
-    takeoff_hold_heading=True,
-    takeoff_tilt_rate_radps=3.0,
-    # the shaper's plan (FlightReference's plan_*) as the roll and pitch stage references, read
-    # 60 ms ahead (a feedforward: the delay margin stays): the QP sees a ramp go on and stop, where
-    # one reference held over the horizon lagged every airborne ramp (issue #32). Without a plan
-    # the lead along r_dot. Chosen on scripts/bench_tracking.py's seed 1 programs by its stated
-    # rule, judged on seeds 2 and 3 and the maneuvers campaign's held-out seed (docs/results.md);
-    # its cost on the 0.5 rad paper cases' yaw is in scripts/bench_flight.py's KNOWN_GAPS
-    tilt_preview=True,
-    tilt_reference_lead_s=0.06,
-    soft_stages="spread",             # the soft rows see the whole horizon, not its first 50 ms
-    # the feasible target holds the soft limits in steady state, so the slacks need neither an
-    # exact penalty nor the paper's rho = 1e4, which multiply GPAD's p99 on the stress scenarios
-    # (scripts/bench_flight.py's iteration columns)
-    rho_stage=1e3,
-    min_altitude_m=0.1,               # the ground, in the altitude sensor's convention
-    # keep tilting within what the rotors still lift with 15 % to spare on an 11.0 V battery (the
-    # envelope sweep's lowest: certified at a higher voltage, a large tilt on 11 V sank to the
-    # ground; scripts/bench_envelope.py)
-    thrust_margin=0.15,
-    design_voltage_v=11.0,
-    feasible_target=True,             # and aim at that tilt, not beyond it
-    descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
-    # lift first: the sink rate also within sqrt(2 a h), the speed that braking at a stops from at the
-    # ground, a half of the deceleration full thrust gives at the voltage and reference tilt (at the
-    # lift-limited tilt the thrust margin's 0.15 g; the other half for the motors' lag and the
-    # observer); and those rows on their own slack, whose weight rho_terminal is 10x rho_stage: the
-    # QP gives up yaw and tilt before the braking curve (a low battery descent while tilted and yawing
-    # otherwise met the ground, issue #32)
-    descent_brake_share=0.5,
-    descent_slack="own",
-    descent_floor_band_m=0.05,
-    tilt_yields_to_braking=True,
-)
-# the observer predicts with the rotors' lag (motor_lag): without it the roll disturbance
-# estimate swings while a large tilt starts and brakes, the prediction carries that after the lag
-# is over and the roll stalls short of its band (scripts/bench_flight.py --ablation, "without the
-# observer's rotor model"; tests/test_flight_quality.py). Its vertical disturbance random walk is
-# 20x the paper profile's: the wind gust's altitude error near the paper profile's (with the lag
-# modelled the observer no longer takes the collective's lag for a disturbance, which had sped its
-# response: --ablation's "16x" rows); a larger walk makes the altitude loop the first to lose
-# stability under command delay (scripts/bench_margins.py, --ablation's "32x" row)
-FLIGHT_OBSERVER = ObserverSettings(disturbance_std=(0.5, 0.5, 0.5, 10.0), motor_lag=True)
-PROFILES = {"paper": (MpcSettings(), SolverSettings(), ObserverSettings()),
-            # variable scaling on: with the flight profile's rows it lowers GPAD's p99 on the stress
-            # scenarios (scripts/bench_flight.py's iteration columns)
-            "flight": (FLIGHT_SETTINGS, SolverSettings(scale_variables=True), FLIGHT_OBSERVER)}
-
-
-class _OsqpSolver:
-    """OSQP on the same QP (the reference solver of the design), warm-started and updated."""
-
-    def __init__(self, qp: CondensedQP, s: SolverSettings):
-        import osqp
-        from scipy import sparse
-
-        self._solver = osqp.OSQP()
-        self._l = np.full(qp.n_con, -np.inf)
-        self._solver.setup(P=sparse.csc_matrix(np.triu(qp.H)), q=np.zeros(qp.n_var), A=sparse.csc_matrix(qp.G),
-                           l=self._l, u=np.ones(qp.n_con), eps_abs=s.eps, eps_rel=s.eps, max_iter=s.max_iter,
-                           warm_starting=s.warm_start, polishing=True, verbose=False)
-        self.iteration_limit = s.max_iter
-
-    def solve(self, c, b):
-        import time
-
-        self._solver.update(q=c, u=b)
-        t0 = time.perf_counter()
-        res = self._solver.solve(raise_error=False)
-        elapsed = time.perf_counter() - t0
-        status = res.info.status_val
-        names = {1: SOLVER_SOLVED, 2: SOLVER_SOLVED, -2: SOLVER_MAX_ITERATIONS, -3: SOLVER_INFEASIBLE,
-                 3: SOLVER_INFEASIBLE}
-        return res.x, names.get(status, SOLVER_INVALID_INPUT), int(res.info.iter), elapsed
-
-
-GPAD_STATUS = {gpad.SOLVED: SOLVER_SOLVED, gpad.MAX_ITERATIONS: SOLVER_MAX_ITERATIONS,
-               gpad.PRIMAL_INFEASIBLE: SOLVER_INFEASIBLE, gpad.SOLVED_INACCURATE: SOLVER_SOLVED_INACCURATE}
-TILT_FLOOR_RAD = 0.1  # a lift-limited tilt axis keeps at least this share of the budget (lift_limited_tilt)
-
-
-def lift_cos_min(vehicle, settings: MpcSettings, voltage_v: float | None = None) -> float:
-    """Smallest cos(phi) cos(theta) at which every rotor at its eq. 1 upper limit, at the battery
-    voltage (default: the design voltage), lifts (1 + thrust_margin) x the weight."""
-    voltage = settings.design_voltage_v if voltage_v is None else voltage_v
-    return (1 + settings.thrust_margin) * vehicle.mass_kg * vehicle.gravity_mps2 / vehicle.full_thrust_n(voltage)
-
-
-class MpcController:
-    """The paper's MPC: configure once (``__init__``), then ``step(x, r)`` every period."""
-
-    def __init__(self, vehicle, settings: MpcSettings, solver: SolverSettings,
-                 observer: ObserverSettings | None = None, failsafe_mv_scale: float = 0.97,
-                 envelope: OperatingEnvelope | None = None):
-        settings.validate()
-        solver.validate()
-        self.envelope = envelope or OperatingEnvelope()
-        self.envelope.validate()
-        self.settings, self.solver_settings = settings, solver
-        self.model = prediction_model(vehicle, settings.sample_time_s)
-        self.qp = condense(self.model, settings)
-        self.lag = lag_prediction(self.model, settings.lag_compensation_steps, settings.sample_time_s)
-        # the soft tilt rows and the axis each bounds (a lift-limited tilt moves their b)
-        tilt = self.qp.tilt_axis if self.qp.tilt_axis is not None else np.full(self.qp.n_con, -1)
-        self._tilt_rows = np.flatnonzero(tilt >= 0)
-        self._tilt_row_axis = tilt[self._tilt_rows]
-        self._vehicle = vehicle
-        self._cos_min = lift_cos_min(vehicle, settings) if settings.thrust_margin > 0 else None
-        self._cos_min_at = (math.nan, math.nan)   # (voltage [V], lift_cos_min there): the last one computed
-        self._yaw_limited = max(settings.yaw_reference_limits) > 0
-        self._lead_steps = round(settings.tilt_reference_lead_s / settings.sample_time_s)
-        self.failsafe_mv = failsafe_mv_scale * self.model.mv_trim
-        self.solver_name = "osqp" if solver.solver == "osqp" else (
-            "gpad" if solver.precision == "double" else "gpad_float")
-        if solver.solver == "gpad":
-            self._gpad = gpad.Solver(self.qp.H, self.qp.G, precision=solver.precision, eps_g=solver.eps,
-                                     eps_v=solver.eps, max_iter=solver.max_iter, warm_start=solver.warm_start,
-                                     scale_variables=solver.scale_variables, scale_rows=solver.scale_rows,
-                                     remove_duplicates=solver.remove_duplicates, jacobi=solver.jacobi,
-                                     adaptive_restart=solver.adaptive_restart, polish=solver.polish)
-            self._dtype = self._gpad.dtype
-            # GPAD's complexity estimate over the operating envelope (see certification.py)
-            # (braking may tighten the limit to level: tilt_yields_to_braking)
-            lowest = None if self._cos_min is None else float(
-                np.min(lift_limited_tilt([settings.max_tilt_rad] * 2, settings.max_tilt_rad,
-                                         1.0 if settings.tilt_yields_to_braking else self._cos_min)) *
-                TILT_FLOOR_RAD / settings.max_tilt_rad)
-            # the braking curve's b lies lowest at the envelope's highest altitude (descent_bound_shift)
-            # (its lowest: no deceleration left, the rows then ask no sink at the stage's height)
-            descent_low = descent_bound_shift(self.envelope.state_box()[1][6] - settings.min_altitude_m,
-                                              settings.descent_rate_gain, 1.0, 0.0)
-            self.certificate, self.dual_bound = certify_solver(
-                self._gpad, self.qp, self.model, self.envelope, lowest,
-                self.lag if settings.lag_compensation_steps else None, descent_low)
-            self.iteration_bound = self._gpad.iteration_bound
+    def step(self, x: np.ndarray, r: np.ndarray, voltage_v: float, plan=None) -> tuple[np.ndarray, StepInfo]:
+        """plan: None, or (values, rates), each C-contiguous float64 (M, 4) (sixton_mpc_step_planned)."""
+        if plan is None:
+            err = self._lib.sixton_mpc_step(self._ctx, x, r, voltage_v, self._mv, ctypes.byref(self.info))
         else:
-            self._osqp = _OsqpSolver(self.qp, solver)
-            self.certificate, self.dual_bound, self.iteration_bound = None, 0.0, 0
-        self.iteration_limit = solver.max_iter
-        # called after every QP solve as on_solve(c, b, w, info) (info: GPAD's SolveInfo, None for
-        # OSQP): how tests and benchmarks see the QPs of a closed loop
-        self.on_solve = None
-        self._inertia, self._gravity = np.asarray(vehicle.inertia_kgm2, dtype=float), vehicle.gravity_mps2
-        self._observer = observer or ObserverSettings()
-        self._setup_observer()
-        self.reset()
+            values, rates = plan
+            err = self._lib.sixton_mpc_step_planned(self._ctx, x, r, voltage_v, values.ctypes.data, rates.ctypes.data,
+                                                    len(values), self._mv, ctypes.byref(self.info))
+        if err != 0:
+            raise CodegenError(f"sixton_mpc_step failed with GPAD error {err}")
+        return self._mv.copy(), self.info
 
-    # --- observer ---------------------------------------------------------------------------
-    def _setup_observer(self) -> None:
-        m = self.model
-        n = N_X + 4
-        self._Aa = np.block([[m.A, m.E], [np.zeros((4, N_X)), np.eye(4)]])
-        self._Ba = np.vstack([m.B, np.zeros((4, N_U))])
-        C = np.hstack([np.eye(N_X), np.zeros((N_X, 4))])
-        Q = np.diag([1e-8] * N_X + [s**2 for s in self._observer.disturbance_std]) * self.settings.sample_time_s**2
-        R = np.eye(N_X) * self._observer.measurement_std**2
-        P = solve_discrete_are(self._Aa.T, C.T, Q, R)
-        self._L = P @ C.T @ np.linalg.inv(C @ P @ C.T + R)
-        self._C = C
-        assert self._L.shape == (n, N_X)
-        self._motor_lag = (motor_lag_weights(self._vehicle.motor_time_constant_s, self.settings.sample_time_s)
-                           if self._observer.motor_lag else None)
-
-    @property
-    def motor_lag(self) -> tuple[float, float, float] | None:
-        """motor_lag_weights of the observer's rotor model (ObserverSettings.motor_lag), or None."""
-        return self._motor_lag
-
-    def _commanded_speed(self) -> np.ndarray:
-        """The rotors' speeds [sqrt(MV)] at the command u_prev holds (within the hard limits)."""
-        return np.sqrt(self.model.mv_from_normalised(self.u_prev))
-
-    def _acting_input(self) -> np.ndarray:
-        """The normalised input the plant got over the last period: u_prev itself, or with
-        ObserverSettings.motor_lag the mean thrust of rotors whose speed (sqrt(MV) here: the
-        battery's gain cancels) follows u_prev's from where the model left it."""
-        if self._motor_lag is None:
-            return self.u_prev
-        a, w1, w2 = self._motor_lag
-        command = self._commanded_speed()
-        e = self._rotor_speed - command
-        self._rotor_speed = command + a * e
-        return self.model.normalised_from_mv(command * command + 2 * w1 * command * e + w2 * e * e)
-
-    @property
-    def gpad_solver(self):
-        """The gpad.Solver of this controller (None with OSQP)."""
-        return self._gpad if self.solver_settings.solver == "gpad" else None
-
-    @property
-    def observer_settings(self) -> ObserverSettings:
-        return self._observer
-
-    @property
-    def plan_steps(self) -> int:
-        """How many periods of reference plan step() reads: the lead's and the horizon's with
-        tilt_preview, 0 without (the plan is not read)."""
-        return self._lead_steps + self.settings.horizon if self.settings.tilt_preview else 0
-
-    def observer_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(A_a, B_a, C, L) of the disturbance observer: x_a = [x; d], gain L (linear_law.py)."""
-        return self._Aa, self._Ba, self._C, self._L
+    def track(self, mv: np.ndarray) -> None:
+        self._lib.sixton_mpc_track(self._ctx, np.ascontiguousarray(mv, dtype=float))
 
     def reset(self) -> None:
-        """Forget the observer state, the previous input and the solver's warm start."""
-        self._xa = None
-        self._known = np.zeros(4)        # eq. 4's f of the last state: acceleration drift
-        self._angle_drift = np.zeros(3)  # and angle drift (kinematics "body", RigidBodyTerms)
-        self._released_tilt = None
-        self._yaw_state = None           # the yaw limiter's (heading [rad], rate [rad/s])
-        self._yaw_target = None          # and the heading it moves to [rad] (the preview)
-        self._yaw_reference = None       # the last step's reference heading, continuous [rad]
+        self._lib.sixton_mpc_reset(self._ctx)
+
+    def last_qp(self) -> tuple[np.ndarray, np.ndarray]:
+        """(c, b) the last step gave GPAD, in its precision (copies)."""
+        c = np.ctypeslib.as_array(self._lib.sixton_mpc_last_c(self._ctx), shape=(self.n_var,))
+        b = np.ctypeslib.as_array(self._lib.sixton_mpc_last_b(self._ctx), shape=(self.n_con,))
+        return c.copy(), b.copy()
+
+
+class MpcController(MpcDesign):
+    """The MPC law: configure once (``__init__``: the design, then its step generated as C and
+    built, cached by content), then ``step(x, r, battery_voltage_v, plan)`` every period, in C."""
+
+    def __init__(self, vehicle, settings, solver, *args, **kwargs):
+        if solver.solver != "gpad":
+            raise MpcConfigError(f"parameter 'solver' = {solver.solver!r}: the law solves with GPAD "
+                                 "(OSQP is the test oracle's reference solver)")
+        self._step = None
+        super().__init__(vehicle, settings, solver, *args, **kwargs)
+        self.library = build_library(self)
+        self._step = GeneratedStep(self.library, self.qp.n_var, self.qp.n_con, self.solver_settings.precision)
+
+    def reset(self) -> None:
+        """Forget the observer, the previous input, the reference filters and GPAD's warm start."""
         self.u_prev = np.zeros(N_U)
-        if self.solver_settings.solver == "gpad":
-            self._gpad.reset_duals()
+        if self._step is not None:
+            self._step.reset()
 
-    @property
-    def disturbance(self) -> np.ndarray:
-        return np.zeros(4) if self._xa is None else self._xa[N_X:].copy()
-
-    def _observe(self, x: np.ndarray, known: np.ndarray, angle_drift: np.ndarray) -> np.ndarray:
-        """The disturbance d the prediction carries: the known acceleration drift of the state
-        (eq. 4's f) plus the observer's estimate of the rest."""
-        known_prev, drift_prev = self._known, self._angle_drift
-        self._known, self._angle_drift = known, angle_drift
-        if not self._observer.enabled:
-            return known.copy()
-        if self._xa is None:
-            self._xa = np.concatenate([x, np.zeros(4)])
-            self._rotor_speed = self._commanded_speed()   # the rotors at the last command's speed
-        else:
-            pred = self._Aa @ self._xa + self._Ba @ self._acting_input()
-            pred[:N_X] += self.model.E @ known_prev
-            pred[[0, 2, 4]] += self.settings.sample_time_s * drift_prev
-            self._xa = pred + self._L @ (x - self._C @ pred)
-        return self._xa[N_X:] + known
-
-    def _feasible_yaw(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
-        """The yaw reference through the rate and acceleration limiter (yaw_reference_limits),
-        started where the vehicle points; the short way round to the given reference."""
-        if self._yaw_state is None:
-            self._yaw_state = (float(x[4]), 0.0)
-        value, rate = self._yaw_state
-        target = value + wrap_angle(r[4] - value)
-        value, rate = second_order_step(value, rate, target, *self.settings.yaw_reference_limits,
-                                        self.settings.sample_time_s)
-        lead = self.settings.yaw_reference_lead_rad
-        if lead > 0 and abs(value - x[4]) > lead:
-            # the vehicle lags (the rotors busy with lift or tilt): the limiter waits for it rather
-            # than run ahead and have it catch up at a rate it then cannot brake
-            value = float(x[4]) + math.copysign(lead, value - x[4])
-        self._yaw_state = (value, rate)
-        self._yaw_target = target
-        r = r.copy()
-        r[4], r[5] = self._yaw_state
-        return r
-
-    def _yaw_preview_term(self, r: np.ndarray) -> np.ndarray:
-        """c's part from the yaw limiter's plan over stages 1..N (yaw_preview): each stage's
-        heading and rate away from r's (which c_r holds for all N), the rate as body rates at
-        the reference attitude (kinematics "body") or as psi_dot (hover)."""
-        s = self.settings
-        headings, rates = second_order_plan(*self._yaw_state, self._yaw_target, *s.yaw_reference_limits,
-                                            s.sample_time_s, s.horizon)
-        d_heading = np.asarray(headings) - r[4]
-        d_rate = np.asarray(rates) - self._yaw_state[1]
-        axis = np.array([0.0, 0.0, 1.0])
-        if s.kinematics == "body":
-            axis = body_rates(r[0], r[2], axis)
-        c = self.qp.c_yaw @ d_heading + self.qp.c_rate @ axis @ d_rate
-        if s.yaw_preview_drift:
-            # the QP holds the present angle drift over the horizon; as the planned yaw rate grows,
-            # so does v = eta_dot - w = (e_psi - axis) psi_dot at the reference attitude: stage k's
-            # angles move by Ts sum_{j<k} (psi_dot_j - psi_dot_0) (e_psi - axis), which the cost
-            # sees as its references shifted the other way
-            grown = s.sample_time_s * np.cumsum(np.concatenate([[0.0], np.asarray(rates)[:-1] - self._yaw_state[1]]))
-            drift = np.array([0.0, 0.0, 1.0]) - axis
-            c = c - (self.qp.c_tilt @ drift[:2] + self.qp.c_yaw * drift[2]) @ grown
-        return c
-
-    def _checked_plan(self, plan) -> tuple[np.ndarray, np.ndarray] | None:
-        """The roll and pitch columns of a reference plan (values, rates), each (plan_steps, 2);
-        None if a value is not finite. A plan of the wrong shape is a ValueError naming it."""
-        values, rates = (np.asarray(p, dtype=float) for p in plan)
-        need = (self.plan_steps, 4)
-        if values.ndim != 2 or rates.shape != values.shape or values.shape[0] < need[0] or values.shape[1] != 4:
-            raise ValueError(f"reference plan must be (values, rates), each at least {need[0]} x 4 "
-                             f"(periods ahead x roll, pitch, yaw, altitude), got {values.shape} and {rates.shape}")
-        values, rates = values[:need[0], :2], rates[:need[0], :2]
-        if not (np.isfinite(values).all() and np.isfinite(rates).all()):
-            return None
-        return values, rates
-
-    def _tilt_preview_term(self, r: np.ndarray, stage_values: np.ndarray, stage_rates: np.ndarray,
-                           tilt_limits: np.ndarray) -> np.ndarray:
-        """c's part from the plan's roll and pitch over stages 1..N (tilt_preview): each stage's
-        angles and rates away from r's (which c_r holds for all N), within the target's tilt
-        limits (a stage beyond one is held there at rest); the rates as body rates at the
-        reference attitude (kinematics "body"). r: the reference after the target calculation,
-        its rates still Euler rates."""
-        values = np.clip(stage_values, -tilt_limits, tilt_limits)
-        rates = np.where(values == stage_values, stage_rates, 0.0)
-        d_angle = values - r[[0, 2]]
-        d_euler = np.zeros((len(values), 3))
-        d_euler[:, :2] = rates - r[[1, 3]]
-        if self.settings.kinematics == "body":
-            d_euler = d_euler @ body_rates(r[0], r[2], np.eye(3)).T
-        return (np.einsum("nkc,kc->n", self.qp.c_tilt, d_angle)
-                + np.einsum("nkc,kc->n", self.qp.c_rate, d_euler))
-
-    def _takeoff_reference(self, x: np.ndarray, r: np.ndarray) -> np.ndarray:
-        """Landed phase (as the PID's): below takeoff_altitude_m the gear holds the vehicle, so a
-        tilt reference could only wind the observer up and spend the rotors' range on torques
-        that cannot act: roll and pitch references are level and the observer is held. After
-        lift-off they return to the shaped reference at the shaper's slew rate (a released 0.4 rad
-        step overshot 20 %)."""
-        r = r.copy()
-        if x[6] < self.settings.takeoff_altitude_m:
-            self._xa = None
-            self._released_tilt = np.zeros(2)
-            r[:4] = 0.0
-            if self.settings.takeoff_hold_heading:
-                r[4], r[5] = x[4], 0.0
-                self._yaw_state = None   # after lift-off the yaw limiter starts where the vehicle points
-            return r
-        if self._released_tilt is None:
-            return r
-        step = self.settings.takeoff_tilt_rate_radps * self.settings.sample_time_s
-        wanted = r[[0, 2]]
-        moved = self._released_tilt + np.clip(wanted - self._released_tilt, -step, step)
-        rate = (moved - self._released_tilt) / self.settings.sample_time_s
-        self._released_tilt = None if np.allclose(moved, wanted, atol=1e-12) else moved
-        if self._released_tilt is not None:
-            r[[0, 2]], r[[1, 3]] = moved, rate
-        return r
-
-    # --- one step ---------------------------------------------------------------------------
     def track(self, mv) -> None:
         """The command the plant got in the last step was another controller's (hot standby):
-        the disturbance observer predicts with it, and the input-rate term starts from it, so a
-        standby's estimate does not wind up against commands that never acted (bumpless
-        transfer). ``mv`` [(RPS)^2], clipped to the hard limits as the simulator applies it."""
+        the observer predicts with it and the input-rate term starts from it (bumpless transfer).
+        ``mv`` [(RPS)^2], clipped to the hard limits as the simulator applies it."""
         mv = np.clip(np.asarray(mv, dtype=float), self.model.mv_min, self.model.mv_max)
         self.u_prev = self.model.normalised_from_mv(mv)
-
-    def failsafe(self, reason: str) -> ControlResult:
-        """The documented safe command: all rotors at 97 % of their 14 V hover trim (a slow, level
-        descent: the trims balance roll, pitch and yaw), the observer and warm start reset."""
-        self.reset()
-        return ControlResult(mv=self.failsafe_mv.copy(), solver_status=SOLVER_NONE, iterations=0,
-                             solve_time_s=0.0, cost=0.0, violation=0.0, slack_stage=0.0, slack_terminal=0.0,
-                             saturated=False, failsafe_reason=reason)
+        self._step.track(mv)
 
     def step(self, x, r, battery_voltage_v: float | None = None, plan=None) -> ControlResult:
-        """Motor command for measured state x and reference r (both in STATE_NAMES order);
-        battery_voltage_v [V]: the measured pack voltage the lift-limited tilt is computed at
-        (None, NaN or <= 0: MpcSettings.design_voltage_v); plan: where the reference goes next,
-        (values, rates) after 1..M more periods, each (M, 4) [roll, pitch, yaw, altitude] with
-        M >= plan_steps (ReferenceShaper.plan), read with tilt_preview (None: r alone)."""
-        x = np.asarray(x, dtype=float)
-        r = np.asarray(r, dtype=float)
-        if not (np.isfinite(x).all() and np.isfinite(r).all()):
-            return self.failsafe(f"{'state' if not np.isfinite(x).all() else 'reference'} has NaN/inf")
+        x = np.ascontiguousarray(x, dtype=float)
+        r = np.ascontiguousarray(r, dtype=float)
+        voltage = math.nan if battery_voltage_v is None else float(battery_voltage_v)
         if plan is not None and self.settings.tilt_preview:
-            plan = self._checked_plan(plan)
-            if plan is None:
-                return self.failsafe("reference plan has NaN/inf")
-        x, r = x.copy(), r.copy()
-        if self._yaw_reference is not None:
-            # the reference heading comes wrapped to (-pi, pi]: continued across the seam, so that
-            # the observer, the lag prediction and the yaw limiter never see its 2 pi jump
-            r[4] = unwrap_near(r[4], self._yaw_reference)
-        self._yaw_reference = float(r[4])
-        x[4] = r[4] + wrap_angle(x[4] - r[4])  # yaw error the short way round
-        if self.settings.takeoff_altitude_m > 0:
-            r = self._takeoff_reference(x, r)
-        lead = self.settings.tilt_reference_lead_s
-        preview = None
-        if (self.settings.tilt_preview and plan is not None and self._released_tilt is None
-                and x[6] >= self.settings.takeoff_altitude_m):
-            # the plan's stages lead s..s+N periods ahead of r: the QP sees the ramp go on and stop
-            s, n = self._lead_steps, self.settings.horizon
-            values, rates = plan
-            preview = values[s:s + n], rates[s:s + n]
-            if s > 0:
-                r = r.copy()
-                r[[0, 2]], r[[1, 3]] = values[s - 1], rates[s - 1]
-        elif lead > 0:
-            # where the tilt references are going: the QP holds them over its horizon
-            r = r.copy()
-            r[0] += lead * r[1]
-            r[2] += lead * r[3]
-        if self._yaw_limited:
-            r = self._feasible_yaw(x, r)
-        tilt_limits = np.full(2, self.settings.max_tilt_rad)
-        cos_min = 1.0   # the lift-limited tilt's cosine at the measured voltage (thrust_margin > 0)
-        if self._cos_min is not None:
-            cos_min = self._cos_min
-            if battery_voltage_v is not None and math.isfinite(battery_voltage_v) and battery_voltage_v > 0:
-                if self._cos_min_at[0] != battery_voltage_v:   # the pack voltage changes slowly
-                    self._cos_min_at = (battery_voltage_v, lift_cos_min(self._vehicle, self.settings,
-                                                                        battery_voltage_v))
-                cos_min = self._cos_min_at[1]
-            tilt_cos_min = cos_min
-            if self.settings.tilt_yields_to_braking:
-                tilt_cos_min = braking_cos_min(cos_min, x[7], x[6] - self.settings.min_altitude_m, self._gravity)
-            tilt_reference = r[0:3:2]
-            if preview is not None:
-                # the lift budget shared for the tilt the plan reaches within the horizon, not the
-                # present one's: a plan ramping on past the lift-limited tilt is held at it
-                tilt_reference = np.maximum(np.abs(tilt_reference), np.abs(preview[0]).max(axis=0))
-            tilt_limits = lift_limited_tilt(tilt_reference, self.settings.max_tilt_rad, tilt_cos_min,
-                                            TILT_FLOOR_RAD)
-        if self.settings.feasible_target and (abs(r[0]) > tilt_limits[0] or abs(r[2]) > tilt_limits[1]):
-            # the closest steady state the constraints allow (target calculation): a tilt beyond
-            # the soft limit is held at the limit, not chased with the slack
-            r = r.copy()
-            for angle, limit in ((0, tilt_limits[0]), (2, tilt_limits[1])):
-                if abs(r[angle]) > limit:
-                    r[angle], r[angle + 1] = math.copysign(limit, r[angle]), 0.0
-        limit = self.settings.altitude_error_limit_m
-        if limit > 0 and abs(r[6] - x[6]) > limit:
-            r = r.copy()
-            r[6] = x[6] + math.copysign(limit, r[6] - x[6])
-        c_preview = None
-        if preview is not None:
-            c_preview = self._tilt_preview_term(r, *preview, tilt_limits if self.settings.feasible_target
-                                                else np.full(2, np.inf))
-        known, angle_drift = np.zeros(4), np.zeros(3)
-        if self.settings.kinematics == "body":
-            # body rates as the rate states, the rest of the kinematics as eq. 4's f
-            terms = rigid_body_terms(x, self._inertia, self._gravity)
-            x, known, angle_drift = terms.state, terms.accel_drift, terms.angle_drift
-            r = r.copy()
-            r[1:6:2] = body_rates(r[0], r[2], r[1:6:2])
-        d = self._observe(x, known, angle_drift)
-        x_qp = x
-        if self.settings.lag_compensation_steps:
-            # the state the first move will act on: the last command still acting for the lag
-            x_qp = self.lag.predict(x, self.u_prev, d, angle_drift)
-        c = self.qp.linear_term(x_qp, r, d, self.u_prev, angle_drift)
-        if self.settings.yaw_preview and self._yaw_state is not None:
-            c = c + self._yaw_preview_term(r)
-        if c_preview is not None:
-            c = c + c_preview
-        b = self.qp.bounds(x_qp, d, known[3], angle_drift)
-        if self.settings.takeoff_climb_accel_mps2 > 0 and x[6] < self.settings.takeoff_altitude_m:
-            b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]
-        if self._cos_min is not None:
-            b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
-        if self.settings.descent_brake_share > 0:
-            s = self.settings
-            floor = None if s.descent_floor_band_m < 0 else x_qp[6] - max(r[6] - s.descent_floor_band_m,
-                                                                          s.min_altitude_m)
-            brake = descent_brake_accel(s.descent_brake_share, cos_min, s.thrust_margin,
-                                        math.cos(r[0]) * math.cos(r[2]), self._gravity)
-            b[self.qp.descent_rows] += descent_bound_shift(x_qp[6] - s.min_altitude_m, s.descent_rate_gain,
-                                                           brake, floor)
-        info = None
-        if self.solver_settings.solver == "gpad":
-            c, b = c.astype(self._dtype), b.astype(self._dtype)
-            w, info = self._gpad.solve(c, b)
-            status = GPAD_STATUS.get(info.status, SOLVER_INVALID_INPUT)
-            iterations, elapsed, gap = info.iterations, info.solve_time, float(info.gap)
-            polish_steps = int(info.polish_steps)
+            self.checked_plan(plan)   # the shape (a ValueError naming it); NaN/inf: the step's failsafe
+            plan = tuple(np.ascontiguousarray(p, dtype=float) for p in plan)
         else:
-            w, status, iterations, elapsed = self._osqp.solve(c, b)
-            gap, polish_steps = -1.0, 0
-        if self.on_solve is not None:
-            self.on_solve(c, b, w, info)
-        if status in (SOLVER_INFEASIBLE, SOLVER_INVALID_INPUT) or w is None or not np.all(np.isfinite(w)):
-            result = self.failsafe("QP infeasible" if status == SOLVER_INFEASIBLE else "solver failed")
-            result.solver_status = status if status != SOLVER_SOLVED else SOLVER_INVALID_INPUT
-            result.iterations, result.polish_steps = iterations, polish_steps
+            plan = None
+        t0 = time.perf_counter()
+        mv, info = self._step.step(x, r, voltage, plan)
+        elapsed = time.perf_counter() - t0
+        status = GPAD_STATUS.get(info.solver_status, SOLVER_INVALID_INPUT)
+        if self.on_solve is not None and info.solver_status != 0:
+            c, b = self._step.last_qp()
+            self.on_solve(c, b, None, types.SimpleNamespace(status=info.solver_status, iterations=info.iterations,
+                                                            polish_steps=info.polish_steps, gap=info.gap))
+        if info.failsafe:
+            result = super().failsafe(FAILSAFE_REASONS.get(info.failsafe, "solver failed"))
+            if info.solver_status != 0:
+                result.solver_status, result.iterations = status, int(info.iterations)
+                result.polish_steps = int(info.polish_steps)
             return result
-        w = np.asarray(w, dtype=float)
-        u = w[:N_U]
-        mv_raw = self.model.mv_from_normalised(u)
-        mv = np.clip(mv_raw, self.model.mv_min, self.model.mv_max)  # hard limits hold, whatever the solver did
-        saturated = bool(np.any(np.abs(mv - mv_raw) > 1e-9 * self.model.mv_half_range))
         self.u_prev = self.model.normalised_from_mv(mv)
-        cost = float(0.5 * w @ self.qp.H @ w + c @ w)
-        violation = float(max(0.0, np.max(self.qp.G @ w - b)))
-        nu = self.qp.n_inputs
-        return ControlResult(mv=mv, solver_status=status, iterations=int(iterations), polish_steps=polish_steps,
-                             solve_time_s=float(elapsed),
-                             cost=cost, violation=violation, slack_stage=float(max(w[nu], 0.0)),
-                             slack_terminal=float(max(w[nu + 1], 0.0)), saturated=saturated, disturbance=d.copy(),
-                             within_envelope=self.envelope.contains(x, r, d),
-                             suboptimality_bound=max(gap, 0.0) if gap != -1 else -1.0)
+        d = np.array(info.disturbance)
+        return ControlResult(mv=mv, solver_status=status, iterations=int(info.iterations),
+                             polish_steps=int(info.polish_steps), solve_time_s=elapsed,
+                             cost=info.cost, violation=info.violation, slack_stage=info.slack_stage,
+                             slack_terminal=info.slack_terminal, saturated=bool(info.saturated), disturbance=d,
+                             within_envelope=self.envelope.contains(np.array(info.state_used),
+                                                                    np.array(info.reference_used), d),
+                             suboptimality_bound=info.gap if info.gap != -1 else -1.0)
+
+
+if __name__ == "__main__":
+    # python -m sixton_mpc.codegen: the command line lives in codegen_cli (it builds the law
+    # through parameters.build_controller, which imports this module for implementation: generated)
+    from sixton_mpc.codegen_cli import main
+
+    raise SystemExit(main())

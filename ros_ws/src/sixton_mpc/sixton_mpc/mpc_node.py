@@ -7,7 +7,8 @@ import sys
 from sixton_core.controller_node_base import ControllerNodeBase, describe, run
 from sixton_sim.vehicle import load_vehicle
 
-from .controller import PROFILES, MpcController
+from .controller import MpcController
+from .design import PROFILES
 from .formulation import MpcConfigError
 from .parameters import LAW_FIELDS, build_controller, defaults
 

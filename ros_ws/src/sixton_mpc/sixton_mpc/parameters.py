@@ -13,7 +13,8 @@ from __future__ import annotations
 import math
 
 from .certification import OperatingEnvelope
-from .controller import PROFILES, MpcController, ObserverSettings, SolverSettings
+from .controller import MpcController
+from .design import PROFILES, ObserverSettings, SolverSettings
 from .formulation import MpcConfigError, MpcSettings
 
 # name: (description with unit, (min, max) or None, integer)
@@ -97,8 +98,6 @@ SOLVER_FIELDS = {
     "jacobi": ("GPAD Jacobi dual preconditioning", None, False),
     "adaptive_restart": ("GPAD adaptive restart", None, False),
     "polish": ("GPAD exact finish on the active rows, kept only when certified", None, False),
-    "implementation": ("python: the law in Python | generated: the same law as generated C (the flight artifact)",
-                       None, False),
 }
 OBSERVER_FIELDS = {
     "observer_enabled": ("disturbance observer for offset-free tracking", None, False),
@@ -197,12 +196,7 @@ def settings_of(params: dict) -> tuple[MpcSettings, SolverSettings, ObserverSett
 def build_controller(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> MpcController:
     """An MpcController from a flat parameter mapping (see the module docstring)."""
     settings, solver, observer, envelope = settings_of(params)
-    law_class = MpcController
-    if solver.implementation == "generated":
-        from .codegen import GeneratedMpcController
-
-        law_class = GeneratedMpcController
-    return law_class(vehicle, settings, solver, observer, failsafe_mv_scale=failsafe_mv_scale, envelope=envelope)
+    return MpcController(vehicle, settings, solver, observer, failsafe_mv_scale=failsafe_mv_scale, envelope=envelope)
 
 
 def profile_differences(profile: str = "flight") -> dict:

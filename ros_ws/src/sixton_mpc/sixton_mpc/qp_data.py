@@ -99,7 +99,8 @@ def mpc_closed_loop_qps(constraint_horizon: int = 5, seconds: float = 6.0, case:
     logged at every ``every``-th step; ``raw_units``: the rotor inputs in (RPS)^2 (in_raw_units)."""
     from sixton_sim.vehicle import VehicleParams, default_params_path
 
-    from sixton_mpc.controller import MpcController, SolverSettings
+    from sixton_mpc.controller import MpcController
+    from sixton_mpc.design import SolverSettings
     from sixton_mpc.formulation import MpcSettings
 
     vehicle = VehicleParams.from_yaml(default_params_path())

@@ -4,8 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from python_law import PythonMpcLaw as MpcController
+from sixton_core.control_result import SOLVER_SOLVED
 from sixton_mpc.certification import OperatingEnvelope, slater_certificate
-from sixton_mpc.controller import SOLVER_SOLVED, MpcController, SolverSettings
+from sixton_mpc.design import SolverSettings
 from sixton_mpc.formulation import MpcConfigError, MpcSettings
 from sixton_sim.vehicle import VehicleParams, default_params_path
 
@@ -156,7 +158,7 @@ def test_a_bound_beyond_what_the_status_field_holds_is_reported_as_saturated():
     print it as a count (the node's log, the run report's "cap / certified bound")."""
     from sixton_core.control_result import ITERATION_BOUND_SATURATED, iteration_bound_text
     from sixton_mpc import gpad
-    from sixton_mpc.controller import PROFILES
+    from sixton_mpc.design import PROFILES
 
     assert gpad.ITERATION_BOUND_SATURATED == ITERATION_BOUND_SATURATED  # one contract, C and message
     flight = MpcController(VEHICLE, *PROFILES["flight"])

@@ -3,14 +3,10 @@ import math
 
 import numpy as np
 import pytest
+from python_law import PythonMpcLaw as MpcController
+from sixton_core.control_result import SOLVER_MAX_ITERATIONS, SOLVER_NONE, SOLVER_SOLVED
 from sixton_core.paper import EQ7_REFERENCE
-from sixton_mpc.controller import (
-    SOLVER_MAX_ITERATIONS,
-    SOLVER_NONE,
-    SOLVER_SOLVED,
-    MpcController,
-    SolverSettings,
-)
+from sixton_mpc.design import SolverSettings
 from sixton_mpc.formulation import MpcSettings
 from sixton_mpc.qp_data import closed_loop
 from sixton_sim.simulator import Disturbances, Profile

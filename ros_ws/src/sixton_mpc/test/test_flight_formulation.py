@@ -3,8 +3,9 @@ import math
 
 import numpy as np
 import pytest
+from python_law import PythonMpcLaw as MpcController
 from scipy.linalg import solve_discrete_are
-from sixton_mpc.controller import PROFILES, MpcController, SolverSettings, lift_cos_min
+from sixton_mpc.design import PROFILES, SolverSettings, lift_cos_min
 from sixton_mpc.formulation import (
     MpcSettings,
     body_rates,

@@ -3,7 +3,7 @@ field declared, a wrong name, type or range an MpcConfigError naming it."""
 import dataclasses
 
 import pytest
-from sixton_mpc.controller import PROFILES, ObserverSettings, SolverSettings
+from sixton_mpc.design import PROFILES, ObserverSettings, SolverSettings
 from sixton_mpc.formulation import MpcConfigError, MpcSettings
 from sixton_mpc.parameters import (
     ENVELOPE_FIELDS,
