@@ -61,8 +61,8 @@ PAPER_MS = {"paper_gpad_float": 1.76, "paper_gpad_float_unshaped": 11.76, "paper
 
 def record(scenario_name: str, overrides: dict, shaper: dict | None = None
            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, object]:
-    """(inputs (steps, 17), Python commands (steps, 6), the Python solver's work (steps, 2: GPAD
-    iterations, exact-finish row changes), law) of one flight."""
+    """(inputs (steps, 18 + 8 plan_steps: step_replay.c's layout), the law's commands (steps, 6),
+    its solver's work (steps, 2: GPAD iterations, exact-finish row changes), law) of one flight."""
     import dataclasses
 
     from orchestration import inprocess
@@ -79,9 +79,14 @@ def record(scenario_name: str, overrides: dict, shaper: dict | None = None
         def __getattr__(self, name):
             return getattr(law, name)
 
-        def step(self, x, r, battery_voltage_v=None):
-            result = law.step(x, r, battery_voltage_v=battery_voltage_v)
-            rows.append(np.concatenate([x, r, [np.nan if battery_voltage_v is None else battery_voltage_v]]))
+        def step(self, x, r, battery_voltage_v=None, plan=None):
+            result = law.step(x, r, battery_voltage_v=battery_voltage_v, plan=plan)
+            steps = law.plan_steps   # the rows the step reads (step_replay.c's input layout)
+            planned = plan is not None and steps > 0
+            rows.append(np.concatenate([x, r, [np.nan if battery_voltage_v is None else battery_voltage_v,
+                                               float(planned)],
+                                        *((p[:steps].ravel() for p in plan) if planned else
+                                          (np.zeros(4 * steps), np.zeros(4 * steps)))]))
             commands.append(result.mv)
             solver_work.append((result.iterations, result.polish_steps))
             return result

@@ -2,7 +2,9 @@
  *
  *     step_replay IN OUT PASSES
  *
- * IN: per step 17 doubles, x[8] r[8] battery voltage [V] (native byte order). OUT: per step
+ * IN: per step 18 + 8 SIXTON_MPC_PLAN_STEPS doubles (native byte order): x[8] r[8], the battery
+ * voltage [V], 1 if the step had the reference plan (0: sixton_mpc_step without it), the plan's
+ * values and its rates (each SIXTON_MPC_PLAN_STEPS x 4, row-major; the tilt_preview law's). OUT: per step
  * mv[6], iterations, solver status, failsafe, and the fastest of PASSES timings of the whole
  * step [ns] (each pass replays the sequence from sixton_mpc_init, so every pass sees the same
  * warm starts). PASSES 0: one pass, no clock read (under qemu: the instruction counts come from
@@ -15,7 +17,7 @@
 
 #include "sixton_mpc_step.h"
 
-#define IN_DOUBLES 17
+#define IN_DOUBLES (18 + 8 * SIXTON_MPC_PLAN_STEPS)
 #define OUT_DOUBLES 11
 
 /* An out-of-line call between steps: its name in qemu's execution log splits the log into steps
@@ -74,7 +76,11 @@ int main(int argc, char **argv) {
             double t0 = 0, t1 = 0;
             step_boundary(k);
             if (timed) t0 = now_ns();
-            sixton_mpc_step(&ctx, x, x + 8, x[16], o, &info);
+            if (x[17] != 0)
+                sixton_mpc_step_planned(&ctx, x, x + 8, x[16], x + 18, x + 18 + 4 * SIXTON_MPC_PLAN_STEPS,
+                                        SIXTON_MPC_PLAN_STEPS, o, &info);
+            else
+                sixton_mpc_step(&ctx, x, x + 8, x[16], o, &info);
             if (timed) t1 = now_ns();
             o[6] = info.iterations;
             o[7] = info.solver_status;
