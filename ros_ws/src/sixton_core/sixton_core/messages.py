@@ -18,33 +18,26 @@ def fill_flight_reference(out, stamp_ns: int, value, rate):
     return out
 
 
-PLAN_VALUE_FIELDS = ("plan_roll", "plan_pitch", "plan_yaw", "plan_altitude")
-PLAN_RATE_FIELDS = ("plan_roll_rate", "plan_pitch_rate", "plan_yaw_rate", "plan_climb_rate")
-
-
 def fill_reference_plan(out, values, rates, period_s: float):
     """FlightReference ``out``'s plan: values and rates (M, 4) in the channels' order after 1..M
-    more periods of period_s [s] (ReferenceShaper.plan); M = 0 clears it. Returns out."""
+    more periods of period_s [s] (ReferenceShaper.plan), as M rows [values, rates]; M = 0 clears
+    it. Returns out."""
     values, rates = np.asarray(values, dtype=float), np.asarray(rates, dtype=float)
+    out.plan = np.hstack([values, rates]).ravel().tolist() if len(values) else []
     out.plan_period_s = float(period_s) if len(values) else 0.0
-    for k, name in enumerate(PLAN_VALUE_FIELDS):
-        setattr(out, name, values[:, k].tolist() if len(values) else [])
-    for k, name in enumerate(PLAN_RATE_FIELDS):
-        setattr(out, name, rates[:, k].tolist() if len(rates) else [])
     return out
 
 
 def reference_plan(msg) -> tuple[np.ndarray, np.ndarray, float] | None:
     """(values, rates, period_s) of a FlightReference's plan, each (M, 4); None without one (M = 0).
-    Arrays of unequal length are a ValueError naming them."""
-    names = (*PLAN_VALUE_FIELDS, *PLAN_RATE_FIELDS)
-    columns = [np.asarray(getattr(msg, name), dtype=float) for name in names]
-    lengths = {name: len(c) for name, c in zip(names, columns, strict=True)}
-    if len(set(lengths.values())) != 1:
-        raise ValueError(f"FlightReference plan arrays differ in length: {lengths}")
-    if not len(columns[0]):
+    A plan whose length is not a multiple of 8 is a ValueError naming it."""
+    flat = np.asarray(msg.plan, dtype=float)
+    if len(flat) % 8:
+        raise ValueError(f"FlightReference plan has {len(flat)} numbers: not M rows of 8 (4 values, 4 rates)")
+    if not len(flat):
         return None
-    return np.stack(columns[:4], axis=1), np.stack(columns[4:], axis=1), float(msg.plan_period_s)
+    rows = flat.reshape(-1, 8)
+    return rows[:, :4], rows[:, 4:], float(msg.plan_period_s)
 
 
 def fill_setpoint(out, stamp_ns: int, target):

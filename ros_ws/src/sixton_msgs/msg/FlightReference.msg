@@ -11,15 +11,10 @@ float64 pitch_rate    # theta_dot reference [rad/s]
 float64 yaw_rate      # psi_dot reference [rad/s]
 float64 climb_rate    # h_dot reference [m/s]
 
-# Where the shaped reference goes next if the set-point stays (the shaper's plan, ReferenceShaper.plan):
-# its values and rates after 1..M more periods of plan_period_s; M = 0 (empty arrays) without a plan.
-# The MPC reads roll and pitch as its stage references (parameter tilt_preview).
-float64 plan_period_s        # spacing of the plan's samples [s]; 0 without a plan
-float64[] plan_roll          # phi after 1..M periods [rad]
-float64[] plan_pitch         # theta after 1..M periods [rad]
-float64[] plan_yaw           # psi after 1..M periods, wrapped to (-pi, pi] [rad]
-float64[] plan_altitude      # h after 1..M periods [m]
-float64[] plan_roll_rate     # phi_dot after 1..M periods [rad/s]
-float64[] plan_pitch_rate    # theta_dot after 1..M periods [rad/s]
-float64[] plan_yaw_rate      # psi_dot after 1..M periods [rad/s]
-float64[] plan_climb_rate    # h_dot after 1..M periods [m/s]
+# Where the shaped reference goes next if the set-point stays (the shaper's plan, ReferenceShaper.plan),
+# row-major M x 8: per period after 1..M more periods of plan_period_s, the values roll, pitch, yaw
+# (wrapped to (-pi, pi]), altitude [rad, rad, rad, m], then their rates [rad/s, rad/s, rad/s, m/s];
+# empty (M = 0) without a plan. The MPC reads roll and pitch as its stage references (tilt_preview).
+# One array followed by a float64: an empty double sequence serializes alike in every CDR writer.
+float64[] plan               # M x 8, as above [rad, m, rad/s, m/s]
+float64 plan_period_s        # spacing of the plan's rows [s]; 0 without a plan
