@@ -155,7 +155,7 @@ def test_the_law_solves_with_gpad():
     from sixton_mpc.formulation import MpcConfigError
     from sixton_mpc.parameters import build_controller
 
-    with pytest.raises(MpcConfigError, match="parameter 'solver'.*GPAD"):
+    with pytest.raises(MpcConfigError, match=r"parameter 'solver'.*GPAD"):
         build_controller(inprocess_vehicle(), {"solver": "osqp"})
     with pytest.raises(MpcConfigError, match="implementation"):
         build_controller(inprocess_vehicle(), {"implementation": "generated"})   # one law: no such parameter

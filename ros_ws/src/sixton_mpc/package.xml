@@ -13,7 +13,7 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- PyPI only (rosdep's -pip keys); the venv installs them from requirements.lock -->
-  <exec_depend>python3-osqp-pip</exec_depend>
+  <test_depend>python3-osqp-pip</test_depend>
 
   <test_depend>python3-pytest</test_depend>
 
