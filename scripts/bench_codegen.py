@@ -2,14 +2,15 @@
 """Benchmark: the generated MPC step (sixton_mpc/codegen.py) on the paper's Cortex-A8 and on x86.
 
 For each configuration (profile, precision, polish, constraint horizon) and each paper scenario:
-the Python law flies the scenario in process and its inputs (state, reference, voltage) and
+the law (the same step built for this host) flies the scenario in process and its inputs (state,
+reference, voltage, plan) and
 commands are recorded; the generated step replays those inputs (gpad/step/step_replay.c)
 1. natively on x86, 5 passes, the whole step timed per step (fastest pass);
 2. built for the Beagleboard-xM's Cortex-A8 (arm-linux-gnueabihf-gcc -O3 -mcpu=cortex-a8
    -mfpu=neon -mfloat-abi=hard, IEEE arithmetic: the exact certificate needs it, so not the
    paper's -ffast-math) under qemu-arm, its executed instructions counted per step
    (scripts/qemu_count.py: qemu 7.2 `-d in_asm,exec,nochain`, block sizes summed).
-Both replays' commands and iteration counts are checked against the Python law's.
+Both replays' commands and iteration counts are checked against the in-process law's.
 
 Instruction counts become a time range on a 1 GHz Cortex-A8: low = 0.9 cycles per instruction
 (TI's Cortex-A8 figure: average CPI 0.9 over 150+ benchmarks,

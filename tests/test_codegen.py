@@ -21,7 +21,7 @@ PAPER = ["nominal_mpc", "wind_mpc", "battery_mpc", "aggressive_wind_mpc", "aggre
 
 
 class Shadow:
-    """The Python law flying, the generated step answering the same inputs beside it."""
+    """The oracle flying, the product's C step answering the same inputs beside it."""
 
     def __init__(self, law, generated):
         self.law, self.generated, self.rows = law, generated, []
@@ -85,7 +85,7 @@ def test_generated_float_step_equals_the_python_float_law(name, profile):
 
 def test_generated_step_equals_the_python_law_across_the_yaw_seam():
     """The seam program (yaw_seam_mpc: the reference heading given wrapped, across +-pi twice):
-    the C step continues the heading as the Python law does."""
+    the C step continues the heading as the oracle does."""
     assert_same(shadow_flight("yaw_seam_mpc", {"profile": "flight"}), 1e-9, steps=2401)
 
 

@@ -1,5 +1,5 @@
 """The generated MPC step on the paper's Cortex-A8 (qemu-arm), as scripts/bench_codegen.py runs
-it: the ARM build's commands and iteration counts equal the Python law's on a recorded flight, and
+it: the ARM build's commands and iteration counts equal the host build's on a recorded flight, and
 the per-step instruction counter (scripts/qemu_count.py, block sizes summed) equals qemu's
 one-instruction-per-block count on the same steps."""
 import os

@@ -4,7 +4,7 @@ and built.
 ``generate(controller, out_dir)`` writes the step's sources: ``sixton_mpc_config.h`` (sizes),
 ``sixton_mpc_data.h`` (every matrix, the observer gain, scaling, limits and GPAD's settings and
 certificate as ``static const`` data, each number as a C99 hexadecimal literal: the exact double
-the Python law holds) beside the hand-written ``sixton_mpc_step.[ch]`` and GPAD's core, copied from
+the design holds) beside the hand-written ``sixton_mpc_step.[ch]`` and GPAD's core, copied from
 this package's ``csrc`` (setup.py installs them). ``build_library`` compiles them into a shared
 library (cached by content), which the product's law (controller.MpcController) calls through
 ctypes every period. scripts/bench_codegen.py builds the same sources for the paper's

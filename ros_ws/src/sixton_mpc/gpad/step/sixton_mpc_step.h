@@ -1,4 +1,5 @@
-/* The Sixton MPC step, freestanding C99: the Python law of sixton_mpc/controller.py (MpcController.step)
+/* The Sixton MPC step, freestanding C99: the product's MPC law (sixton_mpc/controller.py runs it through
+ * ctypes; its Python test oracle is test/python_law.py, PythonMpcLaw.step)
  * in one function, with every matrix generated from a configured controller (sixton_mpc/codegen.py
  * writes sixton_mpc_config.h and sixton_mpc_data.h beside this file).
  *
@@ -6,7 +7,7 @@
  * calculation, the rigid-body terms of the "body" kinematics, the disturbance observer, c and b of
  * the condensed QP, the GPAD solve (gpad.h, in the build's precision), the command clipped to the
  * hard rotor limits, and the failsafe rules. The step's own arithmetic is double in both builds (as
- * the Python law's, so that GPAD gets the same QP data); GPAD_FLOAT switches the solver to float.
+ * the oracle's, so that GPAD gets the same QP data); GPAD_FLOAT switches the solver to float.
  *
  * Memory: the caller owns the context (static, stack or heap); nothing is allocated, there is no
  * global mutable state, and any number of contexts can run side by side.
@@ -42,7 +43,7 @@ typedef enum {
     SIXTON_MPC_FAILSAFE_PLAN_NOT_FINITE = 5       /* NaN/inf in the reference plan's roll or pitch */
 } sixton_mpc_failsafe;
 
-/* What a step reports (the Python law's ControlResult). */
+/* What a step reports (sixton_core.control_result.ControlResult). */
 typedef struct {
     int failsafe;               /* sixton_mpc_failsafe */
     int solver_status;          /* gpad_status of the solve, 0 if none was made */
