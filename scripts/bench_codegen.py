@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Benchmark: the generated MPC step (sixton_mpc/codegen.py) on the paper's Cortex-A8 and on x86.
 
-For each configuration (profile, precision, polish, constraint horizon) and each paper scenario:
+For each configuration (profile, precision, exact finish, constraint horizon) and each paper scenario:
 the Python law flies the scenario in process and its inputs (state, reference, voltage) and
-commands are recorded; the generated step replays those inputs (gpad/step/step_replay.c)
+commands are recorded; the generated step replays those inputs (sixton_mpc/step/step_replay.c)
 1. natively on x86, 5 passes, the whole step timed per step (fastest pass);
 2. built for the Beagleboard-xM's Cortex-A8 (arm-linux-gnueabihf-gcc -O3 -mcpu=cortex-a8
    -mfpu=neon -mfloat-abi=hard, IEEE arithmetic: the exact certificate needs it, so not the
@@ -39,7 +39,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "scripts"))
 PAPER_SCENARIOS = ["nominal_mpc", "wind_mpc", "battery_mpc", "aggressive_wind_mpc", "aggressive_battery_mpc"]
 # name: (MPC parameter overrides, scenarios ("paper": all five), what it is, shaper overrides)
-PAPER_GPAD = {"profile": "paper", "precision": "float", "polish": False}
+PAPER_GPAD = {"profile": "paper", "precision": "float", "exact_finish": False}
 CONFIGS = {
     "flight_double": ({"profile": "flight"}, "paper", "the node's default, double", {}),
     "flight_float": ({"profile": "flight", "precision": "float"}, "paper", "the node's default, float", {}),
@@ -52,6 +52,7 @@ CONFIGS = {
                              "as paper_gpad_float with Ncy = N = 20 (343 rows): vs its 47.76 ms", {}),
 }
 ARM_CC = "arm-linux-gnueabihf-gcc"
+ARM_AR = "arm-linux-gnueabihf-ar"
 ARM_FLAGS = ["-O3", "-mcpu=cortex-a8", "-mfpu=neon", "-mfloat-abi=hard"]
 HOST_FLAGS = ["-O3"]
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic"]
@@ -88,7 +89,7 @@ def record(scenario_name: str, overrides: dict, shaper: dict | None = None
                                         *((p[:steps].ravel() for p in plan) if planned else
                                           (np.zeros(4 * steps), np.zeros(4 * steps)))]))
             commands.append(result.mv)
-            solver_work.append((result.iterations, result.polish_steps))
+            solver_work.append((result.iterations, result.exact_finish_steps))
             return result
 
     inprocess.fly(scenario, vehicle=vehicle, law=Recorder())
@@ -96,19 +97,30 @@ def record(scenario_name: str, overrides: dict, shaper: dict | None = None
 
 
 def build(source_dir: Path, cc: str, flags: list[str], precision: str, out: Path, extra: list[str]) -> Path:
+    """step_replay of a generated bundle, built in ``out``: GPAD's core as ``libgpad.a`` (one
+    object per source: sixton_gpad.C_SOURCES), the step and the driver as objects of their own
+    (qemu_count.replay_groups and the sizes read them so)."""
+    import sixton_gpad
+
     define = ["-DGPAD_FLOAT"] if precision == "float" else []
-    objects = []
-    for name in ("gpad", "sixton_mpc_step", "step_replay"):
-        obj = out / f"{name}.o"
-        subprocess.run([cc, *STRICT, *flags, *define, *extra, "-I", str(source_dir), "-c",
-                        str(source_dir / f"{name}.c"),
+
+    def compile_one(name: str) -> Path:
+        obj = out / f"{Path(name).stem}.o"
+        subprocess.run([cc, *STRICT, *flags, *define, *extra, "-I", str(source_dir), "-c", str(source_dir / name),
                         "-o", str(obj)], check=True, cwd=out)
-        objects.append(obj)
+        return obj
+
+    core = [compile_one(name) for name in sixton_gpad.C_SOURCES]
+    ar = ARM_AR if cc == ARM_CC else "ar"
+    subprocess.run([ar, "rcs", str(out / GPAD_LIBRARY), *map(str, core)], check=True, cwd=out)
+    objects = [compile_one("sixton_mpc_step.c"), compile_one("step_replay.c")]
     program = out / "step_replay"
-    subprocess.run([cc, *flags, *([f for f in extra if f == "-static"]), *map(str, objects), "-o", str(program), "-lm"],
-                   check=True, cwd=out)
+    subprocess.run([cc, *flags, *([f for f in extra if f == "-static"]), *map(str, objects), str(out / GPAD_LIBRARY),
+                    "-o", str(program), "-lm"], check=True, cwd=out)
     return program
 
+
+GPAD_LIBRARY = "libgpad.a"   # build()'s archive of GPAD's core
 
 # step_replay's output row: mv[6], iterations, status, failsafe, ns, exact-finish row changes
 REPLAY_COLUMNS = 11
@@ -164,7 +176,7 @@ def deepest_stack(ci_files: list[Path], root: str = "sixton_mpc_step") -> tuple[
         return frame.get(name, 0) + best[0], [name, *best[1]]
 
     total, chain = walk(root, frozenset())
-    return total, [name.rsplit(":", 1)[-1] for name in chain]   # "path/gpad.c:solve_polish" -> "solve_polish"
+    return total, [name.rsplit(":", 1)[-1] for name in chain]   # "path/x.c:solve_prepare" -> "solve_prepare"
 
 
 def stats(values) -> dict:
@@ -195,7 +207,7 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
     arm_dir.mkdir(parents=True, exist_ok=True)
     arm = build(source, ARM_CC, ARM_FLAGS, precision, arm_dir, ["-fstack-usage", "-fcallgraph-info=su", "-static"])
     group_of = replay_groups(arm_dir)
-    per_scenario, all_instr, all_fp32, all_fp64, all_time, all_iters, all_polish, split = {}, [], [], [], [], [], [], {}
+    per_scenario, all_instr, all_fp32, all_fp64, all_time, all_iters, all_finish, split = {}, [], [], [], [], [], [], {}
     for scenario, (inputs, commands, solver_work, flight_law) in flights.items():
         half = flight_law.model.mv_half_range
         t0 = time.time()
@@ -221,7 +233,7 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
         all_fp64 += counts.fp64
         all_time += list(native[:, 9] / 1e3)
         all_iters += list(solver_work[:, 0])
-        all_polish += list(solver_work[:, 1])
+        all_finish += list(solver_work[:, 1])
         for step in counts.by_group:
             for group, n in step.items():
                 split[group] = split.get(group, 0) + n
@@ -230,12 +242,12 @@ def run_config(name: str, scenarios: list[str], work: Path) -> dict:
               f"x86 {np.median(native[:, 9]) / 1e3:6.2f} us  ({time.time() - t0:.0f} s)", flush=True)
     instr = np.array(all_instr)
     fp32, fp64 = np.array(all_fp32), np.array(all_fp64)
-    sizes = {"gpad": section_sizes(arm_dir / "gpad.o"), "step": section_sizes(arm_dir / "sixton_mpc_step.o"),
+    sizes = {"gpad": section_sizes(arm_dir / GPAD_LIBRARY), "step": section_sizes(arm_dir / "sixton_mpc_step.o"),
              "context_bytes": section_sizes(arm_dir / "step_replay.o").get("bss", 0)}
     stack, chain = deepest_stack(sorted(arm_dir.glob("*.ci")))
     total = sum(split.values())
     return {"what": what, "overrides": overrides, "precision": precision, "n_var": law.qp.n_var, "n_con": law.qp.n_con,
-            "scenarios": per_scenario, "iterations": stats(all_iters), "polish_steps": stats(all_polish),
+            "scenarios": per_scenario, "iterations": stats(all_iters), "polish_steps": stats(all_finish),
             "instructions": stats(instr),
             "fp32_share": float(fp32.sum() / instr.sum()), "fp64_share": float(fp64.sum() / instr.sum()),
             "instruction_split": {g: n / total for g, n in sorted(split.items())},

@@ -25,9 +25,9 @@ def fly(vehicle, shaping: str, input_rate_weight: float, duration_s: float, cold
     from sixton_mpc.parameters import build_controller
     from sixton_mpc.qp_data import closed_loop
 
-    # the paper's GPAD: no exact finish (polish), whose steady steps take no iteration at all
+    # the paper's GPAD: no exact finish, whose steady steps take no iteration at all
     ctl = build_controller(vehicle, {"profile": profile, "input_rate_weight": input_rate_weight,
-                                     "warm_start": not cold, "max_iter": 20000, "polish": False})
+                                     "warm_start": not cold, "max_iter": 20000, "exact_finish": False})
     _, results = closed_loop(ctl, vehicle, duration_s, EQ7, shaping=shaping)
     return np.array([r.iterations for r in results]), np.array([r.solver_status for r in results])
 

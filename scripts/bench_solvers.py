@@ -14,7 +14,7 @@ settings (sixton_mpc.controller.SolverSettings), with every speed-up switch (sca
 Jacobi, restart) and with none; then GPAD's iterations with each switch off alone and on alone
 (which ones pay off on these QPs); and GPAD's certified iteration bound over the MPC's operating
 envelope beside the measured worst case. GPAD's C-level numbers come from the pure C
-loop (gpad/tests/gpad_bench.c), the others' from their Python bindings (their own overhead
+loop (sixton_gpad/bench/gpad_bench.c), the others' from their Python bindings (their own overhead
 included, as a user would meet it: labelled so). The fair comparison is C against C: DAQP's C
 core (its pinned source distribution, fetched and built by scripts/c_peers.py) runs in the same
 C program as GPAD on the same sequences, warm-started through its C API, double and float,
@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
-GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_mpc" / "gpad"
+GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_gpad"
 from c_peers import DAQP_VERSION, PeerError, build_peers  # noqa: E402  (scripts/c_peers.py)
 from sixton_core import jsonio  # noqa: E402
 from sixton_mpc.controller import MpcController, SolverSettings  # noqa: E402
@@ -48,9 +48,10 @@ EPS = 1e-3
 # replays of each closed-loop sequence in the C loop: a step's fastest replay is its cost without
 # the host's interruptions (this VM preempts a solve for 100 us and more now and then)
 PASSES = 5
-# GPAD's speed-up switches and their letters in gpad_bench.c's switch string
+# GPAD's speed-up switches and their letters in gpad_bench.c's switch string (p: the exact finish,
+# its letter from when it was called polish, kept so that recorded switch strings read the same)
 SWITCHES = {"scale_variables": "v", "scale_rows": "r", "remove_duplicates": "d", "jacobi": "j",
-            "adaptive_restart": "a", "polish": "p"}
+            "adaptive_restart": "a", "exact_finish": "p"}
 
 
 # --- peers ------------------------------------------------------------------------------------
@@ -162,7 +163,7 @@ class GpadPython(Peer):
     warm = True
 
     def __init__(self, H, G, **settings):
-        from sixton_mpc import gpad
+        import sixton_gpad as gpad
 
         super().__init__(H, G)
         self.s = gpad.Solver(H, G, eps_g=EPS, eps_v=EPS, max_iter=200_000, **settings)
@@ -240,7 +241,7 @@ def part_c_level(peers: Path, H, G, steps) -> dict:
     the solvers' replays interleaved."""
     mpc = switch_letters(SolverSettings())
     variants = [("daqp", "-", "DAQP"), ("gpad", mpc, "GPAD"),
-                ("gpad", mpc.replace("p", "") or "-", "GPAD without polish")]
+                ("gpad", mpc.replace("p", "") or "-", "GPAD without exact finish")]
     rows, ref = {}, None
     for precision in ("double", "float"):
         # the replays interleaved, solver by solver (DAQP, GPAD, ... then again): a slow spell of
@@ -388,7 +389,7 @@ def switch_letters(settings) -> str:
 def part_switches(H, G, steps) -> dict:
     """Which speed-up pays off on these QPs: warm-started iterations (the same in C and through
     the extension) with all switches, each one turned off alone, none, and each one on alone."""
-    from sixton_mpc import gpad
+    import sixton_gpad as gpad
 
     all_on = {k: True for k in SWITCHES}
     cases = {"all": all_on, **{f"all but {k}": {**all_on, k: False} for k in SWITCHES},

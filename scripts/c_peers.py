@@ -1,5 +1,5 @@
 """The C cores of GPAD's peers, fetched as their pinned source distributions and built beside
-GPAD in one C timing program (ros_ws/src/sixton_mpc/gpad/Makefile, target `peers`), so that
+GPAD in one C timing program (ros_ws/src/sixton_gpad/Makefile, target `peers`), so that
 scripts/bench_solvers.py measures every solver at the same level: C against C, the same QPs,
 one run (issue #18).
 
@@ -20,7 +20,7 @@ import urllib.request
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
-GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_mpc" / "gpad"
+GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_gpad"
 DAQP_VERSION = "0.11.0"
 DAQP_URL = ("https://files.pythonhosted.org/packages/c2/5d/6ae925a74c02e68a1356a49261dc42af98fa1cda75c16428e49cb7b1f0f9/"
             f"daqp-{DAQP_VERSION}.tar.gz")

@@ -156,9 +156,10 @@ def singlestep_counts(program: Path, args: list[str], marker: str, group_of, qem
 
 
 def replay_groups(build_dir: Path, nm: str = "arm-linux-gnueabihf-nm"):
-    """group_of for a step_replay build in ``build_dir``: "gpad", "step", "libm/libc" by the object
-    that defines a symbol, None for the replay driver's own code (not counted)."""
-    groups = symbol_groups({"gpad": build_dir / "gpad.o", "step": build_dir / "sixton_mpc_step.o",
+    """group_of for a step_replay build in ``build_dir`` (bench_codegen.build): "gpad", "step",
+    "libm/libc" by the object (GPAD: its archive) that defines a symbol, None for the replay
+    driver's own code (not counted)."""
+    groups = symbol_groups({"gpad": build_dir / "libgpad.a", "step": build_dir / "sixton_mpc_step.o",
                             "driver": build_dir / "step_replay.o"}, nm)
 
     def group_of(symbol: str):

@@ -39,7 +39,7 @@ def test_declared_executables_include_the_simulator():
     assert "sim_node" in declared_executables("sixton_sim")
 
 
-@pytest.mark.parametrize("package", [*PYTHON_PACKAGES, "sixton_msgs"])
+@pytest.mark.parametrize("package", [*PYTHON_PACKAGES, "sixton_msgs", "sixton_gpad"])
 def test_package_is_in_the_ament_index(package):
     share = Path(get_package_share_directory(package))
     assert (share / "package.xml").is_file()

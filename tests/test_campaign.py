@@ -197,7 +197,7 @@ def test_the_lift_limited_corner_is_solved_by_the_exact_finish_without_iterating
     """The robustness campaign's three vehicles whose steps iterated (heavy, weak rotors, low
     battery: rotors at their limits for 10-17 s; 71-303 GPAD iterations a step). Their QPs hold 26
     rows active at rank 10, so the finish's joining row often depends on the working rows; it now
-    takes the place of the row Goldfarb and Idnani's ratio test picks (GPAD_POLISH_DEPENDENT_TOL)
+    takes the place of the row Goldfarb and Idnani's ratio test picks (GPAD_EXACT_FINISH_DEPENDENT_TOL)
     instead of ending the try, and no step iterates."""
     from orchestration import inprocess
     from sixton_sim.vehicle import VehicleParams, default_params_path

@@ -1,4 +1,4 @@
-"""The generated MPC step (sixton_mpc/codegen.py, gpad/step/sixton_mpc_step.c) is the Python law:
+"""The generated MPC step (sixton_mpc/codegen.py, sixton_mpc/step/sixton_mpc_step.c) is the Python law:
 on every paper scenario, both profiles, the generated step fed the Python law's own closed loop
 (the same state, reference and voltage every period, each keeping its own observer, filters and
 warm start) gives the same command within 1e-9 of the rotors' half range in double and 1e-3 in
@@ -31,8 +31,8 @@ class Shadow:
         a = self.law.step(x, r, battery_voltage_v=battery_voltage_v, plan=plan)
         b = self.generated.step(x, r, battery_voltage_v=battery_voltage_v, plan=plan)
         gap = float(np.max(np.abs(a.mv - b.mv) / self.law.model.mv_half_range))
-        self.rows.append((gap, (a.iterations, a.polish_steps), (b.iterations, b.polish_steps), a.solver_status,
-                          b.solver_status, a.failsafe_reason, b.failsafe_reason))
+        self.rows.append((gap, (a.iterations, a.exact_finish_steps), (b.iterations, b.exact_finish_steps),
+                          a.solver_status, b.solver_status, a.failsafe_reason, b.failsafe_reason))
         return a
 
 

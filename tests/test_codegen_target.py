@@ -74,7 +74,7 @@ def test_the_generated_bundle_builds_with_its_own_makefile(arm_step):
 
 def test_the_step_and_gpad_call_no_allocator(arm_step):
     work, *_ = arm_step
-    for obj in ("sixton_mpc_step.o", "gpad.o"):
+    for obj in ("sixton_mpc_step.o", bench_codegen.GPAD_LIBRARY):
         undefined = subprocess.run(["arm-linux-gnueabihf-nm", "-u", str(work / "arm" / obj)], capture_output=True,
                                    text=True, check=True).stdout.split()
         assert not {"malloc", "calloc", "realloc", "free"} & set(undefined), (obj, undefined)

@@ -219,6 +219,8 @@ class _Recorder:
 
     STATE = ("roll", "pitch", "yaw", "altitude", "roll_rate", "pitch_rate", "yaw_rate", "climb_rate",
              "battery_voltage", "wind_up", "on_ground")
+    # ControllerStatus's field names, as a bag's columns (run_data.py): polish_steps holds
+    # ControlResult.exact_finish_steps (the recorded name is kept)
     STATUS = ("iterations", "polish_steps", "solve_time", "solver_status", "cost", "constraint_violation",
               "slack_attitude", "slack_terminal")
 
@@ -250,7 +252,7 @@ class _Recorder:
         self.reference[k] = reference
         self.setpoint[k] = target
         self.mv[k] = result.mv
-        for name, value in zip(self.STATUS, (result.iterations, result.polish_steps, result.solve_time_s,
+        for name, value in zip(self.STATUS, (result.iterations, result.exact_finish_steps, result.solve_time_s,
                                              result.solver_status,
                                              result.cost, result.violation, result.slack_stage,
                                              result.slack_terminal), strict=True):

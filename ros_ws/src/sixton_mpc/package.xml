@@ -3,11 +3,12 @@
 <package format="3">
   <name>sixton_mpc</name>
   <version>0.1.0</version>
-  <description>Linear MPC of the paper (eqs. 3-6) solved with GPAD in C, and the MPC controller node.</description>
+  <description>Linear MPC of the paper (eqs. 3-6) solved with GPAD (sixton_gpad), and the MPC controller node.</description>
   <maintainer email="flightstack@sixton-robotics.org">Sixton flight stack team</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>sixton_core</exec_depend>
+  <exec_depend>sixton_gpad</exec_depend>
   <exec_depend>sixton_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -42,5 +42,5 @@ class ControlResult:
     failsafe_reason: str = ""
     disturbance: np.ndarray = field(default_factory=lambda: np.zeros(4))
     within_envelope: bool = False  # the step's QP lies in the envelope the iteration bound covers
-    polish_steps: int = 0  # working-row changes of GPAD's exact finish (0: none, OSQP, PID)
+    exact_finish_steps: int = 0  # working-row changes of GPAD's exact finish (0: none, OSQP, PID)
     suboptimality_bound: float = -1.0  # certified V(w) - V* from GPAD's duals; -1: not certified

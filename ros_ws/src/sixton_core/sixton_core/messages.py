@@ -62,7 +62,7 @@ def fill_status(st, state, source: str, result, compute_time_s: float):
     st.source = source
     st.solver_status = result.solver_status
     st.iterations = result.iterations
-    st.polish_steps = result.polish_steps
+    st.polish_steps = result.exact_finish_steps  # the recorded field keeps its name (bags, JSON)
     st.solve_time = result.solve_time_s
     st.cost = result.cost
     st.constraint_violation = result.violation

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import sixton_gpad as gpad
 from scipy.linalg import solve_discrete_are
 from sixton_core.angles import unwrap_near, wrap_angle
 from sixton_core.control_result import (
@@ -25,7 +26,6 @@ from sixton_core.control_result import (
 )
 from sixton_core.reference_shaper import second_order_plan, second_order_step
 
-from . import gpad
 from .certification import OperatingEnvelope, certify_solver
 from .formulation import (
     N_U,
@@ -67,7 +67,7 @@ class SolverSettings:
     # GPAD's exact finish: the QP on the rows the duals hold active, solved directly and kept
     # only if the exact certificate holds; GPAD's median and p99 solve times fall below 2x
     # DAQP's in C with it (scripts/bench_solvers.py, "GPAD against DAQP in C").
-    polish: bool = True
+    exact_finish: bool = True
     # "python": this module's step; "generated": the same law as generated C (codegen.py), the
     # flight artifact, run through ctypes (tests/test_codegen.py checks they agree)
     implementation: str = "python"
@@ -293,7 +293,8 @@ class MpcController:
                                      eps_v=solver.eps, max_iter=solver.max_iter, warm_start=solver.warm_start,
                                      scale_variables=solver.scale_variables, scale_rows=solver.scale_rows,
                                      remove_duplicates=solver.remove_duplicates, jacobi=solver.jacobi,
-                                     adaptive_restart=solver.adaptive_restart, polish=solver.polish)
+                                     adaptive_restart=solver.adaptive_restart,
+                                     exact_finish=solver.exact_finish)
             self._dtype = self._gpad.dtype
             # GPAD's complexity estimate over the operating envelope (see certification.py)
             # (braking may tighten the limit to level: tilt_yields_to_braking)
@@ -638,16 +639,16 @@ class MpcController:
             w, info = self._gpad.solve(c, b)
             status = GPAD_STATUS.get(info.status, SOLVER_INVALID_INPUT)
             iterations, elapsed, gap = info.iterations, info.solve_time, float(info.gap)
-            polish_steps = int(info.polish_steps)
+            exact_finish_steps = int(info.exact_finish_steps)
         else:
             w, status, iterations, elapsed = self._osqp.solve(c, b)
-            gap, polish_steps = -1.0, 0
+            gap, exact_finish_steps = -1.0, 0
         if self.on_solve is not None:
             self.on_solve(c, b, w, info)
         if status in (SOLVER_INFEASIBLE, SOLVER_INVALID_INPUT) or w is None or not np.all(np.isfinite(w)):
             result = self.failsafe("QP infeasible" if status == SOLVER_INFEASIBLE else "solver failed")
             result.solver_status = status if status != SOLVER_SOLVED else SOLVER_INVALID_INPUT
-            result.iterations, result.polish_steps = iterations, polish_steps
+            result.iterations, result.exact_finish_steps = iterations, exact_finish_steps
             return result
         w = np.asarray(w, dtype=float)
         u = w[:N_U]
@@ -658,8 +659,8 @@ class MpcController:
         cost = float(0.5 * w @ self.qp.H @ w + c @ w)
         violation = float(max(0.0, np.max(self.qp.G @ w - b)))
         nu = self.qp.n_inputs
-        return ControlResult(mv=mv, solver_status=status, iterations=int(iterations), polish_steps=polish_steps,
-                             solve_time_s=float(elapsed),
+        return ControlResult(mv=mv, solver_status=status, iterations=int(iterations),
+                             exact_finish_steps=exact_finish_steps, solve_time_s=float(elapsed),
                              cost=cost, violation=violation, slack_stage=float(max(w[nu], 0.0)),
                              slack_terminal=float(max(w[nu + 1], 0.0)), saturated=saturated, disturbance=d.copy(),
                              within_envelope=self.envelope.contains(x, r, d),

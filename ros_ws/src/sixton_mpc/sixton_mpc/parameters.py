@@ -96,7 +96,7 @@ SOLVER_FIELDS = {
     "remove_duplicates": ("GPAD merges duplicate rows", None, False),
     "jacobi": ("GPAD Jacobi dual preconditioning", None, False),
     "adaptive_restart": ("GPAD adaptive restart", None, False),
-    "polish": ("GPAD exact finish on the active rows, kept only when certified", None, False),
+    "exact_finish": ("GPAD exact finish on the active rows, kept only when certified", None, False),
     "implementation": ("python: the law in Python | generated: the same law as generated C (the flight artifact)",
                        None, False),
 }

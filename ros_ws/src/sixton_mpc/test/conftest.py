@@ -1,11 +1,13 @@
-"""Unit-test helpers of this package live beside the tests: make them importable; the shared
+"""Unit-test helpers of this package live beside the tests, GPAD's QPs and exact reference beside
+sixton_gpad's (qp_generators.py, for test_gpad_mpc_qps.py): make both importable; the shared
 fixtures (the vehicle constants, the prediction model at Ts = 0.01 s)."""
 import sys
 from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+HERE = Path(__file__).resolve().parent
+sys.path[:0] = [str(HERE), str(HERE.parents[1] / "sixton_gpad" / "test")]
 
 
 @pytest.fixture(scope="session")

@@ -154,8 +154,8 @@ def test_a_bound_beyond_what_the_status_field_holds_is_reported_as_saturated():
     """The flight profile's theorem count is beyond 2e9 iterations (L x dual bound^2 / eps): the
     solver returns the message's saturation value, and the status text says so rather than
     print it as a count (the node's log, the run report's "cap / certified bound")."""
+    import sixton_gpad as gpad
     from sixton_core.control_result import ITERATION_BOUND_SATURATED, iteration_bound_text
-    from sixton_mpc import gpad
     from sixton_mpc.controller import PROFILES
 
     assert gpad.ITERATION_BOUND_SATURATED == ITERATION_BOUND_SATURATED  # one contract, C and message

@@ -81,7 +81,7 @@ def test_nan_state_or_reference_gives_the_failsafe(vehicle, bad):
 
 def test_iteration_cap_still_commands_within_the_hard_limits(vehicle):
     # the exact finish off: from no rows at all it now solves this QP before the first iteration
-    ctl = MpcController(vehicle, MpcSettings(), SolverSettings(max_iter=2, warm_start=False, polish=False))
+    ctl = MpcController(vehicle, MpcSettings(), SolverSettings(max_iter=2, warm_start=False, exact_finish=False))
     x = np.zeros(8)
     x[6] = 0.1
     far = EQ7.copy()

@@ -73,12 +73,12 @@ typedef struct {
                                    merged duals (gpad_certify computes it from a Slater point);
                                    > 0: the certified iteration bound is computed and warm starts
                                    are projected into ||y|| <= B; <= 0: neither */
-    int polish;                 /* 1: the exact finish: the equality-constrained QP on the rows the
+    int exact_finish;           /* 1: the exact finish: the equality-constrained QP on the rows the
                                    duals hold active, solved directly and returned only when the
                                    exact certificate holds (first from the warm start, then once the
-                                   active rows held GPAD_POLISH_SETTLED iterations, at most
-                                   GPAD_POLISH_TRIES times); never changes the iteration itself,
-                                   so the certified iteration bound stands */
+                                   active rows held GPAD_EXACT_FINISH_SETTLED iterations, at most
+                                   GPAD_EXACT_FINISH_TRIES times); never changes the iteration
+                                   itself, so the certified iteration bound stands */
 } gpad_settings;
 
 #define GPAD_DEFAULT_MAX_ITER 2000
@@ -99,14 +99,14 @@ typedef struct {
 #define GPAD_DEFAULT_ADAPTIVE_RESTART 1
 #define GPAD_DEFAULT_INFEASIBILITY_CHECK_EVERY 10
 #define GPAD_DEFAULT_DUAL_BOUND 0
-#define GPAD_DEFAULT_POLISH 1
+#define GPAD_DEFAULT_EXACT_FINISH 1
 
 /* ---- What a solve reports ---------------------------------------------------------------- */
 typedef struct {
     int status;                 /* gpad_status */
     gpad_int iterations;        /* iterations taken */
     gpad_int restarts;          /* momentum restarts taken */
-    gpad_int polish_steps;      /* working-row changes of the exact finish (settings.polish) */
+    gpad_int exact_finish_steps; /* working-row changes of the exact finish (settings.exact_finish) */
     gpad_real objective;        /* 1/2 w'Hw + c'w at the returned w */
     gpad_real max_violation;    /* max_i (G w - b)_i of the returned w, >= 0 (original units; in
                                    double on the caller's data when SOLVED) */

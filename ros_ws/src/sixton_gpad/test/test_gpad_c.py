@@ -1,5 +1,5 @@
-"""The C core on its own: native double/float builds, no allocation in setup or solve, and the
-paper's Cortex-A8 build under qemu-arm compared with the x86 result."""
+"""The C core on its own: native double/float builds, no allocation in setup or solve, the
+paper's Cortex-A8 build under qemu-arm compared with the x86 result, and its file list."""
 import os
 import shutil
 import subprocess
@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from qp_generators import paper_random_qp, reference_solution
 
-GPAD_DIR = Path(__file__).resolve().parents[1] / "gpad"
+GPAD_DIR = Path(__file__).resolve().parents[1]
 N_QPS = 40
 
 
@@ -59,9 +59,22 @@ def test_native_builds_solve_the_set_without_allocating(qp_set, tmp_path):
         assert np.allclose(d["w"], s["w"], rtol=2e-2, atol=2e-2)
 
 
+def test_the_listed_c_sources_are_the_core_as_installed():
+    """sixton_gpad.C_SOURCES and C_HEADERS (what the generated MPC step's bundle compiles) are every
+    C file of src/ and header of include/ and src/, and the installed copies (setup.py) are these."""
+    import sixton_gpad
+
+    headers = [*(GPAD_DIR / "include").glob("*.h"), *(GPAD_DIR / "src").glob("*.h")]
+    assert sorted(sixton_gpad.C_SOURCES) == sorted(p.name for p in (GPAD_DIR / "src").glob("*.c"))
+    assert sorted(sixton_gpad.C_HEADERS) == sorted(p.name for p in headers)
+    for source in [*(GPAD_DIR / "src").glob("*.c"), *headers]:
+        assert (sixton_gpad.C_SOURCE_DIR / source.name).read_bytes() == source.read_bytes(), \
+            f"{source.name}: the installed copy is stale (rebuild: scripts/setup.sh)"
+
+
 def test_core_object_references_no_allocator(tmp_path):
-    out = build(tmp_path, f"{tmp_path / 'build'}/gpad.o")
-    undefined = subprocess.run(["nm", "-u", str(out / "gpad.o")], capture_output=True, text=True,
+    out = build(tmp_path, f"{tmp_path / 'build'}/libgpad.a")
+    undefined = subprocess.run(["nm", "-u", str(out / "libgpad.a")], capture_output=True, text=True,
                                check=True).stdout.split()
     assert not {"malloc", "calloc", "realloc", "free"} & set(undefined), undefined
 
@@ -69,8 +82,8 @@ def test_core_object_references_no_allocator(tmp_path):
 def test_allocation_counter_catches_an_allocation(tmp_path):
     # The counter must be able to fail: a core that allocates in solve is caught.
     src = tmp_path / "src"
-    shutil.copytree(GPAD_DIR, src, ignore=shutil.ignore_patterns("build"))
-    core = src / "src" / "gpad.c"
+    shutil.copytree(GPAD_DIR, src, ignore=shutil.ignore_patterns("build", "__pycache__"))
+    core = src / "src" / "gpad_iterate.c"
     text = core.read_text().replace("#include <string.h>", "#include <string.h>\n#include <stdlib.h>", 1)
     leak = "    { void *volatile scratch = malloc(16); free(scratch); }\n"
     anchor = "    eps_v = solve_aim_inside(s, s->settings.eps_g, s->settings.eps_v);"

@@ -86,7 +86,7 @@ int main(int argc, char **argv) {
             o[7] = info.solver_status;
             o[8] = info.failsafe;
             if (pass == 0 || t1 - t0 < o[9]) o[9] = t1 - t0;
-            o[10] = info.polish_steps;
+            o[10] = info.exact_finish_steps;
         }
     }
     step_boundary(steps);

@@ -1,11 +1,12 @@
-"""GPAD QP solver (C core, see ``gpad/include/gpad.h``), in double or float precision.
+"""GPAD QP solver (C core: ``include/gpad.h`` of this package), in double or float precision.
 
     min 1/2 w'Hw + c'w   s.t.   G w <= b
 
 ``Solver(H, G, precision="double", **settings)`` does the setup once (H, G copied); every step
 ``w, info = solver.solve(c, b)`` with ``c``, ``b`` 1-D C-contiguous arrays of the solver's dtype
 (``solver.dtype``) — no conversion or copy on that path; a wrong dtype, shape or layout raises
-``ValueError``. ``info`` is a named tuple: status, status_text, iterations, restarts, objective,
+``ValueError``. ``info`` is a named tuple: status, status_text, iterations, restarts,
+exact_finish_steps (working-row changes of the exact finish, setting ``exact_finish``), objective,
 max_violation (original units), gap (certified suboptimality bound, -1 if none), solve_time [s],
 dual_norm (||y||_2 of the kept duals in the solver's scaled rows: what ``dual_bound`` bounds).
 NaN/inf data or an H that is not positive definite raises ``InvalidInputError`` (a ValueError).
@@ -13,8 +14,13 @@ NaN/inf data or an H that is not positive definite raises ``InvalidInputError`` 
 ``solver.certify(row_margin, gap_bound)`` declares a Slater point for every QP to come
 (``b - G w^ >= row_margin > 0``, ``V(w^) - V* <= gap_bound``): the solver then reports a certified
 ``iteration_bound`` (see ``gpad_certify`` in gpad.h) and keeps its warm starts inside the dual ball.
+
+``C_SOURCE_DIR`` holds the core's C sources as installed (``C_SOURCES``, ``C_HEADERS``): what a
+freestanding build compiles (the generated MPC step's bundle, sixton_mpc/codegen.py).
 """
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -42,6 +48,18 @@ def _build(precision: str):
 def default_settings(precision: str = "double") -> dict:
     """The C core's defaults (``GPAD_DEFAULT_*``) for the given precision."""
     return _build(precision)[0].default_settings()
+
+
+def workspace_size(n: int, m: int, precision: str = "double") -> int:
+    """Bytes of workspace ``gpad_setup`` needs for n variables and m rows in that build (this
+    machine's ABI; ``gpad_workspace_size``)."""
+    return _build(precision)[0].workspace_size(n, m)
+
+
+# the core's C sources (src/, one file per concern) and headers, as setup.py installs them
+C_SOURCE_DIR = Path(__file__).resolve().parent / "csrc"
+C_SOURCES = ("gpad_certificate.c", "gpad_exact_finish.c", "gpad_iterate.c", "gpad_linalg.c", "gpad_setup.c")
+C_HEADERS = ("gpad.h", "gpad_config.h", "gpad_internal.h", "gpad_linalg.h")
 
 
 class Solver:

@@ -547,7 +547,7 @@ int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x_in[N_X], con
     err = gpad_solve(ctx->solver, ctx->c, ctx->b, ctx->w, &gi);
     info->solver_status = err == GPAD_OK ? gi.status : GPAD_INVALID_INPUT;
     info->iterations = err == GPAD_OK ? gi.iterations : 0;
-    info->polish_steps = err == GPAD_OK ? gi.polish_steps : 0;
+    info->exact_finish_steps = err == GPAD_OK ? gi.exact_finish_steps : 0;
     ok = err == GPAD_OK && gi.status != GPAD_PRIMAL_INFEASIBLE && gi.status != GPAD_INVALID_INPUT;
     for (i = 0; ok && i < N_VAR; ++i)
         if (!isfinite((double)ctx->w[i])) ok = 0;

@@ -47,7 +47,7 @@ typedef struct {
     int failsafe;               /* sixton_mpc_failsafe */
     int solver_status;          /* gpad_status of the solve, 0 if none was made */
     int iterations;             /* GPAD iterations */
-    int polish_steps;           /* working-row changes of GPAD's exact finish */
+    int exact_finish_steps;     /* working-row changes of GPAD's exact finish */
     int saturated;              /* 1: a command was clipped to a hard rotor limit */
     double gap;                 /* certified suboptimality bound, -1 if none */
     double cost;                /* 1/2 w'Hw + c'w at the returned w */

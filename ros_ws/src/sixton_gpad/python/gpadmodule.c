@@ -1,5 +1,5 @@
 /* CPython binding of the GPAD core, compiled once per precision from this one file:
- *   sixton_mpc._gpad_double (default)  and  sixton_mpc._gpad_float (-DGPAD_FLOAT).
+ *   sixton_gpad._gpad_double (default)  and  sixton_gpad._gpad_float (-DGPAD_FLOAT).
  *
  * A Solver owns its workspace. Setup copies H and G (once); solve() takes c and b without a copy
  * (C-contiguous 1-D arrays of the build's dtype and the right length, else ValueError), releases
@@ -29,22 +29,22 @@ static PyTypeObject InfoType;
 
 /* SolveInfo's fields, by name: the index of each is its enum entry (one table, one order) */
 enum info_field {
-    INFO_STATUS, INFO_STATUS_TEXT, INFO_ITERATIONS, INFO_RESTARTS, INFO_POLISH_STEPS, INFO_OBJECTIVE, INFO_MAX_VIOLATION, INFO_GAP,
-    INFO_SOLVE_TIME, INFO_DUAL_NORM, INFO_FIELD_COUNT
+    INFO_STATUS, INFO_STATUS_TEXT, INFO_ITERATIONS, INFO_RESTARTS, INFO_EXACT_FINISH_STEPS, INFO_OBJECTIVE,
+    INFO_MAX_VIOLATION, INFO_GAP, INFO_SOLVE_TIME, INFO_DUAL_NORM, INFO_FIELD_COUNT
 };
 static PyStructSequence_Field info_fields[INFO_FIELD_COUNT + 1] = {
     [INFO_STATUS] = {"status", "gpad status code (SOLVED, MAX_ITERATIONS, PRIMAL_INFEASIBLE, SOLVED_INACCURATE)"},
     [INFO_STATUS_TEXT] = {"status_text", "the status in words"},
     [INFO_ITERATIONS] = {"iterations", "iterations taken"},
     [INFO_RESTARTS] = {"restarts", "momentum restarts taken"},
-    [INFO_POLISH_STEPS] = {"polish_steps", "working-row changes of the exact finish (setting polish)"},
+    [INFO_EXACT_FINISH_STEPS] = {"exact_finish_steps", "working-row changes of the exact finish (exact_finish)"},
     [INFO_OBJECTIVE] = {"objective", "1/2 w'Hw + c'w at the returned w"},
     [INFO_MAX_VIOLATION] = {"max_violation", "max_i (G w - b)_i >= 0, original units"},
     [INFO_GAP] = {"gap", "certified V(w) - V* upper bound, -1 if not certified"},
     [INFO_SOLVE_TIME] = {"solve_time", "wall time of the C solve call [s]"},
     [INFO_DUAL_NORM] = {"dual_norm", "||y||_2 of the kept duals, scaled and merged (what dual_bound bounds)"},
     [INFO_FIELD_COUNT] = {NULL, NULL}};
-static PyStructSequence_Desc info_desc = {"sixton_mpc.gpad.SolveInfo", "Outcome of one GPAD solve.",
+static PyStructSequence_Desc info_desc = {"sixton_gpad.SolveInfo", "Outcome of one GPAD solve.",
                                           info_fields, INFO_FIELD_COUNT};
 
 typedef struct {
@@ -76,7 +76,7 @@ static const field_spec setting_fields[] = {
     {"infeasibility_check_every", F_INT, offsetof(gpad_settings, infeasibility_check_every)},
     {"eps_infeasible", F_REAL, offsetof(gpad_settings, eps_infeasible)},
     {"dual_bound", F_REAL, offsetof(gpad_settings, dual_bound)},
-    {"polish", F_FLAG, offsetof(gpad_settings, polish)},
+    {"exact_finish", F_FLAG, offsetof(gpad_settings, exact_finish)},
 };
 #define N_SETTINGS (sizeof setting_fields / sizeof setting_fields[0])
 
@@ -299,7 +299,7 @@ static PyObject *Solver_solve(SolverObject *self, PyObject *args) {
     PyStructSequence_SET_ITEM(info_obj, INFO_STATUS_TEXT, PyUnicode_FromString(gpad_status_message(info.status)));
     PyStructSequence_SET_ITEM(info_obj, INFO_ITERATIONS, PyLong_FromLong(info.iterations));
     PyStructSequence_SET_ITEM(info_obj, INFO_RESTARTS, PyLong_FromLong(info.restarts));
-    PyStructSequence_SET_ITEM(info_obj, INFO_POLISH_STEPS, PyLong_FromLong(info.polish_steps));
+    PyStructSequence_SET_ITEM(info_obj, INFO_EXACT_FINISH_STEPS, PyLong_FromLong(info.exact_finish_steps));
     PyStructSequence_SET_ITEM(info_obj, INFO_OBJECTIVE, PyFloat_FromDouble(info.objective));
     PyStructSequence_SET_ITEM(info_obj, INFO_MAX_VIOLATION, PyFloat_FromDouble(info.max_violation));
     PyStructSequence_SET_ITEM(info_obj, INFO_GAP, PyFloat_FromDouble(info.gap));
@@ -433,7 +433,7 @@ static PyGetSetDef Solver_getset[] = {
     {NULL, NULL, NULL, NULL, NULL}};
 
 static PyTypeObject SolverType = {
-    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "sixton_mpc." MODULE_NAME ".Solver",
+    PyVarObject_HEAD_INIT(NULL, 0).tp_name = "sixton_gpad." MODULE_NAME ".Solver",
     .tp_basicsize = sizeof(SolverObject),
     .tp_flags = Py_TPFLAGS_DEFAULT,
     .tp_doc = "GPAD solver of min 1/2 w'Hw + c'w s.t. Gw <= b: Solver(H, G, **settings).",
@@ -476,7 +476,7 @@ PyMODINIT_FUNC MODULE_INIT(void) {
     if (PyType_Ready(&SolverType) < 0) return NULL;
     if (InfoType.tp_name == NULL && PyStructSequence_InitType2(&InfoType, &info_desc) < 0) return NULL;
     if (!(m = PyModule_Create(&module_def))) return NULL;
-    InvalidInputError = PyErr_NewExceptionWithDoc("sixton_mpc." MODULE_NAME ".InvalidInputError",
+    InvalidInputError = PyErr_NewExceptionWithDoc("sixton_gpad." MODULE_NAME ".InvalidInputError",
                                                    "The QP data has NaN/inf or H is not positive definite.",
                                                    PyExc_ValueError, NULL);
     Py_INCREF(&SolverType);

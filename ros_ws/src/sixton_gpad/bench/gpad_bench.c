@@ -205,10 +205,11 @@ static int bench_set(FILE *f, int repeats, double eps, const char *which) {
 }
 
 /* switches: GPAD's speed-ups in force, one letter each (v scale variables, r scale rows, d
- * remove duplicate rows, j Jacobi, a adaptive restart, p polish); "-" for none. The whole sequence is
- * solved `passes` times from the same start (so every pass takes the same iterations):
- * "seconds" is the first pass, "best" the fastest pass of that step (what the step costs
- * without the host's interruptions); "w" the first pass's solution. */
+ * remove duplicate rows, j Jacobi, a adaptive restart, p the exact finish: its letter from when it
+ * was called polish, kept so that recorded switch strings (bench_out/solvers.json) read the same);
+ * "-" for none. The whole sequence is solved `passes` times from the same start (so every pass
+ * takes the same iterations): "seconds" is the first pass, "best" the fastest pass of that step
+ * (what the step costs without the host's interruptions); "w" the first pass's solution. */
 static int bench_seq(FILE *f, double eps, int warm, const char *switches, int passes, const char *which) {
     int n, m, count, k, pass, j;
     gpad_real *H, *G, *cb, *w;
@@ -242,7 +243,7 @@ static int bench_seq(FILE *f, double eps, int warm, const char *switches, int pa
     gp->settings.remove_duplicates = strchr(switches, 'd') != NULL;
     gp->settings.jacobi = strchr(switches, 'j') != NULL;
     gp->settings.adaptive_restart = strchr(switches, 'a') != NULL;
-    gp->settings.polish = strchr(switches, 'p') != NULL;
+    gp->settings.exact_finish = strchr(switches, 'p') != NULL;
     for (pass = 0; pass < passes; ++pass) {
         if (ops->setup(self, n, m, H, G, cb, cb + n)) return 3;
         for (k = 0; k < count; ++k) {

@@ -1,10 +1,11 @@
-"""GPAD (C core through the extension) against an exact reference, and its error handling."""
+"""GPAD (C core through the extension) against an exact reference, and its error handling (its
+tests on the MPC's own QPs: sixton_mpc/test/test_gpad_mpc_qps.py)."""
 import threading
 
 import numpy as np
 import pytest
-from qp_generators import accuracy, conditioned_qp, mpc_closed_loop_qps, paper_random_qp, reference_solution
-from sixton_mpc import gpad
+import sixton_gpad as gpad
+from qp_generators import accuracy, paper_random_qp, reference_solution
 
 N_RANDOM_QPS = 1000
 
@@ -46,7 +47,7 @@ def test_each_speed_up_can_be_switched_off(switch):
     for H, c, G, b, f_star in random_qps(seed=3, count=50):
         # the iteration's switches, so with the exact finish off: on these QPs it solves every one
         # before the first iteration (test_the_exact_finish_solves_from_no_rows_at_all)
-        base = {"polish": False}
+        base = {"exact_finish": False}
         if switch in ("scale_variables", "scale_rows"):
             # with Jacobi on, the dual is invariant to both (G D (D H D)^-1 D G' = G H^-1 G', and
             # Jacobi renormalises the rows): measured, not one iteration changed on these QPs; so
@@ -95,7 +96,7 @@ def test_duplicate_rows_are_merged_and_keep_the_tightest_bound():
 def test_warm_start_cuts_iterations_on_a_repeated_solve():
     rng = np.random.default_rng(11)
     H, c, G, b = paper_random_qp(10, rng)
-    solver = gpad.Solver(H, G, adaptive_restart=False, polish=False)  # the iteration's warm start
+    solver = gpad.Solver(H, G, adaptive_restart=False, exact_finish=False)  # the iteration's warm start
     _, cold = solver.solve(c, b)
     _, warm = solver.solve(c, b + 1e-4)
     assert warm.iterations < cold.iterations / 3
@@ -172,7 +173,7 @@ def test_solved_means_within_tolerance_on_rows_of_mixed_scale_near_equalities_an
 def test_iteration_cap_returns_the_averaged_point_with_its_violation():
     rng = np.random.default_rng(9)
     H, c, G, b = paper_random_qp(15, rng)
-    w, info = gpad.Solver(H, G, max_iter=3, warm_start=False, polish=False).solve(c, b)
+    w, info = gpad.Solver(H, G, max_iter=3, warm_start=False, exact_finish=False).solve(c, b)
     assert info.status == gpad.MAX_ITERATIONS and info.iterations == 3
     assert np.all(np.isfinite(w))
     assert info.max_violation == pytest.approx(max(0.0, np.max(G @ w - b)), rel=1e-9, abs=1e-12)
@@ -231,7 +232,7 @@ def test_every_setting_gets_its_c_default():
     assert gpad.Solver(np.eye(2), np.eye(2)).settings == defaults
     assert set(defaults) == {"max_iter", "eps_g", "eps_v", "warm_start", "scale_variables", "scale_rows",
                              "remove_duplicates", "jacobi", "adaptive_restart", "infeasibility_check_every",
-                             "eps_infeasible", "dual_bound", "polish"}
+                             "eps_infeasible", "dual_bound", "exact_finish"}
     assert defaults["eps_g"] == 1e-3 and defaults["max_iter"] == 2000
 
 
@@ -346,49 +347,6 @@ def test_solve_releases_the_gil_and_solvers_are_independent():
         assert all(np.array_equal(w, expected) for w in results[k])
 
 
-@pytest.mark.parametrize("ncy", [5, 20])
-@pytest.mark.parametrize(("precision", "eps"), [("double", 1e-3), ("double", 1e-6), ("float", 1e-3)])
-def test_mpc_qps_of_a_closed_loop_meet_tolerance(ncy, precision, eps):
-    H, G, steps = mpc_closed_loop_qps(constraint_horizon=ncy, seconds=4.0, case="wind", every=4)
-    solver = gpad.Solver(H, G, precision=precision, eps_g=eps, eps_v=eps, max_iter=200_000)
-    failures = []
-    for k, (c, b) in enumerate(steps):
-        _, f_star = reference_solution(H, c, G, b)
-        w, info = solver.solve(c.astype(solver.dtype), b.astype(solver.dtype))
-        violation, suboptimality = accuracy(H, c, G, b, w, f_star)
-        if info.status != gpad.SOLVED or violation > eps or suboptimality > eps:
-            failures.append((k, info.status, info.iterations, violation, suboptimality))
-    assert len(steps) >= 100 and failures == []
-
-
-@pytest.mark.parametrize("precision", ["double", "float"])
-def test_the_exact_finish_ends_steady_steps_without_iterating_and_never_changes_the_answer(precision):
-    """Warm-started on a closed loop's QPs, the exact finish (polish) solves most steps from the
-    previous step's active rows with no GPAD iteration at all; off, GPAD iterates on them. Both
-    ways every step is SOLVED within both tolerances of the reference, and the certified
-    iteration bound is the same (the finish never changes the iteration)."""
-    H, G, steps = mpc_closed_loop_qps(constraint_horizon=5, seconds=4.0, case="wind", every=2)
-    iterations, bounds = {}, {}
-    for polish in (True, False):
-        solver = gpad.Solver(H, G, precision=precision, polish=polish, adaptive_restart=False)
-        solver.certify(np.full(len(G), 0.05), 10.0)  # a bound for the comparison (margins assumed)
-        bounds[polish] = solver.iteration_bound
-        its, wrong = [], []
-        for k, (c, b) in enumerate(steps):
-            _, f_star = reference_solution(H, c, G, b)
-            w, info = solver.solve(c.astype(solver.dtype), b.astype(solver.dtype))
-            violation, suboptimality = accuracy(H, c, G, b, w, f_star)
-            if info.status != gpad.SOLVED or violation > 1e-3 or suboptimality > 1e-3:
-                wrong.append((k, info.status, violation, suboptimality))
-            assert polish or info.polish_steps == 0
-            its.append(info.iterations)
-        assert wrong == [], (polish, wrong)
-        iterations[polish] = np.array(its)
-    assert np.median(iterations[True]) == 0 and np.mean(iterations[True] == 0) > 0.8, iterations[True]
-    assert np.median(iterations[False]) >= 1
-    assert bounds[True] == bounds[False] > 0
-
-
 def test_the_exact_finish_solves_from_no_rows_at_all():
     """Cold (no warm start), the exact finish builds the working set row by row (up to 2 n
     changes) and returns the certified solution before GPAD's first iteration on most QPs with
@@ -404,7 +362,7 @@ def test_the_exact_finish_solves_from_no_rows_at_all():
         violation, suboptimality = accuracy(H, c, G, b, w, f_star)
         assert info.status == gpad.SOLVED and violation <= 1e-3 and suboptimality <= 1e-3
         if np.sum(G @ w_star - b > -1e-7) > 4:
-            finished.append(info.iterations == 0 and 4 < info.polish_steps <= 2 * len(H) * (1 + 3))
+            finished.append(info.iterations == 0 and 4 < info.exact_finish_steps <= 2 * len(H) * (1 + 3))
     assert len(finished) >= 100 and np.mean(finished) >= 0.9, (len(finished), np.mean(finished))
 
 
@@ -422,7 +380,7 @@ def test_a_degenerate_warm_start_makes_the_finish_start_from_no_rows(seed):
     solver = gpad.Solver(H, G)
     solver.set_duals(np.array(seed, dtype=float))
     w, info = solver.solve(c, b)
-    assert info.status == gpad.SOLVED and info.iterations == 0 and info.polish_steps > 0, info
+    assert info.status == gpad.SOLVED and info.iterations == 0 and info.exact_finish_steps > 0, info
     assert np.allclose(w, 0.0, atol=1e-9)
 
 
@@ -442,53 +400,6 @@ def test_a_wrong_warm_start_is_refused_by_the_certificate_not_returned():
             w, info = solver.solve(c, b)
             violation, suboptimality = accuracy(H, c, G, b, w, f_star)
             assert info.status == gpad.SOLVED and violation <= 1e-3 and suboptimality <= 1e-3, (info, violation)
-
-
-def _float_rounded(*arrays):
-    """The data exactly as the float build receives it, in double (the QP it is asked to solve)."""
-    return [np.asarray(a, np.float32).astype(np.float64) for a in arrays]
-
-
-def test_float_never_claims_solved_falsely():
-    """SOLVED means both tolerances hold for the QP the solver was given (its float data), in exact
-    arithmetic: checked against a double active-set solution on 2100 float solves over cond(H)
-    1e2..1e10, random (rotated and badly scaled) and the MPC's own QPs in raw (RPS)^2 units, with
-    and without variable scaling. Before the exact certificate, 13 of the rotated cond >= 1e8 QPs
-    came back SOLVED 0.9 % to 280 % above the optimum; and without variable scaling 69 of the 200
-    raw-unit MPC QPs were reported infeasible."""
-    rng = np.random.default_rng(11)
-    cases = [(conditioned_qp(rng, cond, kind), {}) for cond in (1e2, 1e4, 1e6, 1e8, 1e10)
-             for kind in ("rotated", "scaled") for _ in range(150)]
-    H, G, steps = mpc_closed_loop_qps(constraint_horizon=5, seconds=6.0, case="wind", every=3, raw_units=True)
-    assert np.linalg.cond(H) > 1e9
-    cases += [((H, c, G, b), opts) for opts in ({}, {"scale_variables": False}, {"warm_start": False})
-              for c, b in steps[:200]]
-    assert len(cases) >= 2000
-    outcomes, false_solved, false_infeasible = {}, [], []
-    for k, ((H, c, G, b), opts) in enumerate(cases):
-        H, c, G, b = _float_rounded(H, c, G, b)
-        H = 0.5 * (H + H.T)
-        try:
-            _, f_star = reference_solution(H, c, G, b)
-        except ValueError:   # not convex once rounded to float (rotated, cond 1e10): no reference
-            outcomes["no reference"] = outcomes.get("no reference", 0) + 1
-            continue
-        try:
-            solver = gpad.Solver(H, G, precision="float", max_iter=5000, **opts)
-        except gpad.InvalidInputError:
-            outcomes["refused"] = outcomes.get("refused", 0) + 1
-            continue
-        w, info = solver.solve(c.astype(np.float32), b.astype(np.float32))
-        outcomes[info.status] = outcomes.get(info.status, 0) + 1
-        violation, suboptimality = accuracy(H, c, G, b, w, f_star)
-        if info.status == gpad.SOLVED and (violation > 1e-3 or suboptimality > 1e-3):
-            false_solved.append((k, violation, suboptimality))
-        if info.status == gpad.PRIMAL_INFEASIBLE:
-            false_infeasible.append(k)   # every QP here is feasible
-    print("float outcomes:", outcomes)
-    assert false_solved == [] and false_infeasible == []
-    assert outcomes.get(gpad.SOLVED, 0) >= 1500            # most are solved, and checked
-    assert outcomes.get(gpad.SOLVED_INACCURATE, 0) >= 1     # the ill-conditioned ones say so
 
 
 def test_a_long_solve_lets_other_python_threads_run():
