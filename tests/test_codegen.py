@@ -1,5 +1,5 @@
 """The law of the product (sixton_mpc.controller.MpcController: the generated C step,
-sixton_mpc/codegen.py, gpad/step/sixton_mpc_step.c) is its Python oracle's
+sixton_mpc/codegen.py, sixton_mpc/step/sixton_mpc_step.c) is its Python oracle's
 (ros_ws/src/sixton_mpc/test/python_law.py): on every paper scenario, both profiles, the C step
 fed the oracle's own closed loop (the same state, reference, plan and voltage every period, each
 keeping its own observer, filters and warm start) gives the same command within 1e-9 of the
@@ -33,8 +33,8 @@ class Shadow:
         a = self.law.step(x, r, battery_voltage_v=battery_voltage_v, plan=plan)
         b = self.generated.step(x, r, battery_voltage_v=battery_voltage_v, plan=plan)
         gap = float(np.max(np.abs(a.mv - b.mv) / self.law.model.mv_half_range))
-        self.rows.append((gap, (a.iterations, a.polish_steps), (b.iterations, b.polish_steps), a.solver_status,
-                          b.solver_status, a.failsafe_reason, b.failsafe_reason))
+        self.rows.append((gap, (a.iterations, a.exact_finish_steps), (b.iterations, b.exact_finish_steps),
+                          a.solver_status, b.solver_status, a.failsafe_reason, b.failsafe_reason))
         return a
 
 

@@ -1,5 +1,5 @@
 """The MPC law (no ROS): the generated C step of a configured design (design.MpcDesign,
-codegen.py, gpad/step/sixton_mpc_step.c) run through ctypes every period. One implementation of
+codegen.py, step/sixton_mpc_step.c) run through ctypes every period. One implementation of
 the law in the product; its Python twin, the test oracle, is test/python_law.py.
 """
 from __future__ import annotations
@@ -25,7 +25,7 @@ class StepInfo(ctypes.Structure):
     """sixton_mpc_info of sixton_mpc_step.h."""
 
     _fields_ = [("failsafe", ctypes.c_int), ("solver_status", ctypes.c_int), ("iterations", ctypes.c_int),
-                ("polish_steps", ctypes.c_int), ("saturated", ctypes.c_int), ("gap", ctypes.c_double),
+                ("exact_finish_steps", ctypes.c_int), ("saturated", ctypes.c_int), ("gap", ctypes.c_double),
                 ("cost", ctypes.c_double), ("violation", ctypes.c_double), ("slack_stage", ctypes.c_double),
                 ("slack_terminal", ctypes.c_double), ("disturbance", ctypes.c_double * 4),
                 ("state_used", ctypes.c_double * N_X), ("reference_used", ctypes.c_double * N_X)]
@@ -129,17 +129,18 @@ class MpcController(MpcDesign):
         if self.on_solve is not None and info.solver_status != 0:
             c, b = self._step.last_qp()
             self.on_solve(c, b, None, types.SimpleNamespace(status=info.solver_status, iterations=info.iterations,
-                                                            polish_steps=info.polish_steps, gap=info.gap))
+                                                            exact_finish_steps=info.exact_finish_steps,
+                                                            gap=info.gap))
         if info.failsafe:
             result = super().failsafe(FAILSAFE_REASONS.get(info.failsafe, "solver failed"))
             if info.solver_status != 0:
                 result.solver_status, result.iterations = status, int(info.iterations)
-                result.polish_steps = int(info.polish_steps)
+                result.exact_finish_steps = int(info.exact_finish_steps)
             return result
         self.u_prev = self.model.normalised_from_mv(mv)
         d = np.array(info.disturbance)
         return ControlResult(mv=mv, solver_status=status, iterations=int(info.iterations),
-                             polish_steps=int(info.polish_steps), solve_time_s=elapsed,
+                             exact_finish_steps=int(info.exact_finish_steps), solve_time_s=elapsed,
                              cost=info.cost, violation=info.violation, slack_stage=info.slack_stage,
                              slack_terminal=info.slack_terminal, saturated=bool(info.saturated), disturbance=d,
                              within_envelope=self.envelope.contains(np.array(info.state_used),

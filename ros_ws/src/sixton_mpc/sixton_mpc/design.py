@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import sixton_gpad as gpad
 from scipy.linalg import solve_discrete_are
 from sixton_core.control_result import (
     SOLVER_INFEASIBLE,
@@ -26,7 +27,6 @@ from sixton_core.control_result import (
     ControlResult,
 )
 
-from . import gpad
 from .certification import OperatingEnvelope, certify_solver
 from .formulation import (
     N_U,
@@ -63,7 +63,7 @@ class SolverSettings:
     # GPAD's exact finish: the QP on the rows the duals hold active, solved directly and kept
     # only if the exact certificate holds; GPAD's median and p99 solve times fall below 2x
     # DAQP's in C with it (scripts/bench_solvers.py, "GPAD against DAQP in C").
-    polish: bool = True
+    exact_finish: bool = True
 
     def validate(self) -> None:
         if self.solver not in ("gpad", "osqp"):
@@ -258,7 +258,8 @@ class MpcDesign:
                                      eps_v=solver.eps, max_iter=solver.max_iter, warm_start=solver.warm_start,
                                      scale_variables=solver.scale_variables, scale_rows=solver.scale_rows,
                                      remove_duplicates=solver.remove_duplicates, jacobi=solver.jacobi,
-                                     adaptive_restart=solver.adaptive_restart, polish=solver.polish)
+                                     adaptive_restart=solver.adaptive_restart,
+                                     exact_finish=solver.exact_finish)
             self._dtype = self._gpad.dtype
             # GPAD's complexity estimate over the operating envelope (see certification.py)
             # (braking may tighten the limit to level: tilt_yields_to_braking)

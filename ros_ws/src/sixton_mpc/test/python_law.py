@@ -1,5 +1,5 @@
 """The MPC law step by step in Python: the test oracle of the generated C step, the product's
-law (sixton_mpc.controller.MpcController, gpad/step/sixton_mpc_step.c). Each phase here is the
+law (sixton_mpc.controller.MpcController, step/sixton_mpc_step.c). Each phase here is the
 C step's phase of the same name and order; tests/test_codegen.py flies both side by side and
 asserts the same commands. It also solves with OSQP (SolverSettings.solver "osqp"), the design's
 reference solver, and exposes the per-step terms the formulation tests read.
@@ -323,16 +323,16 @@ class PythonMpcLaw(MpcDesign):
             w, info = self._gpad.solve(c, b)
             status = GPAD_STATUS.get(info.status, SOLVER_INVALID_INPUT)
             iterations, elapsed, gap = info.iterations, info.solve_time, float(info.gap)
-            polish_steps = int(info.polish_steps)
+            exact_finish_steps = int(info.exact_finish_steps)
         else:
             w, status, iterations, elapsed = self._osqp.solve(c, b)
-            gap, polish_steps = -1.0, 0
+            gap, exact_finish_steps = -1.0, 0
         if self.on_solve is not None:
             self.on_solve(c, b, w, info)
         if status in (SOLVER_INFEASIBLE, SOLVER_INVALID_INPUT) or w is None or not np.all(np.isfinite(w)):
             result = self.failsafe("QP infeasible" if status == SOLVER_INFEASIBLE else "solver failed")
             result.solver_status = status if status != SOLVER_SOLVED else SOLVER_INVALID_INPUT
-            result.iterations, result.polish_steps = iterations, polish_steps
+            result.iterations, result.exact_finish_steps = iterations, exact_finish_steps
             return result
         w = np.asarray(w, dtype=float)
         u = w[:N_U]
@@ -343,7 +343,8 @@ class PythonMpcLaw(MpcDesign):
         cost = float(0.5 * w @ self.qp.H @ w + c @ w)
         violation = float(max(0.0, np.max(self.qp.G @ w - b)))
         nu = self.qp.n_inputs
-        return ControlResult(mv=mv, solver_status=status, iterations=int(iterations), polish_steps=polish_steps,
+        return ControlResult(mv=mv, solver_status=status, iterations=int(iterations),
+                             exact_finish_steps=exact_finish_steps,
                              solve_time_s=float(elapsed),
                              cost=cost, violation=violation, slack_stage=float(max(w[nu], 0.0)),
                              slack_terminal=float(max(w[nu + 1], 0.0)), saturated=saturated, disturbance=d.copy(),
