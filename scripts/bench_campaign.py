@@ -49,7 +49,7 @@ def step_cost(controller: str, repeats: int = 3, overrides: dict | None = None, 
     best = None
     for _ in range(repeats):
         started = time.perf_counter()
-        from sixton_sim.vehicle import VehicleParams, default_params_path
+        from sixton_core.vehicle import VehicleParams, default_params_path
 
         vehicle = VehicleParams.from_yaml(default_params_path())
         law = inprocess.build_law(sc, vehicle, overrides)

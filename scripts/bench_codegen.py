@@ -67,7 +67,7 @@ def record(scenario_name: str, overrides: dict, shaper: dict | None = None
 
     from orchestration import inprocess
     from orchestration import scenario as scenarios
-    from sixton_sim.vehicle import load_vehicle
+    from sixton_core.vehicle import load_vehicle
 
     scenario, vehicle = scenarios.load(scenario_name), load_vehicle()
     if shaper:

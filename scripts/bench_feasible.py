@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The feasible envelope (tilt against battery voltage and climb) and flights along its edge.
 
-Envelope: sixton_sim.vehicle.feasible_tilt_rad, the largest combined tilt (cos = cos(roll)
+Envelope: sixton_core.vehicle.feasible_tilt_rad, the largest combined tilt (cos = cos(roll)
 cos(pitch)) at which the six rotors within their eq. 1 limits, through the battery map, still
 lift m (g + a) + k_z v |v| with the attitude held; once holding the yaw (zero yaw torque: the
 upper and lower rotors' drag torques cancel) and once giving it up (any yaw torque). Over 11.9-14 V
@@ -63,7 +63,7 @@ LIFTED_M = 0.3                    # lifted off: first this high [m] (sixton_tool
 
 
 def envelope(vehicle) -> dict:
-    from sixton_sim.vehicle import feasible_tilt_rad
+    from sixton_core.vehicle import feasible_tilt_rad
 
     weight = vehicle.mass_kg * vehicle.gravity_mps2
     cases = [(c, 0.0) for c in CLIMBS_MPS] + [(0.0, HOVER_ACCEL_MPS2), (EDGE_CLIMB_MPS, EDGE_ACCEL_MPS2)]
@@ -86,7 +86,7 @@ def axis_angle(tilt_rad: float) -> float:
 
 
 def edge_setpoints(vehicle, voltage: float) -> list[dict]:
-    from sixton_sim.vehicle import feasible_tilt_rad
+    from sixton_core.vehicle import feasible_tilt_rad
 
     held = feasible_tilt_rad(vehicle, voltage, EDGE_CLIMB_MPS, EDGE_ACCEL_MPS2, YAW_MODES["held"])
     free = feasible_tilt_rad(vehicle, voltage, EDGE_CLIMB_MPS, EDGE_ACCEL_MPS2, YAW_MODES["given_up"])
@@ -193,7 +193,7 @@ def plot(env: dict, rows: list[dict], path: Path) -> None:
     for ax in axes:
         ax.legend(fontsize=6.5, loc="lower right")
     fig.suptitle("Feasible envelope: the rotors within eq. 1 limits lift m (g + a) + drag(climb) "
-                 "(sixton_sim.vehicle.feasible_tilt_rad)", fontsize=10)
+                 "(sixton_core.vehicle.feasible_tilt_rad)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=80)
     plt.close(fig)
@@ -204,7 +204,7 @@ def main() -> int:
     parser.add_argument("--out", default="bench_out")
     parser.add_argument("--no-flights", action="store_true", help="the envelope only (a second)")
     args = parser.parse_args()
-    from sixton_sim.vehicle import load_vehicle
+    from sixton_core.vehicle import load_vehicle
 
     vehicle = load_vehicle()
     env = envelope(vehicle)

@@ -86,7 +86,7 @@ def longest_delay(overrides: dict | None, controller: str = "mpc") -> int:
     import dataclasses
 
     from orchestration.campaign import verdict
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     vehicle = VehicleParams.from_yaml(default_params_path()).perturbed(motor_lag_scale=DELAY_MOTOR_LAG)
     best = 0
@@ -211,7 +211,7 @@ def main() -> int:
     parser.add_argument("--anatomy", action="store_true", help="also take the aggressive roll/pitch gap apart")
     parser.add_argument("--out", default="bench_out")
     args = parser.parse_args()
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     vehicle = VehicleParams.from_yaml(default_params_path())
     stress = sorted({n.removesuffix("_mpc").removesuffix("_pid") for n in scenarios.available()

@@ -55,8 +55,8 @@ def plant_with_motor_lag(vehicle, ts: float) -> tuple[np.ndarray, np.ndarray]:
     ZOH-discretised together; states [x (8); the rotors' normalised MVs (6)]. The lag acts on the
     rotor speed, and at hover on the MV (speed^2) with the same time constant."""
     from scipy.linalg import expm
+    from sixton_core.vehicle import linear_model
     from sixton_mpc.formulation import prediction_model
-    from sixton_sim.vehicle import linear_model
 
     A_c, B_c = linear_model(vehicle)
     model = prediction_model(vehicle, ts)
@@ -244,7 +244,7 @@ def main() -> int:
     parser.add_argument("--out", default="bench_out")
     parser.add_argument("--max-delay", type=int, default=40, help="largest command delay to fly [periods]")
     args = parser.parse_args()
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     vehicle = VehicleParams.from_yaml(default_params_path())
     results, systems = {}, {}

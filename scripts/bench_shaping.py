@@ -11,19 +11,22 @@ and writes bench_out/shaping_iterations.png.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
 from sixton_core import jsonio
 from sixton_core.paper import EQ7_SETPOINT
-from sixton_sim.vehicle import VehicleParams, default_params_path
+from sixton_core.vehicle import VehicleParams, default_params_path
 
 EQ7 = np.array(EQ7_SETPOINT)  # roll, pitch, yaw, altitude
+# closed_loop: the in-process loop of sixton_mpc's tests (test data, sixton_mpc/test/qp_data.py)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros_ws" / "src" / "sixton_mpc" / "test"))
 
 
 def fly(vehicle, shaping: str, input_rate_weight: float, duration_s: float, cold: bool, profile: str = "paper"):
+    from qp_data import closed_loop
     from sixton_mpc.parameters import build_controller
-    from sixton_mpc.qp_data import closed_loop
 
     # the paper's GPAD: no exact finish (polish), whose steady steps take no iteration at all
     ctl = build_controller(vehicle, {"profile": profile, "input_rate_weight": input_rate_weight,

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -38,11 +39,13 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_mpc" / "gpad"
+# the QPs the GPAD tests are run on: test data, kept beside sixton_mpc's tests (qp_data.py)
+sys.path.insert(0, str(REPO / "ros_ws" / "src" / "sixton_mpc" / "test"))
 from c_peers import DAQP_VERSION, PeerError, build_peers  # noqa: E402  (scripts/c_peers.py)
+from qp_data import mpc_closed_loop_qps, paper_random_qp  # noqa: E402  (sixton_mpc/test/qp_data.py)
 from sixton_core import jsonio  # noqa: E402
 from sixton_mpc.controller import MpcController, SolverSettings  # noqa: E402
 from sixton_mpc.formulation import MpcSettings  # noqa: E402
-from sixton_mpc.qp_data import mpc_closed_loop_qps, paper_random_qp  # noqa: E402
 
 EPS = 1e-3
 # replays of each closed-loop sequence in the C loop: a step's fastest replay is its cost without
@@ -319,7 +322,7 @@ def summarize(times_s, its):
 def certified_bound(ncy: int, measured_max_iterations: int) -> dict:
     """GPAD's complexity estimate over the MPC's operating envelope (sixton_mpc/certification.py)
     beside the measured worst case."""
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     vehicle = VehicleParams.from_yaml(default_params_path())
     row = {}

@@ -156,7 +156,7 @@ def _wrap(e):
 
 def figures(data) -> dict:
     """The module docstring's figures of one flight."""
-    from sixton_sim.vehicle import euler_zyx
+    from sixton_core.vehicle import euler_zyx
     from sixton_tools.report import setpoint_at
 
     st, t = data.state, data.state.t
@@ -306,7 +306,7 @@ def main() -> int:
     parser.add_argument("--paper", action="store_true", help="PAPER_SETTINGS on bench_flight's targets")
     parser.add_argument("--out", default="bench_out")
     args = parser.parse_args()
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     vehicle = VehicleParams.from_yaml(default_params_path())
     payload = {"flight_profile": {name: getattr(FLIGHT_SETTINGS, name) for name in

@@ -193,7 +193,7 @@ def feasible_section(fe) -> list[str]:
     env, edge = fe["envelope"], fe["edge"]
     lines += ["The largest combined tilt (cos = cos(roll) cos(pitch)) at which the six rotors within their eq. 1 "
               "limits, through the battery map, still lift m (g + a) plus the vertical drag of the climb with the "
-              "attitude held (`sixton_sim.vehicle.feasible_tilt_rad`, an exact LP over the rotors' squared speeds): "
+              "attitude held (`sixton_core.vehicle.feasible_tilt_rad`, an exact LP over the rotors' squared speeds): "
               "holding the yaw (zero yaw torque: the upper and lower rotors' drag torques cancel) or giving it up "
               "(any yaw torque). Steady flight, the simulator's drag, no wind, the motors settled.", "",
               f"![feasible envelope](../{fe['plot']})", "",

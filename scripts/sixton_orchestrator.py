@@ -29,11 +29,22 @@ from orchestration.runner import Orchestrator, RunError
 REPO = Path(__file__).resolve().parents[1]
 
 
+def run_dir_of(args, stamp: str | None = None) -> Path:
+    """Where ``run`` writes: ``--out`` exactly as given; by default runs/<stamp>_<scenario>, with
+    _<controller> added where --controller flies another law than the scenario's (``stamp``: the
+    time, %Y%m%d-%H%M%S, now unless given)."""
+    if args.out:
+        return Path(args.out)
+    shipped = scenarios.load(args.scenario)
+    name = f"{stamp or time.strftime('%Y%m%d-%H%M%S')}_{shipped.name}"
+    if args.controller and args.controller != shipped.controller:
+        name += f"_{args.controller}"
+    return REPO / "runs" / name
+
+
 def cmd_run(args) -> int:
     scen = scenarios.load(args.scenario).with_overrides(args.controller, args.mode, args.duration)
-    run_dir = Path(args.out) if args.out else REPO / "runs" / f"{time.strftime('%Y%m%d-%H%M%S')}_{scen.name}"
-    if args.controller and args.controller != scenarios.load(args.scenario).controller:
-        run_dir = run_dir.with_name(run_dir.name + f"_{args.controller}")
+    run_dir = run_dir_of(args)
     live, server = None, None
     if args.rerun == "live":
         import os
@@ -165,7 +176,8 @@ def main(argv=None) -> int:
     run.add_argument("--controller", choices=["mpc", "pid"], help="override the scenario's controller")
     run.add_argument("--mode", choices=["lockstep", "realtime"], help="override the scenario's mode")
     run.add_argument("--duration", type=float, help="override the scenario's duration [s]")
-    run.add_argument("--out", help="run directory (default runs/<time>_<scenario>)")
+    run.add_argument("--out", help="run directory, used as given (default runs/<time>_<scenario>, "
+                     "+ _<controller> where --controller changes the law)")
     run.add_argument("--rerun", choices=["save", "spawn", "serve", "live", "none"], default="save",
                      help="save: .rrd beside the bag; spawn: then open it in the native viewer; "
                           "serve: then serve it in the web viewer (headless machines); live: watch the run "

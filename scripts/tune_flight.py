@@ -37,7 +37,7 @@ _PID: dict = {}                 # per worker: the PID's and the paper profile's 
 
 @functools.cache
 def _vehicle(motor_lag_scale: float = 1.0):
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     return VehicleParams.from_yaml(default_params_path()).perturbed(motor_lag_scale=motor_lag_scale)
 

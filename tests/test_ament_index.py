@@ -12,7 +12,7 @@ import pytest
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 from testenv import REPO
 
-PYTHON_PACKAGES = ["sixton_sim", "sixton_mpc", "sixton_baseline"]
+PYTHON_PACKAGES = ["sixton_core", "sixton_sim", "sixton_mpc", "sixton_baseline"]
 
 
 def declared_executables(package: str) -> list[str]:

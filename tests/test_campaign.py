@@ -126,7 +126,7 @@ def test_dds_mode_rows_and_states_equal_the_in_process_ones(tmp_path):
     row as in process, and the recorded states (--record) are the in-process flight's."""
     from bag_check import read_topics
     from orchestration import inprocess
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     path = _campaign_file(tmp_path, count=2, duration_s=3.0)
     ours = campaigns.run_campaign(path, tmp_path / "inprocess", workers=2, record=(1,), progress=lambda _: None)
@@ -200,7 +200,7 @@ def test_the_lift_limited_corner_is_solved_by_the_exact_finish_without_iterating
     takes the place of the row Goldfarb and Idnani's ratio test picks (GPAD_POLISH_DEPENDENT_TOL)
     instead of ending the try, and no step iterates."""
     from orchestration import inprocess
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     robustness = campaigns.load("robustness")
     nominal = VehicleParams.from_yaml(default_params_path())
@@ -375,7 +375,7 @@ def test_the_command_line_flies_the_held_out_seed_and_says_so(tmp_path):
 
 def _flight(altitude, on_ground=None, roll=None, roll_sp=None, reference_altitude=None, dt=0.01):
     """A synthetic RunData: the state, shaped reference and set-point given as arrays over t."""
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
     from sixton_tools.run_data import RunData, Series
 
     n = len(altitude)
@@ -512,7 +512,7 @@ def test_the_shipped_maneuvers_campaign_chooses_on_one_seed_and_judges_on_anothe
 def test_a_reused_law_flies_each_run_as_a_new_one_does():
     """fly_run builds a configuration's law once per process and resets it per run
     (campaign._cached_law): the rows equal those of a law built for the run alone."""
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     c = campaigns.load("maneuvers")
     fresh = VehicleParams.from_yaml(default_params_path())   # a given vehicle: a new law each run

@@ -52,7 +52,7 @@ def shadow_flight(name: str, overrides: dict) -> list[tuple]:
 
 
 def inprocess_vehicle():
-    from sixton_sim.vehicle import load_vehicle
+    from sixton_core.vehicle import load_vehicle
 
     return load_vehicle()
 

@@ -31,7 +31,7 @@ STRESS = sorted({n.removesuffix("_mpc") for n in scenarios.available() if n.star
 
 @pytest.fixture(scope="module")
 def vehicle():
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     return VehicleParams.from_yaml(default_params_path())
 
@@ -121,7 +121,7 @@ def test_the_lag_compensation_keeps_the_mpc_flying_with_the_pids_command_delay(l
 
     from orchestration import inprocess
     from orchestration.campaign import verdict
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     slow_motors = VehicleParams.from_yaml(default_params_path()).perturbed(motor_lag_scale=1.5)
     for controller, overrides in (("mpc", {"lag_compensation_steps": lag_compensation_steps}), ("pid", None)):

@@ -11,7 +11,7 @@ MSG_DIR = REPO / "ros_ws" / "src" / "sixton_msgs" / "msg"
 
 
 def test_motor_command_rotor_geometry_matches_the_model():
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     text = (MSG_DIR / "MotorCommand.msg").read_text()
     pattern = r"rotor (\d) \(upper\) and (\d) \(lower\): arm \w, at x = ([+-])\S+.*?, y = ([+-]?)(\S+?)[ ,;.(]"
@@ -25,7 +25,7 @@ def test_motor_command_rotor_geometry_matches_the_model():
             expected_y = 0 if y_value.startswith("0") else (1 if y_sign == "+" else -1)
             assert np.sign(y) == expected_y, (rotor, y)
     # eq. 3's upper rotors are 1, 3, 5
-    from sixton_sim.vehicle import UPPER
+    from sixton_core.vehicle import UPPER
 
     assert list(np.where(UPPER)[0] + 1) == [1, 3, 5]
 

@@ -23,9 +23,9 @@ CPPCHECK_CHECKS = ["--enable=warning,style,performance,portability", "--suppress
 
 
 def test_cppcheck_clean(tmp_path):
+    from sixton_core.vehicle import load_vehicle
     from sixton_mpc.codegen import generate
     from sixton_mpc.parameters import build_controller
-    from sixton_sim.vehicle import load_vehicle
 
     bundle = generate(build_controller(load_vehicle(), {}), tmp_path / "step")
     src = REPO / "ros_ws" / "src"

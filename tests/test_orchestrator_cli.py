@@ -3,6 +3,7 @@ report over several runs (run, replay and campaign have their own tests)."""
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 from testenv import REPO, child_env
 
@@ -24,14 +25,40 @@ def test_list_names_every_shipped_scenario_with_its_description():
     assert listed["nominal_mpc"].strip() == scenarios.load("nominal_mpc").description
 
 
+def _orchestrator():
+    sys.path.insert(0, str(REPO / "scripts"))
+    import sixton_orchestrator
+
+    return sixton_orchestrator
+
+
+def test_an_explicit_out_is_the_run_directory_and_the_default_names_the_law():
+    import argparse
+
+    run_dir_of = _orchestrator().run_dir_of
+
+    def args(out=None, controller=None):
+        return argparse.Namespace(scenario="nominal_mpc", controller=controller, out=out)
+
+    # --out: the directory as given, whatever the law (no _pid appended)
+    assert run_dir_of(args("/tmp/x/flight", "pid")) == Path("/tmp/x/flight")
+    assert run_dir_of(args("flight")) == Path("flight")
+    # the default: runs/<time>_<scenario>, and _<law> where --controller changes it
+    runs = REPO / "runs"
+    assert run_dir_of(args(), "20250101-120000") == runs / "20250101-120000_nominal_mpc"
+    assert run_dir_of(args(controller="mpc"), "20250101-120000") == runs / "20250101-120000_nominal_mpc"
+    assert run_dir_of(args(controller="pid"), "20250101-120000") == runs / "20250101-120000_nominal_mpc_pid"
+
+
 def test_controller_override_convert_and_a_report_of_two_runs(flown, tmp_path):
     from rerun.chunk import RrdReader
 
-    # --controller flies the other law on the same scenario, and says so in the run's name
-    run = cli("run", "nominal_mpc", "--controller", "pid", "--duration", "8", "--out", str(tmp_path / "flight"),
+    # --controller flies the other law on the same scenario, into the --out directory as given
+    pid_run = tmp_path / "flight"
+    run = cli("run", "nominal_mpc", "--controller", "pid", "--duration", "8", "--out", str(pid_run),
               "--rerun", "none", "--no-report")
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
-    pid_run = tmp_path / "flight_pid"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["flight"]
     params = (pid_run / "params" / "controller.yaml").read_text()
     assert params.startswith("sixton_pid:")
     # convert: the bag to a Rerun recording holding the flight's states
@@ -51,7 +78,7 @@ def test_controller_override_convert_and_a_report_of_two_runs(flown, tmp_path):
     first_table = (out / "metrics.md").read_text().split("\n\n")[0].splitlines()[2:]   # below its header
     rows = [line.split("|")[1:3] for line in first_table]
     # four channels per run in the first table
-    assert [(run.strip(), law.strip()) for run, law in rows] == [("run", "mpc")] * 4 + [("flight_pid", "pid")] * 4
+    assert [(run.strip(), law.strip()) for run, law in rows] == [("run", "mpc")] * 4 + [("flight", "pid")] * 4
 
 
 def test_batched_logging_records_every_step(tmp_path):

@@ -254,6 +254,13 @@ def test_the_controllers_do_not_import_each_other():
     assert "sixton_baseline" not in imported("sixton_mpc"), imported("sixton_mpc").get("sixton_baseline")
 
 
+@pytest.mark.parametrize("controller", ["sixton_mpc", "sixton_baseline"])
+def test_the_controllers_do_not_depend_on_the_simulator(controller):
+    # the vehicle model they linearise is sixton_core's (issue #33, item 4)
+    assert "sixton_sim" not in imported(controller), imported(controller).get("sixton_sim")
+    assert "sixton_sim" not in declared(controller)
+
+
 PACKAGE_XML = """<?xml version="1.0"?>
 <package format="3">
   <name>{name}</name>

@@ -35,7 +35,7 @@ PROGRAMS = {
 
 @pytest.fixture(scope="module")
 def vehicle():
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     return VehicleParams.from_yaml(default_params_path())
 

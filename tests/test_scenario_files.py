@@ -35,7 +35,7 @@ def test_a_bad_block_is_an_error_naming_the_key(extra, message):
 
 def test_a_valid_block_reaches_the_law():
     sc = scenarios.parse({**BASE, "mpc": {"horizon": 30, "profile": "paper", "stale_timeout_s": 0.05}}, "ok")
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     law = inprocess.build_law(sc, VehicleParams.from_yaml(default_params_path()))
     assert law.settings.horizon == 30 and law.settings.terminal_cost == "none"   # paper profile

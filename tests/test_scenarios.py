@@ -25,7 +25,7 @@ RESULTS = REPO / "runs" / "test_scenarios"
 
 
 def mv_limits():
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     return VehicleParams.from_yaml(default_params_path()).mv_limits()
 
@@ -53,7 +53,7 @@ def check_certified_statuses(run_dir, name: str):
     law certifies when built in this process from the scenario: the node's parameters reached
     the law), and lies inside the operating envelope that bound covers (the flight never left it)."""
     from orchestration import inprocess
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     statuses = read_topics(run_dir / "bag", {"/sixton/controller_status"})["/sixton/controller_status"]
     assert len(statuses) >= 3000

@@ -12,7 +12,7 @@ from sixton_core import topics
 from sixton_msgs.msg import FlightReference, VehicleState
 from testenv import child_env
 
-SHAPER = f"{get_package_prefix('sixton_baseline')}/lib/sixton_baseline/reference_shaper"
+SHAPER = f"{get_package_prefix('sixton_core')}/lib/sixton_core/reference_shaper"
 PID = f"{get_package_prefix('sixton_baseline')}/lib/sixton_baseline/pid_node"
 PID_YAML = f"{get_package_share_directory('sixton_baseline')}/config/pid.yaml"
 PERIOD_NS = 10_000_000

@@ -191,7 +191,7 @@ def ground_reading_m() -> float:
     sensors.altitude_offset_m): where a program's altitudes count from."""
     global _GROUND_M
     if _GROUND_M is None:
-        from sixton_sim.vehicle import VehicleParams, default_params_path
+        from sixton_core.vehicle import VehicleParams, default_params_path
 
         _GROUND_M = float(VehicleParams.from_yaml(default_params_path()).altitude_offset_m)
     return _GROUND_M
@@ -433,7 +433,7 @@ def _cached_law(sc):
     bit-identically to a new one (tests/test_campaign.py)."""
     import json
 
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     from . import inprocess
 

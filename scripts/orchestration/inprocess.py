@@ -57,7 +57,7 @@ def build_law(scenario: Scenario, vehicle, overrides: dict | None = None):
 def build_shaper(scenario: Scenario):
     from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings
 
-    params = {**_package_parameters("sixton_baseline", "shaper.yaml", "sixton_reference_shaper"), **scenario.shaper}
+    params = {**_package_parameters("sixton_core", "shaper.yaml", "sixton_reference_shaper"), **scenario.shaper}
     return ReferenceShaper(ShaperSettings(**{k: tuple(v) if isinstance(v, list) else v
                                              for k, v in params.items() if k not in SHAPER_NODE_KEYS}))
 
@@ -84,7 +84,7 @@ def fly(scenario: Scenario, vehicle=None, law=None, law_overrides: dict | None =
     controller, solve: the part of controller spent in the solver, loop: the rest) and steps.
     ``bag_dir``: write the flight there as a rosbag2 MCAP directory (module docstring)."""
     from sixton_core.reference_shaper import as_state_reference
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     vehicle = vehicle or VehicleParams.from_yaml(default_params_path())
     law = law or build_law(scenario, vehicle, law_overrides)

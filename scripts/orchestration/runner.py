@@ -195,7 +195,7 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         # the recorder (deep queues) and the shaper (one step ahead) are off the loop's critical
         # path sim -> controller -> sim: a lower CPU priority lets that path have the 2 cores
         NodeSpec("recorder", "sixton_tools", "recorder", [recorder], niceness=OFF_PATH_NICENESS),
-        NodeSpec("shaper", "sixton_baseline", "reference_shaper", [_share("sixton_baseline", "shaper.yaml"), shaper],
+        NodeSpec("shaper", "sixton_core", "reference_shaper", [_share("sixton_core", "shaper.yaml"), shaper],
                  niceness=OFF_PATH_NICENESS),
         *controllers,
         NodeSpec("sim", "sixton_sim", "sim_node", [sim]),

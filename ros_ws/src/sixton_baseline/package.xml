@@ -3,16 +3,15 @@
 <package format="3">
   <name>sixton_baseline</name>
   <version>0.1.0</version>
-  <description>Cascaded-PID baseline controller (the paper's A3R baseline) and the reference-shaping node.</description>
+  <description>Cascaded-PID baseline controller (the paper's A3R baseline) and its node.</description>
   <maintainer email="flightstack@sixton-robotics.org">Sixton flight stack team</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>rclpy</exec_depend>
-  <exec_depend>sixton_msgs</exec_depend>
   <exec_depend>sixton_core</exec_depend>
-  <exec_depend>sixton_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
+  <!-- the unit tests fly the law on the simulator -->
+  <test_depend>sixton_sim</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

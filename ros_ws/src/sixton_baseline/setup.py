@@ -1,4 +1,4 @@
-"""ament_python package: the PID baseline controller and the reference shaper."""
+"""ament_python package: the PID baseline controller."""
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -18,12 +18,11 @@ setup(
     zip_safe=False,
     maintainer="Sixton flight stack team",
     maintainer_email="flightstack@sixton-robotics.org",
-    description="Cascaded-PID baseline (the paper A3R baseline) and reference shaping.",
+    description="Cascaded-PID baseline (the paper A3R baseline).",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
             "pid_node = sixton_baseline.pid_node:main",
-            "reference_shaper = sixton_baseline.shaper_node:main",
         ],
     },
 )

@@ -1,4 +1,6 @@
-"""ament_python package: what every Sixton package shares."""
+"""ament_python package: what every Sixton package shares (the vehicle model, the reference shaper node)."""
+from glob import glob
+
 from setuptools import find_packages, setup
 
 PACKAGE = "sixton_core"
@@ -10,11 +12,18 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
+        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=False,
     maintainer="Sixton flight stack team",
     maintainer_email="flightstack@sixton-robotics.org",
-    description="What every Sixton node shares: reference shaping, topics, the node main and spinner.",
+    description="What every Sixton node shares: the vehicle model, reference shaping and its node, topics, "
+                "the node main and spinner.",
     license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "reference_shaper = sixton_core.shaper_node:main",
+        ],
+    },
 )

@@ -8,13 +8,14 @@
   <license>Apache-2.0</license>
 
   <exec_depend>sixton_core</exec_depend>
-  <exec_depend>sixton_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <!-- PyPI only (rosdep's -pip keys); the venv installs them from requirements.lock -->
   <exec_depend>python3-osqp-pip</exec_depend>
 
+  <!-- the unit tests fly the law on the simulator -->
+  <test_depend>sixton_sim</test_depend>
   <test_depend>python3-pytest</test_depend>
 
   <export>

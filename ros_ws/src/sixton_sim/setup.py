@@ -1,6 +1,5 @@
 """ament_python package: the nonlinear Sixton simulator (its RK4 step in C)."""
 import os
-from glob import glob
 
 from setuptools import Extension, find_packages, setup
 
@@ -18,7 +17,6 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
-        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
     ],
     install_requires=["setuptools"],
     zip_safe=False,

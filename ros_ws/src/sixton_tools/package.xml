@@ -12,7 +12,6 @@
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>sixton_msgs</exec_depend>
   <exec_depend>sixton_core</exec_depend>
-  <exec_depend>sixton_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

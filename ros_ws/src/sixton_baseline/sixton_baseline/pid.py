@@ -154,7 +154,7 @@ class Mixer:
     attitude torques at the top and at the bottom of its range (PidGains.thrust_margin)."""
 
     def __init__(self, vehicle, thrust_margin: float = 0.0):
-        from sixton_sim.vehicle import linear_model
+        from sixton_core.vehicle import linear_model
 
         _, B = linear_model(vehicle)
         gain = vehicle.battery_gain(vehicle.nominal_voltage_v)

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from sixton_baseline.pid import CascadedPid, Mixer, Pid, PidConfigError, PidGains, pid_settings_of
 from sixton_core.paper import EQ7_REFERENCE
+from sixton_core.vehicle import VehicleParams, default_params_path
 from sixton_sim.simulator import SixtonSimulator
-from sixton_sim.vehicle import VehicleParams, default_params_path
 
 
 @pytest.fixture(scope="module")
@@ -63,7 +63,7 @@ def physical_accelerations(vehicle, mv) -> np.ndarray:
     """[phi_dd, theta_dd, psi_dd, h_dd] the simulator's physics gives an MV command at level
     hover, at rest, 14 V: the ESC map to rotor speeds, rotor_forces' geometry, J and m; an
     independent path from the mixer's allocation matrix (eq. 3's linear model)."""
-    from sixton_sim.vehicle import rotor_forces
+    from sixton_core.vehicle import rotor_forces
 
     speeds = SixtonSimulator(vehicle).speed_command_rps(np.asarray(mv), vehicle.nominal_voltage_v)
     thrust, torque = rotor_forces(vehicle, speeds)
@@ -147,7 +147,7 @@ def test_the_lift_share_leaves_the_attitude_loops_room(vehicle):
 
 
 def test_the_tilt_cap_follows_the_battery_voltage(vehicle):
-    from sixton_sim.vehicle import rotor_forces
+    from sixton_core.vehicle import rotor_forces
 
     ctl = CascadedPid(vehicle, PidGains())
     hover = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0, 0.0])

@@ -51,7 +51,7 @@ class ControllerNodeBase(LifecycleNode):
     def __init__(self, node_name: str):
         super().__init__(node_name)
         self.declare_parameter("vehicle_params_file", "", describe(
-            "YAML of physical constants; empty: sixton_sim's config/sixton_vehicle.yaml"))
+            "YAML of physical constants; empty: sixton_core's config/sixton_vehicle.yaml"))
         self.declare_parameter("stale_timeout_s", 0.03, describe(
             "state age (stamp vs clock) or wall-time gap that triggers the failsafe; 0 disables [s]", 0.0, 60.0))
         self.declare_parameter("failsafe_mv_scale", 0.97, describe(

@@ -8,7 +8,7 @@ import argparse
 import sys
 
 import yaml
-from sixton_sim.vehicle import load_vehicle
+from sixton_core.vehicle import load_vehicle
 
 from .codegen import CodegenError, generate
 from .formulation import MpcConfigError

@@ -264,8 +264,8 @@ class PredictionModel:
 
 
 def prediction_model(vehicle, sample_time_s: float) -> PredictionModel:
-    """Exact ZOH discretisation of eq. 3 (``vehicle``: sixton_sim.vehicle.VehicleParams)."""
-    from sixton_sim.vehicle import linear_model
+    """Exact ZOH discretisation of eq. 3 (``vehicle``: sixton_core.vehicle.VehicleParams)."""
+    from sixton_core.vehicle import linear_model
 
     A_c, B_c = linear_model(vehicle)
     gain = vehicle.battery_gain(vehicle.nominal_voltage_v)   # actual (RPS)^2 per MV at 14 V

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from sixton_core.controller_node_base import ControllerNodeBase, describe, run
-from sixton_sim.vehicle import load_vehicle
+from sixton_core.vehicle import load_vehicle
 
 from .controller import PROFILES, MpcController
 from .formulation import MpcConfigError

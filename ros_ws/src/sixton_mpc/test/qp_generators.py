@@ -1,9 +1,9 @@
-"""Reference solutions and accuracy of QPs for the GPAD tests (the QPs themselves: sixton_mpc/qp_data.py)."""
+"""Reference solutions and accuracy of QPs for the GPAD tests (the QPs themselves: qp_data.py, beside it)."""
 from __future__ import annotations
 
 import numpy as np
 import quadprog
-from sixton_mpc.qp_data import conditioned_qp, mpc_closed_loop_qps, paper_random_qp  # noqa: F401  (the tests' QPs)
+from qp_data import conditioned_qp, mpc_closed_loop_qps, paper_random_qp  # noqa: F401  (the tests' QPs)
 
 
 def reference_solution(H, c, G, b):

@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 import pytest
+from sixton_core.vehicle import VehicleParams, default_params_path
 from sixton_mpc.certification import OperatingEnvelope, slater_certificate
 from sixton_mpc.controller import SOLVER_SOLVED, MpcController, SolverSettings
 from sixton_mpc.formulation import MpcConfigError, MpcSettings
-from sixton_sim.vehicle import VehicleParams, default_params_path
 
 VEHICLE = VehicleParams.from_yaml(default_params_path())
 
@@ -109,7 +109,7 @@ def test_the_certified_bound_is_the_theorems_count():
 
 @pytest.mark.parametrize("case", ["wind", "battery"])
 def test_aggressive_closed_loop_stays_in_the_envelope_and_inside_the_dual_bound(case):
-    from sixton_mpc.qp_data import closed_loop, paper_disturbances
+    from qp_data import closed_loop, paper_disturbances
 
     # the aggressive scenarios' set-points, take-off from the ground, the disturbance after 2 s
     ctl = MpcController(VEHICLE, MpcSettings(), SolverSettings())

@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+from qp_data import closed_loop
 from sixton_core.paper import EQ7_REFERENCE
 from sixton_mpc.controller import (
     SOLVER_MAX_ITERATIONS,
@@ -12,7 +13,6 @@ from sixton_mpc.controller import (
     SolverSettings,
 )
 from sixton_mpc.formulation import MpcSettings
-from sixton_mpc.qp_data import closed_loop
 from sixton_sim.simulator import Disturbances, Profile
 
 EQ7 = np.array(EQ7_REFERENCE)

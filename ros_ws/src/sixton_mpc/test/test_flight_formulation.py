@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 from scipy.linalg import solve_discrete_are
+from sixton_core.vehicle import quat_from_euler, quat_to_rotation
 from sixton_mpc.controller import PROFILES, MpcController, SolverSettings, lift_cos_min
 from sixton_mpc.formulation import (
     MpcSettings,
@@ -16,7 +17,6 @@ from sixton_mpc.formulation import (
     terminal_weight,
 )
 from sixton_mpc.linear_law import mpc_linear_law
-from sixton_sim.vehicle import quat_from_euler, quat_to_rotation
 
 FLIGHT = PROFILES["flight"][0]
 

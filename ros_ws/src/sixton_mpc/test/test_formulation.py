@@ -4,8 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from sixton_core.vehicle import linear_model
 from sixton_mpc.formulation import MpcConfigError, MpcSettings, condense, null_space
-from sixton_sim.vehicle import linear_model
 
 
 @pytest.mark.parametrize(("ncy", "rows"), [(5, 87), (20, 343)])

@@ -11,7 +11,7 @@ uint64 state_sequence
 string source
 
 # Commanded MV per rotor [(RPS)^2], index i = rotor i+1 in the order of the paper's eq. 3;
-# positions in body FLU [m] (x forward, y left), as sixton_sim/vehicle.py places them:
+# positions in body FLU [m] (x forward, y left), as sixton_core/vehicle.py places them:
 #   rotor 1 (upper) and 2 (lower): arm A, at x = -l_f (rear), y = -l_s (right);
 #   rotor 3 (upper) and 4 (lower): arm B, at x = +l_b = +alpha*l_f (front), y = 0;
 #   rotor 5 (upper) and 6 (lower): arm C, at x = -l_f (rear), y = +l_s (left).

@@ -1,4 +1,4 @@
-/* See sixton_dynamics.h. The expressions follow sixton_sim/vehicle.py term by term, in the
+/* See sixton_dynamics.h. The expressions follow sixton_core/vehicle.py term by term, in the
  * same order, so that the two agree to rounding. */
 #include "sixton_dynamics.h"
 

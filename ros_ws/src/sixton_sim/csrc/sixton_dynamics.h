@@ -1,5 +1,5 @@
 /* The Sixton's nonlinear dynamics, RK4 substeps under a held command: the C twin of
- * sixton_sim.vehicle.derivative and the substep loop of SixtonSimulator.step (which stay the
+ * sixton_core.vehicle.derivative and the substep loop of SixtonSimulator.step (which stay the
  * reference; test/test_dynamics_c.py holds the two together). C99, no allocation, no globals. */
 #ifndef SIXTON_DYNAMICS_H
 #define SIXTON_DYNAMICS_H
@@ -7,7 +7,7 @@
 #define SIXTON_N_STATE 19 /* position[3] m, velocity[3] m/s, quaternion wxyz, rates[3] rad/s, rotors[6] RPS */
 #define SIXTON_N_ROTORS 6
 
-/* Constants, SI (see sixton_sim.vehicle.VehicleParams). */
+/* Constants, SI (see sixton_core.vehicle.VehicleParams). */
 typedef struct {
     double thrust_coeff[SIXTON_N_ROTORS]; /* N/(RPS)^2 */
     double torque_coeff[SIXTON_N_ROTORS]; /* N m/(RPS)^2, signed */

@@ -3,7 +3,7 @@ checked by the orchestrator before it starts the node."""
 from sixton_core.schema import Param
 
 SIM_PARAMETERS = (
-    Param("vehicle_params_file", "", "YAML of physical constants; empty: the installed config/sixton_vehicle.yaml"),
+    Param("vehicle_params_file", "", "YAML of physical constants; empty: sixton_core's config/sixton_vehicle.yaml"),
     Param("mode", "realtime", "realtime | lockstep"),
     # another vehicle of the same design (VehicleParams.perturbed): robustness campaigns
     Param("mass_scale", 1.0, "the vehicle's mass times this [-]", (0.1, 10.0)),

@@ -23,13 +23,13 @@ from rosgraph_msgs.msg import Clock
 from sixton_core import topics
 from sixton_core.node_runner import run_node
 from sixton_core.schema import declare, guard_changes, refuse_unknown_overrides
+from sixton_core.vehicle import VehicleConfigError, VehicleParams, default_params_path
 from sixton_msgs.msg import MotorCommand, SimulatorStatus, VehicleState
 
 from .command_arbiter import Command, CommandArbiter
 from .messages import fill_vehicle_state
 from .settings import PERTURBATIONS, SIM_PARAMETERS
 from .simulator import CommandError, Disturbances, Profile, ProfileError, SixtonSimulator
-from .vehicle import VehicleConfigError, VehicleParams, default_params_path
 
 
 class SimParameterError(ValueError):

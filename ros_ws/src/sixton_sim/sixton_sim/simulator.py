@@ -9,9 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from sixton_core.angles import wrap_angle
-
-from . import _dynamics
-from .vehicle import (
+from sixton_core.vehicle import (
     POS,
     QUAT,
     RATES,
@@ -24,6 +22,8 @@ from .vehicle import (
     quat_from_euler,
     quat_to_rotation,
 )
+
+from . import _dynamics
 
 
 class ProfileError(ValueError):

@@ -1,9 +1,9 @@
 """The C step (csrc/sixton_dynamics.c) against the Python reference (vehicle.derivative)."""
 import numpy as np
 import pytest
+from sixton_core.vehicle import VehicleParams, default_params_path
 from sixton_sim import _dynamics
 from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
-from sixton_sim.vehicle import VehicleParams, default_params_path
 
 
 @pytest.fixture(scope="module")

@@ -1,8 +1,8 @@
 """Closed behaviour of the simulator: hover, free fall, ground, wind, battery, determinism."""
 import numpy as np
 import pytest
+from sixton_core.vehicle import VehicleParams, default_params_path
 from sixton_sim.simulator import CommandError, Disturbances, Profile, ProfileError, SixtonSimulator
-from sixton_sim.vehicle import VehicleParams, default_params_path
 
 PAPER_GUST = Profile.from_points([[0, 0], [10, 0], [20, 5]], "wind")
 PAPER_DROP = Profile.from_points([[0, 14.0], [5, 14.0], [15, 11.9]], "battery")

@@ -140,7 +140,7 @@ def envelope_metrics(data: RunData, limit_rad: float = TILT_LIMIT_RAD) -> dict:
     after = airborne[0] if len(airborne) else len(st.t)
     on_ground = np.asarray(st.values.get("on_ground", np.zeros(len(st.t))), dtype=bool)
     touch = int(np.sum(on_ground[after:] & ~np.r_[False, on_ground[after:-1]])) if after < len(st.t) else 0
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     lo, hi = VehicleParams.from_yaml(default_params_path()).mv_limits()
     mv = data.command["mv"]
@@ -158,7 +158,7 @@ def envelope_metrics(data: RunData, limit_rad: float = TILT_LIMIT_RAD) -> dict:
 
 
 def run_metrics(data: RunData, name: str) -> RunMetrics:
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     st = data.state
     targets = {k: (data.setpoint[k][-1] if len(data.setpoint) else data.reference[k][-1]) for k, _ in CHANNELS}
@@ -213,7 +213,7 @@ def _figure(runs: list[tuple[str, RunData]], path: Path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     lo, hi = VehicleParams.from_yaml(default_params_path()).mv_limits()
     fig, axes = plt.subplots(5, len(runs), figsize=(6 * len(runs), 12), sharex=True, squeeze=False)

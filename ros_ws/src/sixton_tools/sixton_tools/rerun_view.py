@@ -55,7 +55,7 @@ def pose_columns(rec: rr.RecordingStream, t: np.ndarray, position_m: np.ndarray,
 
 def vehicle_geometry(rec: rr.RecordingStream) -> None:
     """Static body, arms and rotors in the body frame (eq. 3 geometry from the vehicle constants)."""
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     p = VehicleParams.from_yaml(default_params_path())
     rotors = p.rotor_position_m[::2]  # one position per coaxial pair
@@ -106,7 +106,7 @@ def log_run(data: RunData, rec: rr.RecordingStream, mv_limits: tuple[np.ndarray,
 
 def convert(bag: str | Path, rrd: str | Path, recover: bool = False) -> Path:
     """Write an .rrd of a recorded run (run dir, bag dir or .mcap)."""
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     data = load_run(bag, recover=recover)
     rrd = Path(rrd)

@@ -29,7 +29,7 @@ def _run(t, roll, pitch=None, altitude=None, setpoint_roll=0.3, wind=None, on_gr
                        "on_ground": np.zeros(n, bool) if on_ground is None else on_ground})
     sp = Series(np.array([0.0]), {"roll": np.array([setpoint_roll]), "pitch": np.zeros(1), "yaw": np.zeros(1),
                                  "altitude": np.array([5.0])})
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     lo, hi = VehicleParams.from_yaml(default_params_path()).mv_limits()
     mv = np.tile((lo + hi) / 2, (n, 1))

@@ -3,7 +3,7 @@
 #
 # Every number carries its provenance:
 #   paper    - stated in the paper (embedded-mpc-for-space-applications)
-#   derived  - computed from the paper's figures; how is said, and sixton_sim.vehicle computes it
+#   derived  - computed from the paper's figures; how is said, and sixton_core.vehicle computes it
 #              at load time, so it is not repeated here
 #   assumed  - not in the paper; why the value is plausible for a vehicle of this size is said
 #

@@ -14,13 +14,14 @@ import sys
 
 import numpy as np
 from rclpy.node import Node
-from sixton_core import topics
-from sixton_core.controller_node_base import describe
-from sixton_core.messages import fill_flight_reference, fill_reference_plan, fill_setpoint
-from sixton_core.node_runner import run_node
-from sixton_core.reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
-from sixton_core.schema import refuse_unknown_overrides
 from sixton_msgs.msg import FlightReference, VehicleState
+
+from . import topics
+from .controller_node_base import describe
+from .messages import fill_flight_reference, fill_reference_plan, fill_setpoint
+from .node_runner import run_node
+from .reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
+from .schema import refuse_unknown_overrides
 
 
 class ShaperNode(Node):

@@ -1,5 +1,9 @@
 """The QPs GPAD is measured and tested on (no ROS): the paper's fig. 2 random QPs and the MPC's
-QPs met in a closed loop on the nonlinear simulator."""
+QPs met in a closed loop on the nonlinear simulator.
+
+Test data, not product: it lives beside the package's tests (their conftest puts this folder on
+the path) and the benchmarks that measure on the same QPs (scripts/bench_solvers.py,
+scripts/bench_shaping.py) import it from here."""
 from __future__ import annotations
 
 import numpy as np
@@ -97,8 +101,7 @@ def mpc_closed_loop_qps(constraint_horizon: int = 5, seconds: float = 6.0, case:
                         shaping: str = "slew", every: int = 1, raw_units: bool = False):
     """(H, G, [(c, b), ...]) of the paper profile's QPs met in a closed loop (``closed_loop``),
     logged at every ``every``-th step; ``raw_units``: the rotor inputs in (RPS)^2 (in_raw_units)."""
-    from sixton_sim.vehicle import VehicleParams, default_params_path
-
+    from sixton_core.vehicle import VehicleParams, default_params_path
     from sixton_mpc.controller import MpcController, SolverSettings
     from sixton_mpc.formulation import MpcSettings
 

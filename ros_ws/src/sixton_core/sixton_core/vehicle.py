@@ -1,5 +1,9 @@
 """Sixton vehicle constants and nonlinear 6-DOF dynamics (no ROS).
 
+In sixton_core because the simulator flies this model and both controllers linearise it
+(``linear_model``): neither controller depends on the simulator. The simulator's C substeps
+(sixton_sim/csrc/sixton_dynamics.c) mirror ``derivative``, which stays their reference.
+
 Frames (REP-103): world ENU, body FLU. Rotor order and signs are those of the paper's eq. 3:
 rotors 1, 3, 5 upper, 2, 4, 6 lower; pairs (1,2) on arm A at (-l_f, -l_s), (3,4) on arm B at
 (+l_b, 0), (5,6) on arm C at (-l_f, +l_s); the upper rotors' drag torque acts along +z body.
@@ -319,12 +323,12 @@ def feasible_tilt_rad(vehicle: VehicleParams, voltage_v: float, climb_rate_mps: 
 def default_params_path() -> Path:
     """The vehicle YAML installed with (or beside) this package."""
     here = Path(__file__).resolve().parent
-    for candidate in (here.parent / "config", here.parents[3] / "share" / "sixton_sim" / "config"):
+    for candidate in (here.parent / "config", here.parents[3] / "share" / "sixton_core" / "config"):
         if (candidate / "sixton_vehicle.yaml").is_file():
             return candidate / "sixton_vehicle.yaml"
     from ament_index_python.packages import get_package_share_directory  # installed without sources
 
-    return Path(get_package_share_directory("sixton_sim")) / "config" / "sixton_vehicle.yaml"
+    return Path(get_package_share_directory("sixton_core")) / "config" / "sixton_vehicle.yaml"
 
 
 def load_vehicle(path: str | Path = "") -> VehicleParams:
