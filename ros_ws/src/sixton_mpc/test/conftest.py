@@ -12,7 +12,7 @@ sys.path[:0] = [str(HERE), str(HERE.parents[1] / "sixton_gpad" / "test")]
 
 @pytest.fixture(scope="session")
 def vehicle():
-    from sixton_sim.vehicle import VehicleParams, default_params_path
+    from sixton_core.vehicle import VehicleParams, default_params_path
 
     return VehicleParams.from_yaml(default_params_path())
 

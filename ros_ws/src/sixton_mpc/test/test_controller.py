@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 from python_law import PythonMpcLaw as MpcController
+from qp_data import closed_loop
 from sixton_core.control_result import SOLVER_MAX_ITERATIONS, SOLVER_NONE, SOLVER_SOLVED
 from sixton_core.paper import EQ7_REFERENCE
 from sixton_mpc.design import SolverSettings
 from sixton_mpc.formulation import MpcSettings
-from sixton_mpc.qp_data import closed_loop
 from sixton_sim.simulator import Disturbances, Profile
 
 EQ7 = np.array(EQ7_REFERENCE)

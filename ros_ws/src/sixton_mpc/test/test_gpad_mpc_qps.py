@@ -4,8 +4,8 @@ claiming SOLVED falsely (GPAD's tests on its own QPs: sixton_gpad/test/test_gpad
 import numpy as np
 import pytest
 import sixton_gpad as gpad
+from qp_data import mpc_closed_loop_qps
 from qp_generators import accuracy, conditioned_qp, reference_solution
-from sixton_mpc.qp_data import mpc_closed_loop_qps
 
 
 @pytest.mark.parametrize("ncy", [5, 20])

@@ -1,22 +1,12 @@
-"""The QPs GPAD is measured and tested on (no ROS): the paper's fig. 2 random QPs and the MPC's
-QPs met in a closed loop on the nonlinear simulator."""
+"""The MPC's QPs GPAD is measured and tested on (no ROS): the QPs met in a closed loop on the
+nonlinear simulator (GPAD's own random QPs: sixton_gpad/test/qp_generators.py).
+
+Test data, not product: it lives beside the package's tests (their conftest puts this folder on
+the path) and the benchmarks that measure on the same QPs (scripts/bench_solvers.py,
+scripts/bench_shaping.py) import it from here."""
 from __future__ import annotations
 
 import numpy as np
-
-
-def paper_random_qp(n: int, rng: np.random.Generator):
-    """The paper's fig. 2 generator (MATLAB snippet, transposes restored).
-
-    H = R R' symmetrised + 0.1 I, c = 10 rand, G = [I + R1; -I - R2], b = rand + 0.1.
-    """
-    R = rng.random((n, n))
-    H = R @ R.T
-    H = (H + H.T) / 2 + 0.1 * np.eye(n)
-    c = 10 * rng.random(n)
-    G = np.vstack([np.eye(n) + rng.random((n, n)), -np.eye(n) - rng.random((n, n))])
-    b = np.concatenate([rng.random(n), rng.random(n)]) + 0.1
-    return H, c, G, b
 
 
 def closed_loop(controller, vehicle, seconds: float, target=None, disturbances=None, shaping: str = "slew"):
@@ -54,34 +44,6 @@ def paper_disturbances(case: str):
             "battery": Disturbances(battery_voltage_v=Profile.from_points([0, 14, 2, 14, 4, 11.9], "b"))}[case]
 
 
-def conditioned_qp(rng: np.random.Generator, cond: float, kind: str):
-    """A random feasible QP (H, c, G, b) whose H has condition number ``cond``: ``kind`` "rotated"
-    (eigenvalues log-spaced over [1, cond] in a random basis: truly ill-conditioned) or "scaled"
-    (a well-conditioned H seen through badly scaled variables, D A D with D log-spaced over
-    [1, sqrt(cond)]: what raw physical units do; G and the optimum scaled alike). 3..14 variables,
-    n..4n rows; the unconstrained optimum lies outside the feasible set."""
-    n = int(rng.integers(3, 15))
-    m = int(rng.integers(n, 4 * n))
-    if kind == "rotated":
-        q = np.linalg.qr(rng.standard_normal((n, n)))[0]
-        H = q @ np.diag(np.logspace(0, np.log10(cond), n)) @ q.T
-        scale = np.ones(n)
-    elif kind == "scaled":
-        a = rng.standard_normal((n, n))
-        a = a @ a.T + n * np.eye(n)
-        scale = np.logspace(0, np.log10(cond) / 2, n)
-        rng.shuffle(scale)
-        H = scale[:, None] * a * scale[None, :]
-    else:
-        raise ValueError(f"kind must be 'rotated' or 'scaled', not {kind!r}")
-    H = 0.5 * (H + H.T)
-    x_feasible = rng.standard_normal(n) / scale
-    G = rng.standard_normal((m, n)) / scale[None, :]
-    b = G @ x_feasible + 0.5 * rng.random(m)
-    c = -H @ (x_feasible + 3 * rng.standard_normal(n) / scale)
-    return H, c, G, b
-
-
 def in_raw_units(H, G, steps, mv_trim, mv_half_range):
     """MPC QPs (H, G, [(c, b), ...]) with the rotor inputs in the paper's raw (RPS)^2 instead of
     normalised: u = (mv - trim) / half_range for the first len(trim) variables, the slacks kept.
@@ -97,8 +59,7 @@ def mpc_closed_loop_qps(constraint_horizon: int = 5, seconds: float = 6.0, case:
                         shaping: str = "slew", every: int = 1, raw_units: bool = False):
     """(H, G, [(c, b), ...]) of the paper profile's QPs met in a closed loop (``closed_loop``),
     logged at every ``every``-th step; ``raw_units``: the rotor inputs in (RPS)^2 (in_raw_units)."""
-    from sixton_sim.vehicle import VehicleParams, default_params_path
-
+    from sixton_core.vehicle import VehicleParams, default_params_path
     from sixton_mpc.controller import MpcController
     from sixton_mpc.design import SolverSettings
     from sixton_mpc.formulation import MpcSettings
