@@ -39,7 +39,10 @@ def filled(cls, seed: int = 1):
     msg = cls()
     for i, (name, field_type) in enumerate(cls.get_fields_and_field_types().items()):
         s = seed * 31 + i
-        if "[" in field_type:
+        if field_type.startswith("sequence<"):   # unbounded (or bounded, <...,N>) sequence: 3 elements
+            base = field_type[len("sequence<"):].rstrip(">").split(",")[0]
+            setattr(msg, name, [_value(base, s + k) for k in range(3)])
+        elif "[" in field_type:
             base, _, size = field_type.partition("[")
             size = int(size.rstrip("]") or 3)
             setattr(msg, name, [_value(base, s + k) for k in range(size)])
