@@ -133,4 +133,4 @@ def test_results_reads_a_flight_json_with_null_figures():
     results.flight_section(flight)
     flight["ablation"]["nominal"]["flight"]["channels"]["roll"]["settling_time_s"] = None
     assert results.readme_causes_block(flight).startswith("| flight-profile change taken back |")
-    assert "- s" in results.readme_block(flight)
+    assert "| - / " in results.headline_block(flight, None, None, None)   # the PID's roll settling
