@@ -221,14 +221,14 @@ def test_bad_parameters_exit_with_a_message(ros_domain, param, message):
 
 def test_the_parameter_file_sets_only_what_it_changes():
     """Every law parameter has one default, in its profile's settings dataclasses
-    (sixton_mpc/parameters.py): the shipped YAML names the profile and the node's own settings,
-    and repeats no law parameter."""
+    (sixton_mpc/parameters.py): the shipped YAML repeats no law parameter (nor any default:
+    tests/test_parameter_schema.py), so the node flies the flight profile unless told otherwise."""
     import yaml
-    from sixton_mpc.parameters import LAW_FIELDS
+    from sixton_mpc.parameters import LAW_NAMES, PROFILE_PARAMETER
 
     values = yaml.safe_load(open(MPC_YAML))["sixton_mpc"]["ros__parameters"]
-    assert values["profile"] == "flight"
-    assert not set(values) & set(LAW_FIELDS), set(values) & set(LAW_FIELDS)
+    assert values.get("profile", PROFILE_PARAMETER.default) == "flight"
+    assert not set(values) & set(LAW_NAMES), set(values) & set(LAW_NAMES)
     assert set(values) <= {"profile", "stale_timeout_s", "failsafe_mv_scale", "use_sim_time"}
 
 

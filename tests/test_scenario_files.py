@@ -23,10 +23,11 @@ BASE = {"controller": "mpc", "duration_s": 1.0,
     ({"mpc": {"control_horizon": 30}}, "control_horizon"),
     ({"pid": {"angle_kp": [1.0, 2.0, 3.0]}}, "pid: a block for the PID, but the scenario flies the MPC"),
     ({"controller": "pid", "pid": {"angle_kpp": [1.0, 2.0, 3.0]}}, r"pid: unknown PID parameter\(s\) \['angle_kpp'\]"),
-    ({"controller": "pid", "pid": {"rate_kp": [1.0, 2.0]}}, "pid: parameter 'rate_kp' must be a list of 3 numbers"),
+    ({"controller": "pid", "pid": {"rate_kp": [1.0, 2.0]}},
+     "pid: parameter 'rate_kp' must be a list of 3 finite numbers"),
     ({"shaper": {"mdoe": "slew"}}, r"shaper: unknown key\(s\) \['mdoe'\]"),
     ({"shaper": {"rate_limits": [1.0, -1.0, 1.0, 1.0]}}, "shaper: shaper rate_limits must be 4 numbers > 0"),
-    ({"mpc": {"stale_timeout_s": "soon"}}, "mpc.stale_timeout_s: expected a finite number"),
+    ({"mpc": {"stale_timeout_s": "soon"}}, "mpc: parameter 'stale_timeout_s' must be a finite number"),
 ])
 def test_a_bad_block_is_an_error_naming_the_key(extra, message):
     with pytest.raises(scenarios.ScenarioError, match=message):

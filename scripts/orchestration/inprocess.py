@@ -23,7 +23,13 @@ import yaml
 from .scenario import CONTROLLER_NODE_KEYS as NODE_KEYS
 from .scenario import Scenario
 
-SHAPER_NODE_KEYS = {"sample_time_s", "use_sim_time", "schedule"}
+
+def _shaper_node_keys() -> set[str]:
+    """The shaper node's parameters that are not its law's (sixton_core.reference_shaper), with rclpy's."""
+    from sixton_core.controller_parameters import ROS_PARAMETERS
+    from sixton_core.reference_shaper import SHAPER_NODE_PARAMETERS
+
+    return {p.name for p in SHAPER_NODE_PARAMETERS} | set(ROS_PARAMETERS)
 
 
 def _package_parameters(package: str, file_name: str, node_name: str) -> dict:
@@ -43,7 +49,9 @@ def controller_parameters(scenario: Scenario) -> dict:
 def build_law(scenario: Scenario, vehicle, overrides: dict | None = None):
     """The scenario's control law (MpcController or CascadedPid), as its node would build it."""
     params = {**controller_parameters(scenario), **(overrides or {})}
-    scale = float(params.get("failsafe_mv_scale", 0.97))
+    from sixton_core.constants import FAILSAFE_MV_SCALE
+
+    scale = float(params.get("failsafe_mv_scale", FAILSAFE_MV_SCALE))
     law_params = {k: v for k, v in params.items() if k not in NODE_KEYS}
     if scenario.controller == "mpc":
         from sixton_mpc.parameters import build_controller
@@ -55,11 +63,11 @@ def build_law(scenario: Scenario, vehicle, overrides: dict | None = None):
 
 
 def build_shaper(scenario: Scenario):
-    from sixton_core.reference_shaper import ReferenceShaper, ShaperSettings
+    from sixton_core.reference_shaper import ReferenceShaper, shaper_settings_of
 
     params = {**_package_parameters("sixton_core", "shaper.yaml", "sixton_reference_shaper"), **scenario.shaper}
-    return ReferenceShaper(ShaperSettings(**{k: tuple(v) if isinstance(v, list) else v
-                                             for k, v in params.items() if k not in SHAPER_NODE_KEYS}))
+    node_keys = _shaper_node_keys()
+    return ReferenceShaper(shaper_settings_of({k: v for k, v in params.items() if k not in node_keys}))
 
 
 def build_simulator(scenario: Scenario, vehicle):

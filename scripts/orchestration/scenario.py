@@ -42,22 +42,26 @@ def _sim_default_points(name: str) -> list[list[float]]:
 
 
 def _shaper_keys() -> set[str]:
-    """The shaper block's keys: the fields of its settings dataclass (one schema)."""
-    import dataclasses
+    """The shaper block's keys: the shaper's law parameters (one schema)."""
+    from sixton_core.reference_shaper import SHAPER_LAW_PARAMETERS
 
-    from sixton_core.reference_shaper import ShaperSettings
-
-    return {f.name for f in dataclasses.fields(ShaperSettings)}
+    return {p.name for p in SHAPER_LAW_PARAMETERS}
 
 
 class ScenarioError(ValueError):
     """A scenario file is unreadable or has a wrong, missing or unknown field."""
 
 
-# parameters of the controller nodes that configure the node, not the control law
-# (sixton_mpc/controller_node_base.py declares them for both controllers)
-CONTROLLER_NODE_KEYS = {"vehicle_params_file", "stale_timeout_s", "failsafe_mv_scale", "autostart", "queue_depth",
-                        "sync_reference", "use_sim_time"}
+def _controller_node_schema():
+    """The parameters of both controller nodes that configure the node, not the control law
+    (sixton_core.controller_parameters; ControllerNodeBase declares them), with rclpy's own."""
+    from sixton_core.controller_parameters import CONTROLLER_NODE_PARAMETERS, ROS_PARAMETERS
+    from sixton_core.schema import Param
+
+    return (*CONTROLLER_NODE_PARAMETERS, *(Param(name, False, "rclpy's own") for name in ROS_PARAMETERS))
+
+
+CONTROLLER_NODE_KEYS = frozenset(p.name for p in _controller_node_schema())
 
 
 def check_controller_block(controller: str, block: dict, where: str) -> None:
@@ -75,18 +79,21 @@ def check_controller_block(controller: str, block: dict, where: str) -> None:
             pid_settings_of(law)
     except ValueError as exc:
         raise ScenarioError(f"{where}: {exc}") from None
-    for key in ("stale_timeout_s", "failsafe_mv_scale"):
-        if key in block:
-            _number(block[key], f"{where}.{key}", 0.0)
+    from sixton_core.schema import check
+
+    try:
+        check({k: v for k, v in block.items() if k in CONTROLLER_NODE_KEYS}, _controller_node_schema(), where)
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def check_shaper_block(block: dict, where: str = "shaper") -> None:
-    from sixton_core.reference_shaper import ShaperConfigError, ShaperSettings
+    from sixton_core.reference_shaper import ShaperConfigError, shaper_settings_of
 
     try:
-        ShaperSettings(**{k: tuple(v) if isinstance(v, list) else v for k, v in block.items()}).validate()
-    except (ShaperConfigError, TypeError) as exc:
-        raise ScenarioError(f"{where}: {exc}") from None
+        shaper_settings_of(block, where)
+    except ShaperConfigError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def _number(value, where: str, minimum: float | None = None) -> float:

@@ -37,10 +37,12 @@ from functools import cache
 
 import numpy as np
 from sixton_core.angles import wrap_angle
+from sixton_core.constants import CONTROL_PERIOD_S, FAILSAFE_MV_SCALE
 from sixton_core.control_result import SOLVER_NONE, ControlResult
+from sixton_core.schema import Param, check, from_settings
 from sixton_core.tilt import lift_tilt_scale, stopping_deceleration
 
-SAMPLE_TIME_S = 0.01  # the control period the cascade is discretised at [s] (the paper's Ts)
+SAMPLE_TIME_S = CONTROL_PERIOD_S  # the control period the cascade is discretised at [s] (the paper's Ts)
 
 
 class PidConfigError(ValueError):
@@ -339,7 +341,8 @@ class CascadedPid:
     iteration_limit = 0
     iteration_bound = 0
 
-    def __init__(self, vehicle, gains: PidGains, sample_time_s: float = SAMPLE_TIME_S, failsafe_mv_scale: float = 0.97):
+    def __init__(self, vehicle, gains: PidGains, sample_time_s: float = SAMPLE_TIME_S,
+                 failsafe_mv_scale: float = FAILSAFE_MV_SCALE):
         gains.validate()
         self.gains, self.dt = gains, sample_time_s
         self.gravity = vehicle.gravity_mps2
@@ -466,37 +469,45 @@ class CascadedPid:
                              violation=0.0, slack_stage=0.0, slack_terminal=0.0, saturated=saturated)
 
 
-def pid_settings_of(params: dict) -> tuple[PidGains, float]:
-    """(gains, sample time [s]) of a flat parameter mapping (the PidGains fields and
-    ``sample_time_s``, each optional: missing ones keep PidGains' defaults), validated; an
-    unknown name or a wrong type is a PidConfigError naming it."""
-    import dataclasses
+# the PID node's law parameters: the one schema (sixton_core.schema), defaults from PidGains
+PID_PARAMETERS = (*from_settings(PidGains(), (
+    ("angle_kp", "angle loop P gains roll, pitch, yaw [1/s]"),
+    ("rate_kp", "rate loop P gains roll, pitch, yaw [rad/s^2 per rad/s]"),
+    ("rate_ki", "rate loop I gains roll, pitch, yaw [rad/s^2 per rad]"),
+    ("rate_kd", "rate loop D gains roll, pitch, yaw [rad/s^2 per rad/s^2]"),
+    ("rate_limit", "rate set-point limits roll, pitch, yaw [rad/s]"),
+    ("angular_acceleration_limit", "rate loop output limits roll, pitch, yaw [rad/s^2]"),
+    ("altitude_kp", "altitude loop P gain [1/s]", (0.0, 1e3)),
+    ("climb_kp", "climb-rate loop P gain [1/s]", (0.0, 1e3)),
+    ("climb_ki", "climb-rate loop I gain [1/s^2]", (0.0, 1e3)),
+    ("climb_limit", "climb-rate set-point limit [m/s]", (0.0, 1e3)),
+    ("vertical_acceleration_limit", "vertical acceleration limit [m/s^2]", (0.0, 1e3)),
+    ("derivative_filter_s", "derivative filter time constant [s]", (0.0, 10.0)),
+    ("takeoff_altitude_m", "below this altitude: level set-points, integrators held [m]", (-100.0, 1000.0)),
+    ("thrust_margin", "share of the full thrust the collective leaves to the attitude torques; the tilt "
+     "set-point is capped so that the rest carries the weight [-]", (0.0, 1.0)),
+    ("design_voltage_v", "battery voltage the tilt cap assumes when none is measured [V]", (1.0, 100.0)),
+)), Param("sample_time_s", SAMPLE_TIME_S, "control period [s]", (1e-4, 1.0)))
 
-    defaults = {f.name: f.default for f in dataclasses.fields(PidGains)}
-    params = dict(params)
-    dt = params.pop("sample_time_s", SAMPLE_TIME_S)
-    unknown = sorted(set(params) - set(defaults))
+
+def pid_settings_of(params: dict) -> tuple[PidGains, float]:
+    """(gains, sample time [s]) of a flat parameter mapping (PID_PARAMETERS, each optional:
+    missing ones keep their defaults), checked against the schema and validated; an unknown
+    name, a wrong type or a value out of range is a PidConfigError naming it."""
+    unknown = sorted(set(params) - {p.name for p in PID_PARAMETERS})
     if unknown:
-        raise PidConfigError(f"unknown PID parameter(s) {unknown}; allowed: {sorted([*defaults, 'sample_time_s'])}")
-    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not 0 < dt <= 1:
-        raise PidConfigError(f"parameter 'sample_time_s' must be in (0, 1] s, got {dt!r}")
-    gains = {}
-    for name, value in params.items():
-        default = defaults[name]
-        if isinstance(default, tuple):
-            if not isinstance(value, (list, tuple)) or len(value) != len(default) or not all(
-                    isinstance(v, (int, float)) and not isinstance(v, bool) for v in value):
-                raise PidConfigError(f"parameter '{name}' must be a list of {len(default)} numbers, got {value!r}")
-            value = tuple(float(v) for v in value)
-        elif isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise PidConfigError(f"parameter '{name}' must be a number, got {value!r}")
-        gains[name] = value
-    result = PidGains(**gains)
+        raise PidConfigError(f"unknown PID parameter(s) {unknown}; allowed: {sorted(p.name for p in PID_PARAMETERS)}")
+    try:
+        values = check(params, PID_PARAMETERS, "")
+    except ValueError as exc:
+        raise PidConfigError(str(exc)) from None
+    dt = values.pop("sample_time_s", SAMPLE_TIME_S)
+    result = PidGains(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items()})
     result.validate()
     return result, float(dt)
 
 
-def build_pid(vehicle, params: dict, failsafe_mv_scale: float = 0.97) -> CascadedPid:
+def build_pid(vehicle, params: dict, failsafe_mv_scale: float = FAILSAFE_MV_SCALE) -> CascadedPid:
     """A CascadedPid from a flat parameter mapping (pid_settings_of)."""
     gains, dt = pid_settings_of(params)
     return CascadedPid(vehicle, gains, sample_time_s=dt, failsafe_mv_scale=failsafe_mv_scale)

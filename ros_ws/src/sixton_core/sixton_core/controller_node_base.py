@@ -15,7 +15,6 @@ from __future__ import annotations
 import sys
 import time
 
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.lifecycle import LifecycleNode, State, TransitionCallbackReturn
 from rclpy.qos import QoSProfile, ReliabilityPolicy
@@ -23,22 +22,11 @@ from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, Veh
 
 from . import messages, topics
 from .control_result import iteration_bound_text
+from .controller_parameters import CONTROLLER_NODE_PARAMETERS
 from .messages import fill_command, fill_status
 from .node_runner import run_node
 from .pairing import StateReferencePairing
-from .schema import refuse_unknown_overrides
-
-
-def describe(text: str, lo: float | None = None, hi: float | None = None, integer: bool = False,
-             read_only: bool = True) -> ParameterDescriptor:
-    """A ParameterDescriptor with a description and an optional closed range."""
-    d = ParameterDescriptor(description=text, read_only=read_only)
-    if lo is not None:
-        if integer:
-            d.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=1)]
-        else:
-            d.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
-    return d
+from .schema import declare, refuse_unknown_overrides
 
 
 class ControllerNodeBase(LifecycleNode):
@@ -50,25 +38,7 @@ class ControllerNodeBase(LifecycleNode):
 
     def __init__(self, node_name: str):
         super().__init__(node_name)
-        self.declare_parameter("vehicle_params_file", "", describe(
-            "YAML of physical constants; empty: sixton_core's config/sixton_vehicle.yaml"))
-        self.declare_parameter("stale_timeout_s", 0.03, describe(
-            "state age (stamp vs clock) or wall-time gap that triggers the failsafe; 0 disables [s]", 0.0, 60.0))
-        self.declare_parameter("failsafe_mv_scale", 0.97, describe(
-            "failsafe command as a fraction of the 14 V hover trim [-]", 0.0, 1.5))
-        self.declare_parameter("autostart", False, describe("configure and activate at start-up"))
-        self.declare_parameter("queue_depth", 10, describe(
-            "depth of the state and reference queues: deeper for replays that must not drop any", 1, 100000,
-            integer=True))
-        self.declare_parameter("wait_for_command_readers", 0, describe(
-            "answer no state until the command writer has matched this many readers (the simulator and the "
-            "recorder: a writer matched mid-flight can lose the samples written while it matches); 0: at once",
-            0, 1000, integer=True))
-        self.declare_parameter("wait_for_status_readers", 0, describe(
-            "and the status writer this many (the recorder)", 0, 1000, integer=True))
-        self.declare_parameter("sync_reference", False, describe(
-            "answer a state only with the reference stamped for it (deterministic lockstep); "
-            "false: use the latest reference"))
+        declare(self, CONTROLLER_NODE_PARAMETERS)
         self.declare_law_parameters()
         refuse_unknown_overrides(self)
         self.law = None

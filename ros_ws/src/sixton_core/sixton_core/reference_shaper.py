@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .angles import unwrap_near, wrap_angle
+from .constants import CONTROL_PERIOD_S
+from .schema import Param, check, from_settings
 
 CHANNELS = ("roll", "pitch", "yaw", "altitude")
 YAW = CHANNELS.index("yaw")
@@ -51,6 +53,39 @@ class ShaperSettings:
         steps = self.plan_steps
         if isinstance(steps, bool) or not isinstance(steps, int) or not 0 <= steps <= 1000:
             raise ShaperConfigError(f"shaper plan_steps must be an int in [0, 1000] [periods], got {steps!r}")
+
+
+SHAPER_LAW_PARAMETERS = from_settings(ShaperSettings(), (
+    ("mode", "slew | second_order | off (pass-through)", None, ("slew", "second_order", "off")),
+    ("rate_limits", "slew-rate limits roll, pitch, yaw, altitude (10 m/s: the paper's maximum climb) "
+     "[rad/s, rad/s, rad/s, m/s]"),
+    ("acceleration_limits", "second_order: acceleration limits roll, pitch, yaw, altitude "
+     "[rad/s^2, rad/s^2, rad/s^2, m/s^2]"),
+    ("plan_steps", "periods of the shaper's plan published with each reference (FlightReference's plan; the "
+     "MPC's tilt_preview reads lead + horizon of them); 0: none [periods]", (0, 1000)),
+))
+# the shaper node's own: how it steps and where its set-points come from
+SHAPER_NODE_PARAMETERS = (
+    Param("sample_time_s", CONTROL_PERIOD_S, "step per state [s]", (1e-4, 1.0)),
+    Param("schedule", [0.0], "setpoint schedule, flat [t [s], roll [rad], pitch [rad], yaw [rad], altitude [m], "
+          "...] applied on the state's time (deterministic); [0.0] (no entries): follow /sixton/setpoint instead"),
+)
+SHAPER_PARAMETERS = SHAPER_LAW_PARAMETERS + SHAPER_NODE_PARAMETERS
+
+
+def shaper_settings_of(params: dict, where: str = "shaper") -> ShaperSettings:
+    """ShaperSettings of a flat mapping of SHAPER_LAW_PARAMETERS (each optional), checked against the
+    schema and validated; ShaperConfigError naming the parameter."""
+    try:
+        values = check(params, SHAPER_LAW_PARAMETERS, where)
+    except ValueError as exc:
+        raise ShaperConfigError(str(exc)) from None
+    settings = ShaperSettings(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items()})
+    try:
+        settings.validate()
+    except ShaperConfigError as exc:
+        raise ShaperConfigError(f"{where}: {exc}") from None
+    return settings
 
 
 class ReferenceShaper:

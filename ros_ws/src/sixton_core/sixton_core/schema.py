@@ -1,6 +1,9 @@
-"""A node's parameters as one schema (no ROS in the table): name, default, description with
-unit, range, read-only. Nodes declare their ROS parameters from it (``descriptor``); the
-orchestrator checks the values it is about to give a node against it (``check``)."""
+"""A node's parameters as one schema (no ROS in the table): name, default, description ending in
+its unit ("[s]"; "[-]" dimensionless), range, choices, list length, read-only. The type is the
+default's. Every node declares its ROS parameters from its table (``declare``); the orchestrator
+checks scenario blocks and the values it is about to give a node against the same table
+(``check``); docs/guide.md's parameter tables are made from them (scripts/parameter_tables.py).
+A default is written once: in the settings dataclass the table takes it from."""
 from __future__ import annotations
 
 import math
@@ -15,13 +18,33 @@ class Param:
     description: str                  # what, with its unit
     span: tuple | None = None         # closed (min, max) for numbers
     read_only: bool = True
+    choices: tuple[str, ...] | None = None   # the values a string may take
+    length: int | None = None         # a list's exact length (None: any)
+
+    @property
+    def unit(self) -> str:
+        """The unit the description ends with ("s" of "... [s]"), "" if none (a closing bracket
+        group with brackets inside is a format, "[t0 [s], v0 [V], ...]", not a unit)."""
+        text = self.description.rstrip()
+        if not text.endswith("]") or "[" not in text:
+            return ""
+        before = text[:text.rindex("[")]
+        return text[len(before) + 1:-1] if before.count("[") == before.count("]") else ""
+
+    @property
+    def kind(self) -> str:
+        """bool | int | float | str | list (of floats): the default's type."""
+        d = self.default
+        return ("bool" if isinstance(d, bool) else "int" if isinstance(d, int) else "float" if isinstance(d, float)
+                else "str" if isinstance(d, str) else "list")
 
 
 def descriptor(p: Param):
     """The rcl_interfaces ParameterDescriptor of ``p`` (description, range, read-only)."""
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
-    d = ParameterDescriptor(description=p.description, read_only=p.read_only)
+    text = p.description if p.choices is None else f"{p.description} (one of: {' | '.join(p.choices)})"
+    d = ParameterDescriptor(description=text, read_only=p.read_only)
     if p.span is not None:
         if isinstance(p.default, int) and not isinstance(p.default, bool):
             d.integer_range = [IntegerRange(from_value=int(p.span[0]), to_value=int(p.span[1]), step=1)]
@@ -35,6 +58,11 @@ def declare(node, schema: Sequence[Param]) -> None:
     """Declare every parameter of ``schema`` on ``node`` with its default and descriptor."""
     for p in schema:
         node.declare_parameter(p.name, p.default, descriptor(p))
+
+
+def _at(where: str) -> str:
+    """A message's prefix: "where: ", or nothing when the caller names the place itself."""
+    return f"{where}: " if where else ""
 
 
 def _typed(p: Param, value, where: str):
@@ -52,27 +80,72 @@ def _typed(p: Param, value, where: str):
         ok = isinstance(value, (list, tuple)) and all(
             isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in value)
         value = [float(v) for v in value] if ok else value
+    if ok and p.length is not None and isinstance(value, list):
+        ok = len(value) == p.length
     if not ok:
         kind = {bool: "true or false", int: "an integer", float: "a finite number", str: "a string"}.get(
-            type(d), "a list of finite numbers")
-        raise ValueError(f"{where}: parameter '{p.name}' must be {kind}, got {value!r}")
+            type(d), "a list of finite numbers" if p.length is None else f"a list of {p.length} finite numbers")
+        raise ValueError(f"{_at(where)}parameter '{p.name}' must be {kind}, got {value!r}")
+    if p.choices is not None and value not in p.choices:
+        raise ValueError(f"{_at(where)}parameter '{p.name}' must be one of {' | '.join(p.choices)}, got {value!r}")
     if p.span is not None and not p.span[0] <= value <= p.span[1]:
-        raise ValueError(f"{where}: parameter '{p.name}' must be in [{p.span[0]}, {p.span[1]}], got {value!r}")
+        raise ValueError(f"{_at(where)}parameter '{p.name}' must be in [{p.span[0]}, {p.span[1]}], got {value!r}")
     return value
+
+
+def typed(p: Param, value, where: str):
+    """``value`` checked against ``p`` (type, finite, list length, choices, range) and converted to
+    its type (ints to float where a float is asked); ValueError naming the parameter."""
+    return _typed(p, value, where)
 
 
 def check(values: dict, schema: Sequence[Param], where: str) -> dict:
     """``values`` checked against ``schema``: unknown names, wrong types and out-of-range values are
-    a ValueError naming them (and the allowed names); returns the typed values."""
+    a ValueError naming them (and the allowed names), after "``where``: " (none if empty);
+    returns the typed values."""
     names = {p.name: p for p in schema}
     unknown = sorted(set(values) - set(names))
     if unknown:
-        raise ValueError(f"{where}: unknown parameter(s) {unknown}; allowed: {sorted(names)}")
+        raise ValueError(f"{_at(where)}unknown parameter(s) {unknown}; allowed: {sorted(names)}")
     return {k: _typed(names[k], v, where) for k, v in values.items()}
 
 
 def defaults(schema: Sequence[Param]) -> dict:
     return {p.name: p.default for p in schema}
+
+
+def plain(value):
+    """A settings dataclass's value as a ROS parameter value (tuples as lists)."""
+    return list(value) if isinstance(value, tuple) else value
+
+
+def from_settings(settings, rows: Sequence[tuple], prefix: str = "", **extra) -> tuple[Param, ...]:
+    """Params whose defaults are the fields of the dataclass instance ``settings``: each row is
+    (field, description[, span[, choices]]); the parameter is named ``prefix + field``; a
+    list field gets its length fixed. ``extra``: Param keywords for every row (read_only)."""
+    out = []
+    for row in rows:
+        field, description, span, choices = (*row, None, None)[:4]
+        default = plain(getattr(settings, field))
+        out.append(Param(prefix + field, default, description, span, choices=choices,
+                         length=len(default) if isinstance(default, list) else None, **extra))
+    return tuple(out)
+
+
+def markdown_table(schema: Sequence[Param]) -> str:
+    """``schema`` as a Markdown table: name, type, default, unit, range or choices, description."""
+    lines = ["| parameter | type | default | unit | range / choices | description |", "|---|---|---|---|---|---|"]
+    for p in schema:
+        allowed = (" \\| ".join(p.choices) if p.choices else f"[{p.span[0]}, {p.span[1]}]" if p.span else "")
+        if p.length is not None:
+            allowed = (allowed + " " if allowed else "") + f"{p.length} values"
+        text = p.description.rstrip()
+        if p.unit:
+            text = text[:text.rindex("[")].rstrip()
+        default = "\"\"" if p.default == "" else str(p.default).replace("|", "\\|")
+        text = text.replace("|", "\\|")
+        lines.append(f"| `{p.name}` | {p.kind} | {default} | {p.unit} | {allowed} | {text} |")
+    return "\n".join(lines)
 
 
 # --- what a running node is given -------------------------------------------------------------

@@ -17,35 +17,26 @@ from rclpy.node import Node
 from sixton_msgs.msg import FlightReference, VehicleState
 
 from . import topics
-from .controller_node_base import describe
 from .messages import fill_flight_reference, fill_reference_plan, fill_setpoint
 from .node_runner import run_node
-from .reference_shaper import ReferenceShaper, ShaperConfigError, ShaperSettings
-from .schema import refuse_unknown_overrides
+from .reference_shaper import (
+    SHAPER_LAW_PARAMETERS,
+    SHAPER_PARAMETERS,
+    ReferenceShaper,
+    ShaperConfigError,
+    shaper_settings_of,
+)
+from .schema import declare, refuse_unknown_overrides
 
 
 class ShaperNode(Node):
     def __init__(self):
         super().__init__("sixton_reference_shaper")
-        d = ShaperSettings()
-        self.declare_parameter("mode", d.mode, describe("slew | second_order | off (pass-through)"))
-        self.declare_parameter("rate_limits", list(d.rate_limits), describe(
-            "slew-rate limits roll, pitch, yaw [rad/s], altitude [m/s] (10 m/s: the paper's maximum climb)"))
-        self.declare_parameter("acceleration_limits", list(d.acceleration_limits), describe(
-            "second_order: acceleration limits roll, pitch, yaw [rad/s^2], altitude [m/s^2]"))
-        self.declare_parameter("plan_steps", d.plan_steps, describe(
-            "periods of the shaper's plan published with each reference (plan_* fields; the MPC's "
-            "tilt_preview reads lead + horizon of them); 0: none", 0, 1000, integer=True))
-        self.declare_parameter("sample_time_s", 0.01, describe("step per state [s]", 1e-4, 1.0))
-        self.declare_parameter("schedule", [0.0], describe(
-            "setpoint schedule, flat [t [s], roll [rad], pitch [rad], yaw [rad], altitude [m], ...] applied "
-            "on the state's time (deterministic); [0.0] (no entries): follow /sixton/setpoint instead"))
+        declare(self, SHAPER_PARAMETERS)
         refuse_unknown_overrides(self)
         gp = self.get_parameter
-        self.shaper = ReferenceShaper(ShaperSettings(mode=gp("mode").value,
-                                                     rate_limits=tuple(gp("rate_limits").value),
-                                                     acceleration_limits=tuple(gp("acceleration_limits").value),
-                                                     plan_steps=gp("plan_steps").value))
+        self.shaper = ReferenceShaper(shaper_settings_of({p.name: gp(p.name).value for p in SHAPER_LAW_PARAMETERS},
+                                                         self.get_name()))
         self.dt = gp("sample_time_s").value
         self.schedule = parse_schedule(list(gp("schedule").value))
         self.target = None

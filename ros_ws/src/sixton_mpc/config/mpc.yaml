@@ -1,9 +1,7 @@
-# MPC node parameters. Every law parameter takes its default from the chosen profile
-# (sixton_mpc/controller.py PROFILES; sixton_mpc/parameters.py has each parameter's description,
-# unit and range): set only what you change here or in a scenario's `mpc:` block.
+# MPC node parameters. Every parameter has one default, in its schema (sixton_mpc/parameters.py:
+# the law's from the chosen profile's settings dataclasses, `profile` flight unless set;
+# sixton_core/controller_parameters.py: the node's own); docs/guide.md lists them with units and
+# ranges. Set here, or in a scenario's `mpc:` block, only what you change.
 sixton_mpc:
   ros__parameters:
-    profile: flight  # flight (the node's default) | paper (the paper's eqs. 3-6 exactly)
-    stale_timeout_s: 0.03  # 3 periods without a fresh state -> failsafe [s]
-    failsafe_mv_scale: 0.97  # failsafe command = 0.97 x 14 V hover trim: slow level descent [-]
     use_sim_time: true  # the stack runs on the simulator's /clock; state ages are judged against it

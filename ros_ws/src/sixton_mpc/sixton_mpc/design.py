@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import sixton_gpad as gpad
 from scipy.linalg import solve_discrete_are
+from sixton_core.constants import FAILSAFE_MV_SCALE
 from sixton_core.control_result import (
     SOLVER_INFEASIBLE,
     SOLVER_MAX_ITERATIONS,
@@ -231,7 +232,7 @@ class MpcDesign:
     ``step(x, r, battery_voltage_v, plan)``."""
 
     def __init__(self, vehicle, settings: MpcSettings, solver: SolverSettings,
-                 observer: ObserverSettings | None = None, failsafe_mv_scale: float = 0.97,
+                 observer: ObserverSettings | None = None, failsafe_mv_scale: float = FAILSAFE_MV_SCALE,
                  envelope: OperatingEnvelope | None = None):
         settings.validate()
         solver.validate()

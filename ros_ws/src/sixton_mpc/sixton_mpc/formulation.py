@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import expm, solve_discrete_are
+from sixton_core.constants import CONTROL_PERIOD_S
 from sixton_core.tilt import lift_tilt_scale, stopping_deceleration
 
 N_X, N_U = 8, 6
@@ -60,7 +61,7 @@ class MpcSettings:
     # each of the first Nu - 1 moves holds this many steps (move blocking), the last one the rest
     move_block_steps: int = 1
     constraint_horizon: int = 5       # Ncy
-    sample_time_s: float = 0.01       # Ts
+    sample_time_s: float = CONTROL_PERIOD_S   # Ts
     state_weights: tuple = (10.0, 0.1, 10.0, 0.1, 20.0, 1.0, 10.0, 0.5)  # W_phi ... W_h_dot (paper)
     null_space_weight: float = 1.0    # w_null on the inputs' null-space component (moves no state)
     input_weight: float = 0.0         # w_u on the whole normalised deviation from trim

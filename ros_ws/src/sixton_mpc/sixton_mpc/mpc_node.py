@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import sys
 
-from sixton_core.controller_node_base import ControllerNodeBase, describe, run
+from sixton_core.controller_node_base import ControllerNodeBase, run
+from sixton_core.schema import declare
 from sixton_core.vehicle import load_vehicle
 
 from .controller import MpcController
-from .design import PROFILES
 from .formulation import MpcConfigError
-from .parameters import LAW_FIELDS, build_controller, defaults
+from .parameters import LAW_NAMES, PROFILE_PARAMETER, build_controller, law_parameters
 
 
 class MpcNode(ControllerNodeBase):
@@ -22,23 +22,21 @@ class MpcNode(ControllerNodeBase):
 
     def declare_law_parameters(self) -> None:
         # the profile first: it gives every other parameter its default
-        profile = self.declare_parameter("profile", "flight", describe(
-            f"set of defaults for every law parameter: {' | '.join(sorted(PROFILES))}")).value
+        declare(self, [PROFILE_PARAMETER])
+        profile = self.get_parameter(PROFILE_PARAMETER.name).value
         try:
-            values = defaults(profile)
+            schema = law_parameters(profile)
         except MpcConfigError as exc:
             self._profile_error = exc
-            values = defaults("flight")
+            schema = law_parameters()
         else:
             self._profile_error = None
-        for name, (text, span, integer) in LAW_FIELDS.items():
-            lo, hi = span if span else (None, None)
-            self.declare_parameter(name, values[name], describe(text, lo, hi, integer))
+        declare(self, schema)
 
     def build_law(self, vehicle, failsafe_mv_scale: float) -> MpcController:
         if self._profile_error is not None:
             raise self._profile_error
-        params = {name: self.get_parameter(name).value for name in LAW_FIELDS}
+        params = {name: self.get_parameter(name).value for name in LAW_NAMES}
         params["profile"] = self.get_parameter("profile").value
         return build_controller(vehicle, params, failsafe_mv_scale=failsafe_mv_scale)
 

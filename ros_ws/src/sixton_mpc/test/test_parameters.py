@@ -6,11 +6,11 @@ import pytest
 from sixton_mpc.design import PROFILES, ObserverSettings, SolverSettings
 from sixton_mpc.formulation import MpcConfigError, MpcSettings
 from sixton_mpc.parameters import (
-    ENVELOPE_FIELDS,
-    LAW_FIELDS,
-    MPC_FIELDS,
-    OBSERVER_FIELDS,
-    SOLVER_FIELDS,
+    ENVELOPE_NAMES,
+    LAW_NAMES,
+    MPC_NAMES,
+    OBSERVER_NAMES,
+    SOLVER_NAMES,
     build_controller,
     defaults,
     profile_differences,
@@ -19,18 +19,18 @@ from sixton_mpc.parameters import (
 
 
 def test_every_settings_field_is_a_declared_parameter_and_nothing_else():
-    assert set(MPC_FIELDS) == {f.name for f in dataclasses.fields(MpcSettings)}
-    assert set(SOLVER_FIELDS) == {f.name for f in dataclasses.fields(SolverSettings)}
+    assert set(MPC_NAMES) == {f.name for f in dataclasses.fields(MpcSettings)}
+    assert set(SOLVER_NAMES) == {f.name for f in dataclasses.fields(SolverSettings)}
     observer_fields = {f.name for f in dataclasses.fields(ObserverSettings)}
-    assert {n.removeprefix("observer_") for n in OBSERVER_FIELDS} == observer_fields
-    assert len(LAW_FIELDS) == len(MPC_FIELDS) + len(SOLVER_FIELDS) + len(OBSERVER_FIELDS) + len(ENVELOPE_FIELDS)
+    assert {n.removeprefix("observer_") for n in OBSERVER_NAMES} == observer_fields
+    assert len(LAW_NAMES) == len(MPC_NAMES) + len(SOLVER_NAMES) + len(OBSERVER_NAMES) + len(ENVELOPE_NAMES)
 
 
 @pytest.mark.parametrize("profile", sorted(PROFILES))
 def test_defaults_are_the_profiles_dataclass_values(profile):
     settings, solver, observer = PROFILES[profile]
     values = defaults(profile)
-    for name in MPC_FIELDS:
+    for name in MPC_NAMES:
         expected = getattr(settings, name)
         assert values[name] == (list(expected) if isinstance(expected, tuple) else expected), name
     assert values["max_iter"] == solver.max_iter and values["observer_enabled"] == observer.enabled

@@ -1,17 +1,19 @@
 """The simulator node's parameters: the one schema (sixton_core.schema), declared by sim_node and
 checked by the orchestrator before it starts the node."""
+from sixton_core.constants import CONTROL_PERIOD_S, FAILSAFE_MV_SCALE
 from sixton_core.schema import Param
 
 SIM_PARAMETERS = (
     Param("vehicle_params_file", "", "YAML of physical constants; empty: sixton_core's config/sixton_vehicle.yaml"),
-    Param("mode", "realtime", "realtime | lockstep"),
+    Param("mode", "realtime", "realtime: publish on the wall clock | lockstep: each step waits for its command",
+          choices=("realtime", "lockstep")),
     # another vehicle of the same design (VehicleParams.perturbed): robustness campaigns
     Param("mass_scale", 1.0, "the vehicle's mass times this [-]", (0.1, 10.0)),
     Param("inertia_scale", 1.0, "every inertia times this [-]", (0.1, 10.0)),
     Param("thrust_scale", 1.0, "every rotor's thrust coefficient times this [-]", (0.1, 10.0)),
     Param("torque_scale", 1.0, "every rotor's drag-torque coefficient times this [-]", (0.1, 10.0)),
     Param("motor_lag_scale", 1.0, "the motors' time constant times this [-]", (0.1, 10.0)),
-    Param("period_s", 0.01, "control/state period [s]", (1e-4, 1.0)),
+    Param("period_s", CONTROL_PERIOD_S, "control/state period [s]", (1e-4, 1.0)),
     Param("substep_s", 0.001, "RK4 substep [s]", (1e-5, 1.0)),
     Param("wind_up_profile", [0.0, 0.0], "vertical wind, flat [t0 [s], v0 [m/s, up], t1, v1, ...]"),
     Param("battery_profile", [0.0, 14.0], "battery voltage, flat [t0 [s], V0 [V], t1, V1, ...]"),
@@ -22,8 +24,8 @@ SIM_PARAMETERS = (
           "[steps]", (0, 1000)),
     Param("command_timeout_s", 0.05, "sim time without a valid command before the ESC fallback [s]", (0.0, 10.0),
           read_only=False),
-    Param("timeout_mv_scale", 0.97, "ESC fallback command as a fraction of the 14 V hover trim [-]", (0.0, 1.5),
-          read_only=False),
+    Param("timeout_mv_scale", FAILSAFE_MV_SCALE, "ESC fallback command as a fraction of the 14 V hover trim [-]",
+          (0.0, 1.5), read_only=False),
     Param("lockstep_resend_s", 0.2, "wall time after which lockstep re-sends an unanswered state [s]",
           (0.001, 60.0), read_only=False),
     Param("wait_for_subscribers", 0, "do not start flying until this many readers matched the state publisher "

@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from sixton_core.angles import wrap_angle
+from sixton_core.constants import CONTROL_PERIOD_S
 from sixton_core.vehicle import (
     POS,
     QUAT,
@@ -111,7 +112,7 @@ class SixtonSimulator:
     """The vehicle from rest on the ground; ``step(mv)`` advances one control period."""
 
     def __init__(self, params: VehicleParams, disturbances: Disturbances | None = None,
-                 period_s: float = 0.01, substep_s: float = 0.001, initial_yaw_rad: float = 0.0,
+                 period_s: float = CONTROL_PERIOD_S, substep_s: float = 0.001, initial_yaw_rad: float = 0.0,
                  command_delay_steps: int = 0):
         if not (period_s > 0 and substep_s > 0 and substep_s <= period_s):
             raise ValueError(f"need 0 < substep_s <= period_s, got {substep_s}, {period_s}")

@@ -14,28 +14,29 @@ import sys
 import time
 from pathlib import Path
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from sixton_core import topics
 from sixton_core.hot_loop import WAKE_PERIOD
 from sixton_core.node_runner import run_node
-from sixton_core.schema import declare, refuse_unknown_overrides
+from sixton_core.schema import Param, declare, refuse_unknown_overrides
 
 from .bag import BagError
 from .msgdefs import message_class
 from .recording import RECORDED, open_run_bag
 
 LOST_MESSAGES_EXIT_CODE = 3
+RECORDER_PARAMETERS = (
+    Param("output", "", "bag directory to create (must not exist or be empty); required"),
+    WAKE_PERIOD,   # read in batches by the node's HotLoop (node_runner)
+)
 
 
 class RecorderNode(Node):
     def __init__(self):
         super().__init__("sixton_recorder")
-        self.declare_parameter("output", "", ParameterDescriptor(
-            description="bag directory to create (must not exist or be empty)", read_only=True))
-        declare(self, [WAKE_PERIOD])   # read in batches by the node's HotLoop (node_runner)
+        declare(self, RECORDER_PARAMETERS)
         refuse_unknown_overrides(self)
         out = self.get_parameter("output").value
         if not out:

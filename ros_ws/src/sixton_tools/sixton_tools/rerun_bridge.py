@@ -18,30 +18,29 @@ from collections import defaultdict
 
 import numpy as np
 import rerun as rr
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from sixton_core import topics
 from sixton_core.hot_loop import WAKE_PERIOD
 from sixton_core.node_runner import run_node
-from sixton_core.schema import declare, refuse_unknown_overrides
+from sixton_core.schema import Param, declare, refuse_unknown_overrides
 from sixton_msgs.msg import ControllerStatus, FlightReference, MotorCommand, VehicleState
 
 from .rerun_view import blueprint, disable_analytics, pose_columns, scalar_columns, vehicle_geometry
 
 FLUSH_PERIOD_S = 0.5  # wall time between two batches sent to Rerun (the live view lags by up to this)
+RERUN_BRIDGE_PARAMETERS = (
+    Param("mode", "spawn", "spawn a viewer, connect to one, or save to a file", choices=("spawn", "connect", "save")),
+    Param("url", "rerun+http://127.0.0.1:9876/proxy", "viewer/server to connect to (mode connect)"),
+    Param("path", "live.rrd", "output .rrd (mode save)"),
+    WAKE_PERIOD,   # read in batches by the node's HotLoop (node_runner)
+)
 
 
 class RerunBridge(Node):
     def __init__(self):
         super().__init__("sixton_rerun_bridge")
-        self.declare_parameter("mode", "spawn", ParameterDescriptor(description="spawn | connect | save",
-                                                                    read_only=True))
-        self.declare_parameter("url", "rerun+http://127.0.0.1:9876/proxy", ParameterDescriptor(
-            description="viewer/server to connect to (connect)", read_only=True))
-        self.declare_parameter("path", "live.rrd", ParameterDescriptor(description="output .rrd (save)",
-                                                                       read_only=True))
-        declare(self, [WAKE_PERIOD])   # read in batches by the node's HotLoop (node_runner)
+        declare(self, RERUN_BRIDGE_PARAMETERS)
         refuse_unknown_overrides(self)
         mode = self.get_parameter("mode").value
         self.rec = rr.RecordingStream("sixton", recording_id="sixton-live")
