@@ -50,7 +50,7 @@ def scenario_for(controller: str, tilt: float, voltage: float, climb: float) -> 
 
 def success(data) -> dict:
     """The criteria of the module docstring for one flight: the campaigns' verdict
-    (scripts/orchestration/campaign.py), against the flight's own final set-point."""
+    (scripts/orchestration/campaign/flight.py), against the flight's own final set-point."""
     return campaign.verdict(data)
 
 
