@@ -45,7 +45,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from orchestration import inprocess
 from orchestration import scenario as scenarios
-from results import feasible_edge_table
+from results_sections.flight import feasible_edge_table
 from sixton_core import jsonio
 
 VOLTAGES_V = tuple(round(float(v), 3) for v in np.linspace(11.9, 14.0, 43))

@@ -1,0 +1,1 @@
+"""docs/results.md's sections, one module per group of benchmarks (scripts/results.py assembles the page)."""
