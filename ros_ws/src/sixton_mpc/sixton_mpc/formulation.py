@@ -441,19 +441,34 @@ def reference_matrix(settings: MpcSettings) -> np.ndarray:
     return np.vstack(rows)
 
 
-def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
-    """Build the QP of eq. 6 from the prediction model and the settings."""
-    settings.validate()
-    N, Nu, Ncy = settings.horizon, settings.control_horizon, settings.constraint_horizon
+@dataclass
+class _Prediction:
+    """The stacked prediction x(1..N) = Phi x0 + Gam w + Psi d + Psi_v v (eq. 6's condensing)."""
+
+    Phi: np.ndarray
+    Gam: np.ndarray
+    Psi: np.ndarray
+    Psi_v: np.ndarray
+
+    def stage(self, k: int):
+        """(Sx, Sg, Sd, Sv) of x(k); k = 0 is the measured state (no dependence on w)."""
+        if k == 0:
+            n_inputs = self.Gam.shape[1]
+            return np.eye(N_X), np.zeros((N_X, n_inputs)), np.zeros((N_X, 4)), np.zeros((N_X, 3))
+        rows = slice((k - 1) * N_X, k * N_X)
+        return self.Phi[rows], self.Gam[rows], self.Psi[rows], self.Psi_v[rows]
+
+
+def _predict(model: PredictionModel, settings: MpcSettings) -> _Prediction:
+    """Phase 1: x(k) = A^k x0 + sum_j A^(k-1-j) (B u(j) + E d), u(j) = u(min(j // move_block_steps,
+    Nu-1)); a constant angle drift v adds k Ts v to the angles of stage k (kinematics "body")."""
+    N, Nu = settings.horizon, settings.control_horizon
     A, B, E = model.A, model.B, model.E
-    nu_tot = N_U * Nu
-    nvar = nu_tot + 2
-    # x(k) = A^k x0 + sum_j A^(k-1-j) (B u(j) + E d), u(j) = u(min(j // move_block_steps, Nu-1))
     powers = [np.eye(N_X)]
     for _ in range(N):
         powers.append(A @ powers[-1])
     Phi = np.vstack([powers[k] for k in range(1, N + 1)])
-    Gam = np.zeros((N * N_X, nu_tot))
+    Gam = np.zeros((N * N_X, N_U * Nu))
     Psi = np.zeros((N * N_X, 4))
     for k in range(1, N + 1):
         rows = slice((k - 1) * N_X, k * N_X)
@@ -461,19 +476,24 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
             block = min(j // settings.move_block_steps, Nu - 1)
             Gam[rows, block * N_U:(block + 1) * N_U] += powers[k - 1 - j] @ B
             Psi[rows] += powers[k - 1 - j] @ E
-    # a constant angle drift v adds k Ts v to the angles of stage k (kinematics "body")
     Psi_v = np.zeros((N * N_X, 3))
     for k in range(1, N + 1):
         Psi_v[(k - 1) * N_X + np.array([0, 2, 4]), [0, 1, 2]] = k * settings.sample_time_s
-    # cost
+    return _Prediction(Phi, Gam, Psi, Psi_v)
+
+
+def _cost(model: PredictionModel, settings: MpcSettings, pred: _Prediction) -> dict:
+    """Phase 2: H and c's affine terms (CondensedQP's fields of those names)."""
+    N, Nu = settings.horizon, settings.control_horizon
+    nu_tot = N_U * Nu
+    nvar = nu_tot + 2
     Wx = np.diag(np.tile(np.square(settings.state_weights), N))
     if settings.terminal_cost == "lqr":
         Wx[-N_X:, -N_X:] += terminal_weight(model, settings)
-    R_stack = reference_matrix(settings)
-    Gw = np.hstack([Gam, np.zeros((N * N_X, 2))])
+    Gw = np.hstack([pred.Gam, np.zeros((N * N_X, 2))])
     H = 2 * Gw.T @ Wx @ Gw
     H[:nu_tot, :nu_tot] += 2 * settings.input_weight**2 * np.eye(nu_tot)
-    null = null_space(B)
+    null = null_space(model.B)
     H[:nu_tot, :nu_tot] += 2 * settings.null_space_weight**2 * np.kron(np.eye(Nu), null @ null.T)
     # increments: du(0) = u(0) - u_prev, du(k) = u(k) - u(k-1)
     D = np.eye(nu_tot) - np.eye(nu_tot, k=-N_U)
@@ -481,75 +501,29 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
     H[nu_tot, nu_tot] += 2 * settings.rho_stage
     H[nu_tot + 1, nu_tot + 1] += 2 * settings.rho_terminal
     H = (H + H.T) / 2
-    c_x = 2 * Gw.T @ Wx @ Phi
-    c_v = 2 * Gw.T @ Wx @ Psi_v
-    c_d = 2 * Gw.T @ Wx @ Psi
     c_stage = -2 * Gw.T @ Wx          # c per stage reference, stages 1..N
-    c_r = c_stage @ R_stack
-    c_yaw = c_stage[:, 4::N_X]
-    c_tilt = np.stack([c_stage[:, 0::N_X], c_stage[:, 2::N_X]], axis=2)
-    c_rate = np.stack([c_stage[:, 1::N_X], c_stage[:, 3::N_X], c_stage[:, 5::N_X]], axis=2)
     c_u = np.zeros((nvar, N_U))
     c_u[:N_U] = -2 * settings.input_rate_weight**2 * np.eye(N_U)
+    c_v = 2 * Gw.T @ Wx @ pred.Psi_v
+    c0 = None
+    if settings.slack_linear_weight > 0:
+        c0 = np.zeros(nvar)
+        c0[nu_tot:] = settings.slack_linear_weight
+    return {"H": H, "c_x": 2 * Gw.T @ Wx @ pred.Phi, "c_d": 2 * Gw.T @ Wx @ pred.Psi,
+            "c_r": c_stage @ reference_matrix(settings), "c_u": c_u, "c0": c0,
+            "c_v": c_v if settings.kinematics == "body" else None,
+            "c_yaw": c_stage[:, 4::N_X],
+            "c_tilt": np.stack([c_stage[:, 0::N_X], c_stage[:, 2::N_X]], axis=2),
+            "c_rate": np.stack([c_stage[:, 1::N_X], c_stage[:, 3::N_X], c_stage[:, 5::N_X]], axis=2)}
 
-    # constraints
-    G_rows, b0, bx, bd, kinds, bv = [], [], [], [], [], {}
-    axes: dict[int, int] = {}
-    lift_rows: dict[int, float] = {}
-    climb: list[int] = []
-    descent: list[int] = []
-    u_lo = model.normalised_from_mv(model.mv_min)
-    u_hi = model.normalised_from_mv(model.mv_max)
 
-    def hard_rows(block: int) -> None:
-        for i in range(N_U):
-            for sign, bound in ((1.0, u_hi[i]), (-1.0, -u_lo[i])):
-                row = np.zeros(nvar)
-                row[block * N_U + i] = sign
-                G_rows.append(row)
-                b0.append(bound)
-                bx.append(np.zeros(N_X))
-                bd.append(np.zeros(4))
-                kinds.append("hard")
-
-    # soft state rows: sel @ x(k) <= limit + eps
-    sel = np.zeros((6, N_X))
-    sel[0, 0], sel[1, 0], sel[2, 2], sel[3, 2], sel[4, 6] = 1, -1, 1, -1, -1
-    # the descent envelope: h_dot >= -kappa (h - h_min), a sink rate the vehicle can still brake
-    # from before the ground (h_min) with the lift it has
-    kappa = settings.descent_rate_gain
-    sel[5, 6], sel[5, 7] = -kappa, -1
-    limit = np.array([settings.max_tilt_rad] * 4 + [-settings.min_altitude_m, -kappa * settings.min_altitude_m])
-    stage_rows = range(6) if kappa > 0 else range(5)
-
-    def state_rows(k: int, slack_col: int, kind: str, which=stage_rows) -> None:
-        # x(k): k = 0 is the measured state (no dependence on w)
-        if k == 0:
-            Sx, Sg, Sd, Sv = np.eye(N_X), np.zeros((N_X, nu_tot)), np.zeros((N_X, 4)), np.zeros((N_X, 3))
-        else:
-            rows = slice((k - 1) * N_X, k * N_X)
-            Sx, Sg, Sd, Sv = Phi[rows], Gam[rows], Psi[rows], Psi_v[rows]
-        for i in which:
-            own = i == 5 and settings.descent_slack == "own"
-            row = np.zeros(nvar)
-            row[:nu_tot] = sel[i] @ Sg
-            row[nu_tot + 1 if own else slack_col] = -1.0
-            G_rows.append(row)
-            b0.append(limit[i])
-            bx.append(-sel[i] @ Sx)
-            bd.append(-sel[i] @ Sd)
-            kinds.append("descent" if own else kind)
-            bv[len(G_rows) - 1] = -sel[i] @ Sv
-            if i < 4:
-                axes[len(G_rows) - 1] = i // 2
-            if i == 5:
-                descent.append(len(G_rows) - 1)
-
+def _check_acceleration_limits(model: PredictionModel, settings: MpcSettings) -> None:
+    """A limit at or above the most the rotors can give the channel within their hard limits,
+    each way, could never bind (a yaw limit of 2.5 rad/s^2 on this coaxial's 1.65 / 2.23 looks
+    like a priority and is none): MpcConfigError naming it."""
+    u_lo, u_hi = model.normalised_from_mv(model.mv_min), model.normalised_from_mv(model.mv_max)
     channel_names = ("roll [rad/s^2]", "pitch [rad/s^2]", "yaw [rad/s^2]", "vertical [m/s^2]")
     for row_axis, (accel, row_limit) in enumerate(zip(model.B_accel, settings.acceleration_limits, strict=True)):
-        # the most the rotors can give the channel within their hard limits, each way: a limit at or
-        # above both could never bind (a yaw limit of 2.5 rad/s^2 on this coaxial's 1.65 / 2.23
-        # looks like a priority and is none)
         up = np.maximum(accel * u_lo, accel * u_hi).sum()
         down = -np.minimum(accel * u_lo, accel * u_hi).sum()
         if row_limit > 0 and row_limit >= max(up, down):
@@ -558,76 +532,136 @@ def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
                 f"give the {channel_names[row_axis]} channel within their hard limits ({up:.3g} one way, "
                 f"{down:.3g} the other): its rows could never bind; 0 leaves them out")
 
-    def acceleration_rows(block: int) -> None:
-        # the channel's eq. 3 acceleration of the input block within +-limit: hard, like the rotor
-        # rows. Upwards the limit is on the net acceleration: the lift a tilt costs (the coupling
-        # drift, <= 0) is added to what the rotors may give (a tilted hover still climbs)
-        for channel, (accel, limit) in enumerate(zip(model.B_accel, settings.acceleration_limits, strict=True)):
+
+class _Rows:
+    """Phase 3: the constraint rows G w <= b0 + b_x x0 + b_d d (+ b_v v, + b_lift lift drift),
+    row by row, with what each row is (row_kinds) and the rows the step moves (tilt, climb,
+    descent)."""
+
+    def __init__(self, model: PredictionModel, settings: MpcSettings, pred: _Prediction):
+        self.settings, self.pred = settings, pred
+        self.B_accel = model.B_accel
+        self.nu_tot = N_U * settings.control_horizon
+        self.nvar = self.nu_tot + 2
+        self.G, self.b0, self.bx, self.bd, self.kinds, self.bv = [], [], [], [], [], {}
+        self.axes: dict[int, int] = {}
+        self.lift: dict[int, float] = {}
+        self.climb: list[int] = []
+        self.descent: list[int] = []
+        self.u_lo = model.normalised_from_mv(model.mv_min)
+        self.u_hi = model.normalised_from_mv(model.mv_max)
+        # soft state rows: sel @ x(k) <= limit + eps; the descent envelope h_dot >= -kappa (h - h_min),
+        # a sink rate the vehicle can still brake from before the ground (h_min) with the lift it has
+        kappa = settings.descent_rate_gain
+        self.sel = np.zeros((6, N_X))
+        self.sel[0, 0], self.sel[1, 0], self.sel[2, 2], self.sel[3, 2], self.sel[4, 6] = 1, -1, 1, -1, -1
+        self.sel[5, 6], self.sel[5, 7] = -kappa, -1
+        self.limit = np.array([settings.max_tilt_rad] * 4
+                              + [-settings.min_altitude_m, -kappa * settings.min_altitude_m])
+        self.stage_rows = range(6) if kappa > 0 else range(5)
+
+    def _add(self, row: np.ndarray, bound: float, kind: str, bx=None, bd=None) -> int:
+        self.G.append(row)
+        self.b0.append(bound)
+        self.bx.append(np.zeros(N_X) if bx is None else bx)
+        self.bd.append(np.zeros(4) if bd is None else bd)
+        self.kinds.append(kind)
+        return len(self.G) - 1
+
+    def hard(self, block: int) -> None:
+        """The rotors' hard limits on input block ``block``."""
+        for i in range(N_U):
+            for sign, bound in ((1.0, self.u_hi[i]), (-1.0, -self.u_lo[i])):
+                row = np.zeros(self.nvar)
+                row[block * N_U + i] = sign
+                self._add(row, bound, "hard")
+
+    def acceleration(self, block: int) -> None:
+        """The channel's eq. 3 acceleration of the input block within +-limit: hard, like the rotor
+        rows. Upwards the limit is on the net acceleration: the lift a tilt costs (the coupling
+        drift, <= 0) is added to what the rotors may give (a tilted hover still climbs)."""
+        for channel, (accel, limit) in enumerate(zip(self.B_accel, self.settings.acceleration_limits, strict=True)):
             if limit <= 0:
                 continue
             for sign in (1.0, -1.0):
-                row = np.zeros(nvar)
+                row = np.zeros(self.nvar)
                 row[block * N_U:(block + 1) * N_U] = sign * accel
-                G_rows.append(row)
-                b0.append(limit)
-                bx.append(np.zeros(N_X))
-                bd.append(np.zeros(4))
-                kinds.append("hard")
+                index = self._add(row, limit, "hard")
                 if channel == 3 and sign > 0:
-                    climb.append(len(G_rows) - 1)
-                    if settings.kinematics == "body":
-                        lift_rows[len(G_rows) - 1] = -1.0
+                    self.climb.append(index)
+                    if self.settings.kinematics == "body":
+                        self.lift[index] = -1.0
 
+    def state(self, k: int, slack_col: int, kind: str, which=None) -> None:
+        """The soft state rows of stage ``k`` on slack column ``slack_col`` (the descent row on its
+        own slack with descent_slack "own")."""
+        Sx, Sg, Sd, Sv = self.pred.stage(k)
+        for i in self.stage_rows if which is None else which:
+            own = i == 5 and self.settings.descent_slack == "own"
+            row = np.zeros(self.nvar)
+            row[:self.nu_tot] = self.sel[i] @ Sg
+            row[self.nu_tot + 1 if own else slack_col] = -1.0
+            index = self._add(row, self.limit[i], "descent" if own else kind, -self.sel[i] @ Sx, -self.sel[i] @ Sd)
+            self.bv[index] = -self.sel[i] @ Sv
+            if i < 4:
+                self.axes[index] = i // 2
+            if i == 5:
+                self.descent.append(index)
+
+    def slack_signs(self) -> None:
+        """eps >= 0."""
+        for col in (self.nu_tot, self.nu_tot + 1):
+            row = np.zeros(self.nvar)
+            row[col] = -1.0
+            self._add(row, 0.0, "slack")
+
+    def fields(self) -> dict:
+        """CondensedQP's constraint fields."""
+        n = len(self.G)
+        tilt_axis = np.full(n, -1)
+        tilt_axis[list(self.axes)] = list(self.axes.values())
+        b_v = None
+        if self.settings.kinematics == "body":
+            b_v = np.zeros((n, 3))
+            for row, value in self.bv.items():
+                b_v[row] = value
+        b_lift = None
+        if self.lift:
+            b_lift = np.zeros(n)
+            b_lift[list(self.lift)] = list(self.lift.values())
+        return {"G": np.array(self.G), "b0": np.array(self.b0), "b_x": np.array(self.bx), "b_d": np.array(self.bd),
+                "tilt_axis": tilt_axis, "b_v": b_v, "b_lift": b_lift, "row_kinds": self.kinds,
+                "climb_rows": np.array(self.climb, dtype=int), "descent_rows": np.array(self.descent, dtype=int)}
+
+
+def condense(model: PredictionModel, settings: MpcSettings) -> CondensedQP:
+    """Build the QP of eq. 6 from the prediction model and the settings, in phases: the
+    prediction, the cost, the constraint rows."""
+    settings.validate()
+    Nu, Ncy = settings.control_horizon, settings.constraint_horizon
+    pred = _predict(model, settings)
+    cost = _cost(model, settings, pred)
+    _check_acceleration_limits(model, settings)
+    rows = _Rows(model, settings, pred)
     emitted_blocks = set()
-    for k in range(Ncy):
-        block = min(k // settings.move_block_steps, Nu - 1)
-        if not (settings.remove_redundant_rows and block in emitted_blocks):
-            hard_rows(block)
-            acceleration_rows(block)
-            emitted_blocks.add(block)
-    # every move the plan holds is a command the rotors must be able to give: a move that no
-    # stage of the constraint horizon reaches (Nu > 1 with move blocking) gets its hard rows too,
-    # else the plan counts on thrust beyond the rotors' limits and the first move waits for it
-    for block in range(Nu):
-        if block not in emitted_blocks:
-            hard_rows(block)
-            acceleration_rows(block)
-            emitted_blocks.add(block)
+    # the input blocks the constraint horizon reaches, then every other move the plan holds: a
+    # command the rotors must be able to give (a move no stage reaches, Nu > 1 with move blocking,
+    # gets its hard rows too, else the plan counts on thrust beyond the rotors' limits and the
+    # first move waits for it)
+    blocks = [min(k // settings.move_block_steps, Nu - 1) for k in range(Ncy)] + list(range(Nu))
+    for i, block in enumerate(blocks):
+        if block in emitted_blocks and (i >= Ncy or settings.remove_redundant_rows):
+            continue
+        rows.hard(block)
+        rows.acceleration(block)
+        emitted_blocks.add(block)
+    nu_tot = rows.nu_tot
     for k in settings.soft_row_stages():
-        state_rows(k, nu_tot, "soft")
-    terminal = settings.terminal_rows
-    if terminal == "altitude" or (terminal == "auto" and Ncy == N):
-        state_rows(N, nu_tot + 1, "terminal", which=[4])
-    for col in (nu_tot, nu_tot + 1):  # eps >= 0
-        row = np.zeros(nvar)
-        row[col] = -1.0
-        G_rows.append(row)
-        b0.append(0.0)
-        bx.append(np.zeros(N_X))
-        bd.append(np.zeros(4))
-        kinds.append("slack")
-    tilt_axis = np.full(len(G_rows), -1)
-    tilt_axis[list(axes)] = list(axes.values())
-    c_v_out = b_v = None
-    if settings.kinematics == "body":
-        c_v_out = c_v
-        b_v = np.zeros((len(G_rows), 3))
-        for row, value in bv.items():
-            b_v[row] = value
-    b_lift = None
-    if lift_rows:
-        b_lift = np.zeros(len(G_rows))
-        b_lift[list(lift_rows)] = list(lift_rows.values())
-    c0 = None
-    if settings.slack_linear_weight > 0:
-        c0 = np.zeros(nvar)
-        c0[nu_tot:] = settings.slack_linear_weight
-    return CondensedQP(H=H, G=np.array(G_rows), c_x=c_x, c_r=c_r, c_d=c_d, c_u=c_u, b0=np.array(b0),
-                       b_x=np.array(bx), b_d=np.array(bd), n_inputs=nu_tot, c0=c0, tilt_axis=tilt_axis,
-                       b_lift=b_lift, c_v=c_v_out, b_v=b_v, c_yaw=c_yaw, c_rate=c_rate, c_tilt=c_tilt,
-                       climb_rows=np.array(climb, dtype=int), descent_rows=np.array(descent, dtype=int),
-                       row_kinds=kinds,
-                       Phi=Phi, Gam=Gam, Psi=Psi)
+        rows.state(k, nu_tot, "soft")
+    if settings.terminal_rows == "altitude" or (settings.terminal_rows == "auto" and Ncy == settings.horizon):
+        rows.state(settings.horizon, nu_tot + 1, "terminal", which=[4])
+    rows.slack_signs()
+    return CondensedQP(**cost, **rows.fields(), n_inputs=nu_tot, Phi=pred.Phi, Gam=pred.Gam, Psi=pred.Psi)
 
 
 def descent_bound_shift(height_m: float, gain_per_s: float, brake_accel_mps2: float,
