@@ -17,6 +17,7 @@ Run in the environment of scripts/env.sh (scripts/run.sh does that for you).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -167,10 +168,8 @@ def cmd_replay(args) -> int:
     return replay_node.main(argv)
 
 
-def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="sixton_orchestrator.py", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = parser.add_subparsers(dest="command", required=True)
+def _add_run(sub) -> None:
+    """The run command: fly one scenario."""
     run = sub.add_parser("run", help="fly a scenario (name or YAML path)")
     run.add_argument("scenario", nargs="?", default="nominal_mpc")
     run.add_argument("--controller", choices=["mpc", "pid"], help="override the scenario's controller")
@@ -203,16 +202,10 @@ def main(argv=None) -> int:
     run.add_argument("--off-path-niceness", type=int, default=10, metavar="N",
                      help="nice value of the recorder, shaper and Rerun bridge (0..19, default 10)")
     run.set_defaults(func=cmd_run)
-    sub.add_parser("list", help="the shipped scenarios").set_defaults(func=cmd_list)
-    conv = sub.add_parser("convert", help="recorded MCAP (run dir, bag dir or .mcap) -> .rrd")
-    conv.add_argument("bag")
-    conv.add_argument("--rrd")
-    conv.add_argument("--recover", action="store_true", help="read a bag whose recorder was killed")
-    conv.set_defaults(func=cmd_convert)
-    rep = sub.add_parser("report", help="figures and metrics of one or more runs")
-    rep.add_argument("runs", nargs="+")
-    rep.add_argument("--out")
-    rep.set_defaults(func=cmd_report)
+
+
+def _add_campaign(sub) -> None:
+    """The campaign command: many flights."""
     camp = sub.add_parser("campaign", help="many flights over sampled vehicles and environments")
     camp.add_argument("campaign", help="a shipped campaign (scripts/campaigns/) or a YAML path")
     camp.add_argument("--count", type=int, help="runs per controller (default: the campaign's count)")
@@ -232,6 +225,20 @@ def main(argv=None) -> int:
     camp.add_argument("--record", type=int, nargs="*", default=[], metavar="RUN_INDEX",
                       help="write these runs' bags to <out>/bags/<index>_<controller> (either mode)")
     camp.set_defaults(func=cmd_campaign)
+
+
+def _add_bag_commands(sub) -> None:
+    """list, convert, report and replay: the scenarios and the recorded runs."""
+    sub.add_parser("list", help="the shipped scenarios").set_defaults(func=cmd_list)
+    conv = sub.add_parser("convert", help="recorded MCAP (run dir, bag dir or .mcap) -> .rrd")
+    conv.add_argument("bag")
+    conv.add_argument("--rrd")
+    conv.add_argument("--recover", action="store_true", help="read a bag whose recorder was killed")
+    conv.set_defaults(func=cmd_convert)
+    rep = sub.add_parser("report", help="figures and metrics of one or more runs")
+    rep.add_argument("runs", nargs="+")
+    rep.add_argument("--out")
+    rep.set_defaults(func=cmd_report)
     rp = sub.add_parser("replay", help="publish a recorded run back onto its topics")
     rp.add_argument("bag")
     rp.add_argument("--rate", choices=["realtime", "max"], default="realtime")
@@ -239,7 +246,20 @@ def main(argv=None) -> int:
     rp.add_argument("--recover", action="store_true", help="read a bag whose recorder was killed")
     rp.add_argument("--until", type=float, help="stop after this much recorded time [s]")
     rp.set_defaults(func=cmd_replay)
-    args = parser.parse_args(argv)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="sixton_orchestrator.py", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", required=True)
+    _add_run(sub)
+    _add_campaign(sub)
+    _add_bag_commands(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
     try:
         return args.func(args)
     except scenarios.ScenarioError as exc:
@@ -251,6 +271,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("[orchestrator] interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:   # the reader went away (| head): what it read stands
+        sys.stdout = open(os.devnull, "w")
+        return 0
 
 
 if __name__ == "__main__":
