@@ -45,20 +45,7 @@ class SimNode(Node):
         self.mode = gp("mode").value
         if self.mode not in ("realtime", "lockstep"):
             raise SimParameterError(f"parameter 'mode' must be 'realtime' or 'lockstep', got {self.mode!r}")
-        path = gp("vehicle_params_file").value or str(default_params_path())
-        params = VehicleParams.from_yaml(path).perturbed(**{k: gp(k).value for k in PERTURBATIONS})
-        disturbances = Disturbances(
-            wind_up_mps=Profile.from_points(list(gp("wind_up_profile").value), "wind_up_profile"),
-            battery_voltage_v=Profile.from_points(list(gp("battery_profile").value), "battery_profile"),
-            altitude_noise_m=gp("altitude_noise_m").value, attitude_noise_rad=gp("attitude_noise_rad").value,
-            seed=gp("noise_seed").value)
-        if min(disturbances.battery_voltage_v.values) <= 0:
-            raise SimParameterError("parameter 'battery_profile': voltages must be > 0")
-        period, substep = gp("period_s").value, gp("substep_s").value
-        if substep > period:
-            raise SimParameterError(f"parameter 'substep_s' ({substep}) must not exceed 'period_s' ({period})")
-        self.sim = SixtonSimulator(params, disturbances, period_s=period, substep_s=substep,
-                                   command_delay_steps=gp("command_delay_steps").value)
+        params, path, period, substep = self._build_simulator()
         self.command_timeout_s = gp("command_timeout_s").value
         self.timeout_mv = gp("timeout_mv_scale").value * params.hover_mv(params.nominal_voltage_v)
         self.resend_s = gp("lockstep_resend_s").value
@@ -95,19 +82,7 @@ class SimNode(Node):
         self.deadline_misses = 0
         self.last_latency_s = self.max_latency_s = 0.0
         self.fresh_latency_s = float("nan")
-        self.timing_log_file = gp("timing_log_file").value
-        # rows go to the file as they come (buffered): kept in memory, 10 min grew the process 10 MB
-        try:
-            self.timing_log = open(self.timing_log_file, "w") if self.timing_log_file else None
-        except OSError as exc:
-            raise SimParameterError(f"parameter 'timing_log_file': cannot write it ({exc})") from None
-        self.wall_origin = self.first_step_wall = time.perf_counter()  # the latter: reset at step 0
-        if self.timing_log:
-            # the origin lets other processes' monotonic times (a benchmark's floor probe) be set beside it
-            self.timing_log.write("# sequence [-], step start [s wall since start], latency of the command applied"
-                                  " [s] (nan: none fresh), step + publish compute time [s]; wall origin "
-                                  f"{self.wall_origin:.6f} s of time.perf_counter (CLOCK_MONOTONIC)\n"
-                                  "sequence,wall_s,command_latency_s,compute_s\n")
+        self._open_timing_log()
         self.clock_msg = Clock()
         self.finished = False
         if self.mode == "realtime":
@@ -121,6 +96,43 @@ class SimNode(Node):
         self.publish_status()
         self.get_logger().info(f"simulating the Sixton in {self.mode} mode, period {period * 1e3:.1f} ms, "
                                f"RK4 substep {substep * 1e3:.2f} ms, constants from {path}")
+
+    def _build_simulator(self):
+        """self.sim from the parameters (the vehicle file perturbed, the disturbance profiles):
+        (vehicle, its file, period [s], substep [s]); SimParameterError naming a bad one."""
+        gp = self.get_parameter
+        path = gp("vehicle_params_file").value or str(default_params_path())
+        params = VehicleParams.from_yaml(path).perturbed(**{k: gp(k).value for k in PERTURBATIONS})
+        disturbances = Disturbances(
+            wind_up_mps=Profile.from_points(list(gp("wind_up_profile").value), "wind_up_profile"),
+            battery_voltage_v=Profile.from_points(list(gp("battery_profile").value), "battery_profile"),
+            altitude_noise_m=gp("altitude_noise_m").value, attitude_noise_rad=gp("attitude_noise_rad").value,
+            seed=gp("noise_seed").value)
+        if min(disturbances.battery_voltage_v.values) <= 0:
+            raise SimParameterError("parameter 'battery_profile': voltages must be > 0")
+        period, substep = gp("period_s").value, gp("substep_s").value
+        if substep > period:
+            raise SimParameterError(f"parameter 'substep_s' ({substep}) must not exceed 'period_s' ({period})")
+        self.sim = SixtonSimulator(params, disturbances, period_s=period, substep_s=substep,
+                                   command_delay_steps=gp("command_delay_steps").value)
+        return params, path, period, substep
+
+    def _open_timing_log(self) -> None:
+        """The per-step timing CSV (timing_log_file), opened with its header; none if empty."""
+        gp = self.get_parameter
+        self.timing_log_file = gp("timing_log_file").value
+        # rows go to the file as they come (buffered): kept in memory, 10 min grew the process 10 MB
+        try:
+            self.timing_log = open(self.timing_log_file, "w") if self.timing_log_file else None
+        except OSError as exc:
+            raise SimParameterError(f"parameter 'timing_log_file': cannot write it ({exc})") from None
+        self.wall_origin = self.first_step_wall = time.perf_counter()  # the latter: reset at step 0
+        if self.timing_log:
+            # the origin lets other processes' monotonic times (a benchmark's floor probe) be set beside it
+            self.timing_log.write("# sequence [-], step start [s wall since start], latency of the command applied"
+                                  " [s] (nan: none fresh), step + publish compute time [s]; wall origin "
+                                  f"{self.wall_origin:.6f} s of time.perf_counter (CLOCK_MONOTONIC)\n"
+                                  "sequence,wall_s,command_latency_s,compute_s\n")
 
     def apply_parameter(self, name: str, value) -> None:
         """A writable parameter changed while running (checked against SIM_PARAMETERS first)."""
