@@ -597,6 +597,18 @@ def bench_soak(args, out_dir: Path) -> int:
     return 1 if failed else 0
 
 
+def _failsafe_summary(rows: list[dict]) -> dict:
+    """bench_failsafe's figures over its stops: how many were answered, the delay until the
+    failsafe was heard [ms] and the gap the controller reported [ms]."""
+    delays = [r["delay_ms"] for r in rows]
+    gaps = [r["reported_gap_ms"] for r in rows]
+    return {"stops": len(rows), "heard": int(np.sum(np.isfinite(delays))),
+            "delay_p50_ms": pct(delays, 50), "delay_p90_ms": pct(delays, 90),
+            "delay_max_ms": float(np.nanmax(delays)) if np.isfinite(delays).any() else float("nan"),
+            "reported_gap_p50_ms": pct(gaps, 50), "reported_gap_max_ms": float(np.nanmax(gaps)),
+            "within_40_ms": int(np.sum(np.asarray(delays) <= 40.0)), "stale_timeout_ms": 30.0}
+
+
 def bench_failsafe(args, out_dir: Path) -> int:
     import re
     import signal
@@ -673,13 +685,7 @@ def bench_failsafe(args, out_dir: Path) -> int:
                 node.destroy_node()
     finally:
         rclpy.try_shutdown()
-    delays = [r["delay_ms"] for r in rows]
-    gaps = [r["reported_gap_ms"] for r in rows]
-    summary = {"stops": len(rows), "heard": int(np.sum(np.isfinite(delays))),
-               "delay_p50_ms": pct(delays, 50), "delay_p90_ms": pct(delays, 90),
-               "delay_max_ms": float(np.nanmax(delays)) if np.isfinite(delays).any() else float("nan"),
-               "reported_gap_p50_ms": pct(gaps, 50), "reported_gap_max_ms": float(np.nanmax(gaps)),
-               "within_40_ms": int(np.sum(np.asarray(delays) <= 40.0)), "stale_timeout_ms": 30.0}
+    summary = _failsafe_summary(rows)
     (out_dir / "failsafe.json").write_text(jsonio.dumps({"floor": floor, "summary": summary, "rows": rows}, indent=1))
     print(f"failsafe: {summary['heard']} of {summary['stops']} stops answered with a failsafe; heard after "
           f"p50 {summary['delay_p50_ms']:.1f} / p90 {summary['delay_p90_ms']:.1f} / max {summary['delay_max_ms']:.1f} "

@@ -217,7 +217,11 @@ class PythonMpcLaw(MpcDesign):
         battery_voltage_v [V]: the measured pack voltage the lift-limited tilt is computed at
         (None, NaN or <= 0: MpcSettings.design_voltage_v); plan: where the reference goes next,
         (values, rates) after 1..M more periods, each (M, 4) [roll, pitch, yaw, altitude] with
-        M >= plan_steps (ReferenceShaper.plan), read with tilt_preview (None: r alone)."""
+        M >= plan_steps (ReferenceShaper.plan), read with tilt_preview (None: r alone).
+
+        One function of 138 lines, on purpose: it is the oracle of sixton_mpc_step_planned and
+        keeps the C step's phases in the C step's order, line for line, so that a difference
+        between the two points at one line (tests/test_codegen.py)."""
         x = np.asarray(x, dtype=float)
         r = np.asarray(r, dtype=float)
         if not (np.isfinite(x).all() and np.isfinite(r).all()):
