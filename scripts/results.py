@@ -22,6 +22,7 @@ from pathlib import Path
 from results_sections.campaigns import _is_maneuvers, campaigns_section, readme_campaigns_block
 from results_sections.common import CHANNELS, REPO, _load, _num, _success_cell
 from results_sections.flight import (
+    altitude_section,
     envelope_section,
     feasible_section,
     flight_section,
@@ -127,7 +128,8 @@ def main() -> int:
     lv, soak = _load(bench / "realtime", "levers.json"), _load(bench / "realtime", "soak.json")
     lines += (glance_section(flight, camp, sol, cg, lv, soak) + flight_section(flight) + envelope_section(env)
               + feasible_section(_load(bench, "feasible_envelope.json"))
-              + tracking_section(_load(bench, "tracking.json")) + margins_section(mar) + c_level_section(sol)
+              + tracking_section(_load(bench, "tracking.json")) + altitude_section(_load(bench, "altitude.json"))
+              + margins_section(mar) + c_level_section(sol)
               + solver_section(sol) + codegen_section(_load(bench, "codegen.json")) + shaping_section(sh)
               + campaigns_section(camp) + realtime_section(*realtime)
               + levers_section(_load(bench / "realtime", "levers.json"))

@@ -237,6 +237,28 @@ def tracking_section(tr) -> list[str]:
     return lines
 
 
+def altitude_section(alt) -> list[str]:
+    """The altitude levers on the maneuvers campaign's training seed, and the rule's choice
+    (scripts/bench_altitude.py)."""
+    lines = ["## Altitude on random programs, lever by lever (scripts/bench_altitude.py)", ""]
+    if alt is None:
+        return [*lines, "(no bench_out/altitude.json: run scripts/bench_altitude.py)", ""]
+    lines += [f"The maneuvers campaign's training seed ({alt['seed']}), runs 0..{alt['count'] - 1}, in process; "
+              "median IAE against the set-points [rad s, m s], failures per criterion (a run can fail on several). "
+              f"The rule, fixed before the runs: {alt['rule']}", "",
+              "| candidate | changes | success | roll | pitch | yaw | altitude | ground / tilt / not settled |",
+              "|---|---|---|---|---|---|---|---|"]
+    for name, f in alt["figures"].items():
+        change = alt["candidates"].get(name, {})
+        words = "the PID" if name == "pid" else (", ".join(f"`{k}` {v}" for k, v in change.items()) or "as shipped")
+        iae = [_num(f["median_iae"][ch], "{:.3f}") for ch in CHANNELS]
+        fails = " / ".join(str(f["failures"][k]) for k in ("ground_contact", "tilt_limit_exceeded", "not_settled"))
+        mark = " (chosen)" if name == alt["chosen"] else ""
+        lines.append(f"| {name}{mark} | {words} | {f['successes']}/{f['flown_runs']} | " + " | ".join(iae)
+                     + f" | {fails} |")
+    return [*lines, ""]
+
+
 def margins_section(mar) -> list[str]:
     if mar is None:
         return ["## Margins", "", "(no bench_out/margins.json: run scripts/bench_margins.py)", ""]
