@@ -248,9 +248,12 @@ def altitude_section(alt) -> list[str]:
               f"The rule, fixed before the runs: {alt['rule']}", "",
               "| candidate | changes | success | roll | pitch | yaw | altitude | ground / tilt / not settled |",
               "|---|---|---|---|---|---|---|---|"]
+    if "base_settings" in alt:
+        then = ", ".join(f"`{k}` {v}" for k, v in alt["base_settings"].items())
+        lines[-3:-3] = [f"The profile then (base): {then}.", ""]
     for name, f in alt["figures"].items():
         change = alt["candidates"].get(name, {})
-        words = "the PID" if name == "pid" else (", ".join(f"`{k}` {v}" for k, v in change.items()) or "as shipped")
+        words = "the PID" if name == "pid" else (", ".join(f"`{k}` {v}" for k, v in change.items()) or "the profile then")
         iae = [_num(f["median_iae"][ch], "{:.3f}") for ch in CHANNELS]
         fails = " / ".join(str(f["failures"][k]) for k in ("ground_contact", "tilt_limit_exceeded", "not_settled"))
         mark = " (chosen)" if name == alt["chosen"] else ""

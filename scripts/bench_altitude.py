@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""Benchmark: the MPC's altitude tracking on random programs, lever by lever (issue #32).
+
+On the maneuvers campaign (scripts/campaigns/maneuvers.yaml) the MPC's median altitude IAE is
+above the PID's; the whole gap lies after the shaped reference has arrived (the vehicle's
+vertical speed then). Each candidate below changes one lever of the flight profile's altitude
+loop and flies the first --count runs of the campaign's training seed (its `seed`) with the MPC;
+the PID flies them once, as the bar.
+
+The rule, fixed before any run: the candidate with the lowest median altitude IAE whose success
+count is at least the flight profile's, and whose median roll, pitch and yaw IAE are each within
+2 % of the flight profile's. The chosen one is then judged on the campaign's held-out seed
+(scripts/bench_campaign.py --only campaigns --campaigns maneuvers) and on the paper's targets
+(scripts/bench_flight.py), never here.
+
+  scripts/bench_altitude.py                 # 200 runs per candidate (~25 min on 2 cores)
+  scripts/bench_altitude.py --count 50 --only base,h2
+
+Output: a table on stdout and bench_out/altitude.json (each candidate's figures, the rule's
+choice); the runs' tables in bench_out/altitude/<candidate>/. Run in the environment of
+scripts/env.sh.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import shutil
+import sys
+from pathlib import Path
+
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from orchestration import campaign as campaigns
+from sixton_core import jsonio
+from sixton_mpc.design import FLIGHT_SETTINGS
+
+REPO = Path(__file__).resolve().parents[1]
+OUT = REPO / "bench_out"
+TRACKING_TOLERANCE = 0.02      # the rule: roll, pitch and yaw median IAE within 2 % of the profile's
+# the settings the candidates change: "base" is the profile as shipped when the study ran, and the
+# JSON keeps these values of it (once a choice lands, base is that choice)
+LEVERS = ("state_weights", "acceleration_limits", "descent_rate_gain", "descent_brake_share")
+
+
+def _weights(h: float = 1.0, h_dot: float = 1.0) -> list[float]:
+    """The flight profile's state weights with the altitude's (index 6) and vertical speed's (7) scaled."""
+    w = list(FLIGHT_SETTINGS.state_weights)
+    w[6] *= h
+    w[7] *= h_dot
+    return w
+
+
+def _acceleration(vertical_mps2: float) -> list[float]:
+    return [*FLIGHT_SETTINGS.acceleration_limits[:3], vertical_mps2]
+
+
+# one lever each (and one pair); "base" is the flight profile as shipped. The levers are those
+# of the climb and the descent: on the training seed's programs the MPC's altitude error exceeds
+# the PID's while it climbs (the climb row's acceleration limit) and while it sinks towards a low
+# set-point (the braking curve: sink rate within descent_rate_gain x the height left, and within
+# what braking at descent_brake_share of full thrust stops from), the state weights beside them
+CANDIDATES: dict[str, dict] = {
+    "base": {},
+    "sink1.0": {"descent_rate_gain": 1.0},
+    "sink1.4": {"descent_rate_gain": 1.4},
+    "climb5": {"acceleration_limits": _acceleration(5.0)},
+    "climb5_sink1.4": {"acceleration_limits": _acceleration(5.0), "descent_rate_gain": 1.4},
+}
+
+
+def candidate_file(name: str, block: dict, controllers: list[str], count: int, where: Path) -> Path:
+    """The maneuvers campaign with ``block`` as its mpc: block, ``controllers`` only."""
+    data = yaml.safe_load((campaigns.CAMPAIGN_DIR / "maneuvers.yaml").read_text())
+    data.update(name=f"maneuvers_{name}", controllers=controllers, count=count)
+    if block:
+        data["mpc"] = block
+    where.mkdir(parents=True, exist_ok=True)
+    path = where / f"maneuvers_{name}.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def fly(name: str, block: dict, controller: str, count: int, workers: int) -> dict:
+    import pyarrow.parquet as pq
+
+    out = OUT / "altitude" / name
+    table = out / "runs" / "results.parquet"
+    before = (out / f"maneuvers_{name}.yaml").read_text() if (out / f"maneuvers_{name}.yaml").is_file() else None
+    path = candidate_file(name, block, [controller], count, OUT / "altitude" / ".next")
+    if before == path.read_text() and table.is_file():
+        print(f"  [{name}] flown before with this file: {table}", flush=True)   # the same runs: kept
+    else:
+        if out.exists():
+            shutil.rmtree(out)
+        out.mkdir(parents=True)
+        path = Path(shutil.move(str(path), out / path.name))
+        table = campaigns.run_campaign(path, out / "runs", workers=workers, count=count,
+                                       progress=lambda line: print(f"  [{name}] {line}", flush=True))
+    t = pq.read_table(table).to_pydict()
+    return campaigns.maneuver_figures(t, list(range(len(t["run_index"]))))
+
+
+def base_settings() -> dict:
+    """The levers' values in the flight profile the study flies as "base"."""
+    return {k: (list(v) if isinstance(v, tuple) else v) for k in LEVERS for v in [getattr(FLIGHT_SETTINGS, k)]}
+
+
+def choose(figures: dict) -> str:
+    """The rule of the module's docstring over {candidate: maneuver_figures}."""
+    base = figures["base"]
+
+    def fits(f):
+        return f["successes"] >= base["successes"] and all(
+            f["median_iae"][ch] <= (1 + TRACKING_TOLERANCE) * base["median_iae"][ch] for ch in ("roll", "pitch", "yaw"))
+
+    eligible = [n for n, f in figures.items() if n != "pid" and fits(f)]
+    return min(eligible, key=lambda n: figures[n]["median_iae"]["altitude"])
+
+
+def row(name: str, f: dict) -> str:
+    iae = f["median_iae"]
+    fail = f["failures"]
+
+    def num(v):
+        return f"{v:7.3f}" if v is not None and math.isfinite(v) else "      -"
+
+    return (f"{name:12s} {f['successes']:4d}/{f['flown_runs']:<4d} {num(iae['roll'])} {num(iae['pitch'])} "
+            f"{num(iae['yaw'])} {num(iae['altitude'])}   {fail['ground_contact']:3d} {fail['tilt_limit_exceeded']:3d} "
+            f"{fail['not_settled']:3d}")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--count", type=int, default=100, help="runs of the training seed per candidate")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--only", default="", help="comma-separated candidates (base is always flown)")
+    args = parser.parse_args()
+    names = list(CANDIDATES) if not args.only else ["base", *[n for n in args.only.split(",") if n != "base"]]
+    unknown = [n for n in names if n not in CANDIDATES]
+    if unknown:
+        parser.error(f"--only: unknown candidates {unknown}; known: {', '.join(CANDIDATES)}")
+    figures = {"pid": fly("pid", {}, "pid", args.count, args.workers)}
+    for n in names:
+        figures[n] = fly(n, CANDIDATES[n], "mpc", args.count, args.workers)
+    chosen = choose(figures)
+    seed = campaigns.load("maneuvers").seed
+    print(f"\nmaneuvers seed {seed}, runs 0..{args.count - 1}: median IAE against the set-points "
+          "[rad s, m s]; failures: ground, tilt, not settled")
+    print(f"{'candidate':12s} {'success':9s} {'roll':>7s} {'pitch':>7s} {'yaw':>7s} {'alt':>7s}   gnd tlt set")
+    for n, f in figures.items():
+        print(row(n, f) + ("   <- chosen" if n == chosen else ""))
+    payload = {"campaign": "maneuvers", "seed": seed, "count": args.count,
+               "rule": __doc__.split("The rule, fixed before any run: ")[1].split("\n\n")[0].replace("\n", " "),
+               "candidates": {n: CANDIDATES.get(n, {"controller": "pid"}) for n in figures},
+               "base_settings": base_settings(),
+               "figures": figures, "chosen": chosen}
+    (OUT / "altitude.json").write_text(jsonio.dumps(payload, indent=1))
+    print(f"wrote {OUT / 'altitude.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

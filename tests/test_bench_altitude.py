@@ -1,0 +1,35 @@
+"""scripts/bench_altitude.py's rule (issue #32): the candidate it chooses on the training seed."""
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
+
+
+def _figures(successes: int, roll=1.0, pitch=1.0, yaw=4.0, altitude=12.0) -> dict:
+    return {"successes": successes, "median_iae": {"roll": roll, "pitch": pitch, "yaw": yaw, "altitude": altitude}}
+
+
+def test_the_rule_takes_the_lowest_altitude_error_among_the_candidates_that_give_up_nothing():
+    import bench_altitude
+
+    figures = {"pid": _figures(90, altitude=10.0),          # the bar, never a candidate
+               "base": _figures(99),
+               "fewer_successes": _figures(98, altitude=10.5),
+               "yaw_worse": _figures(99, yaw=4.0 * 1.03, altitude=10.6),
+               "roll_within_2pct": _figures(99, roll=1.019, altitude=11.5),
+               "higher": _figures(100, altitude=12.5)}
+    assert bench_altitude.choose(figures) == "roll_within_2pct"
+    del figures["roll_within_2pct"]
+    assert bench_altitude.choose(figures) == "base"
+
+
+def test_every_candidate_is_a_valid_mpc_block():
+    import bench_altitude
+    from orchestration import scenario
+
+    for name, block in bench_altitude.CANDIDATES.items():
+        scenario.check_controller_block("mpc", block, name)
+    with pytest.raises(scenario.ScenarioError, match="acceleration_limits"):
+        scenario.check_controller_block("mpc", {"acceleration_limits": [0.0, 0.0]}, "x")
