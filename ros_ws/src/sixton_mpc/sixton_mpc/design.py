@@ -186,7 +186,10 @@ FLIGHT_SETTINGS = MpcSettings(
     thrust_margin=0.15,
     design_voltage_v=11.0,
     feasible_target=True,             # and aim at that tilt, not beyond it
-    descent_rate_gain=0.7,            # sink rate within 0.7 /s x the height left: brakes before the ground
+    # sink rate within 1.0 /s x the height left: brakes before the ground. 0.7 /s braked the sinks
+    # towards low set-points early; 1.0 chosen by scripts/bench_altitude.py's rule on the maneuvers
+    # campaign's training seed (bench_out/altitude.json), judged on its held-out seed (docs/results.md)
+    descent_rate_gain=1.0,
     # lift first: the sink rate also within sqrt(2 a h), the speed that braking at a stops from at the
     # ground, a half of the deceleration full thrust gives at the voltage and reference tilt (at the
     # lift-limited tilt the thrust margin's 0.15 g; the other half for the motors' lag and the
