@@ -253,7 +253,7 @@ def altitude_section(alt) -> list[str]:
         lines[-3:-3] = [f"The profile then (base): {then}.", ""]
     for name, f in alt["figures"].items():
         change = alt["candidates"].get(name, {})
-        words = "the PID" if name == "pid" else (", ".join(f"`{k}` {v}" for k, v in change.items()) or "the profile then")
+        words = "the PID" if name == "pid" else (", ".join(f"`{k}` {v}" for k, v in change.items()) or "base")
         iae = [_num(f["median_iae"][ch], "{:.3f}") for ch in CHANNELS]
         fails = " / ".join(str(f["failures"][k]) for k in ("ground_contact", "tilt_limit_exceeded", "not_settled"))
         mark = " (chosen)" if name == alt["chosen"] else ""
