@@ -23,6 +23,7 @@ scripts/env.sh.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import shutil
 import sys
@@ -38,9 +39,10 @@ from sixton_mpc.design import FLIGHT_SETTINGS
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "bench_out"
 TRACKING_TOLERANCE = 0.02      # the rule: roll, pitch and yaw median IAE within 2 % of the profile's
-# the settings the candidates change: "base" is the profile as shipped when the study ran, and the
-# JSON keeps these values of it (once a choice lands, base is that choice)
-LEVERS = ("state_weights", "acceleration_limits", "descent_rate_gain", "descent_brake_share")
+# the settings the candidates change: "base" is the profile as shipped when a study runs, and the
+# JSON keeps these values of it per study (once a choice lands, base is that choice: a new study)
+LEVERS = ("state_weights", "acceleration_limits", "sink_acceleration_limit_mps2", "descent_rate_gain",
+          "descent_brake_share")
 
 
 def _weights(h: float = 1.0, h_dot: float = 1.0) -> list[float]:
@@ -66,6 +68,12 @@ CANDIDATES: dict[str, dict] = {
     "sink1.4": {"descent_rate_gain": 1.4},
     "climb5": {"acceleration_limits": _acceleration(5.0)},
     "climb5_sink1.4": {"acceleration_limits": _acceleration(5.0), "descent_rate_gain": 1.4},
+    # study 2 (descent_rate_gain 1.0 chosen): the climb and the downward row apart. A symmetric 5
+    # m/s^2 row lowered the altitude IAE below the PID's but cost yaw and a ground contact in study
+    # 1; which way gave which?
+    "climb5_down3.5": {"acceleration_limits": _acceleration(5.0), "sink_acceleration_limit_mps2": 3.5},
+    "climb4.25_down3.5": {"acceleration_limits": _acceleration(4.25), "sink_acceleration_limit_mps2": 3.5},
+    "down5": {"sink_acceleration_limit_mps2": 5.0},
 }
 
 
@@ -98,12 +106,22 @@ def fly(name: str, block: dict, controller: str, count: int, workers: int) -> di
         table = campaigns.run_campaign(path, out / "runs", workers=workers, count=count,
                                        progress=lambda line: print(f"  [{name}] {line}", flush=True))
     t = pq.read_table(table).to_pydict()
+    errors = [e for e in t.get("error", []) if e]
+    if t["run_index"] and len(errors) == len(t["run_index"]):   # a law that cannot be built: no figures
+        raise SystemExit(f"bench_altitude: candidate {name}: every run raised, e.g. {errors[0]}")
     return campaigns.maneuver_figures(t, list(range(len(t["run_index"]))))
 
 
 def base_settings() -> dict:
     """The levers' values in the flight profile the study flies as "base"."""
     return {k: (list(v) if isinstance(v, tuple) else v) for k in LEVERS for v in [getattr(FLIGHT_SETTINGS, k)]}
+
+
+def add_study(studies: list[dict], study: dict) -> list[dict]:
+    """The studies so far with ``study`` in place of the one on the same base, else after them: a
+    choice that lands makes a new base, and the study that chose it stays beside the next."""
+    kept = [s for s in studies if s["base_settings"] != study["base_settings"]]
+    return [*kept, study]
 
 
 def choose(figures: dict) -> str:
@@ -150,12 +168,15 @@ def main() -> int:
     print(f"{'candidate':12s} {'success':9s} {'roll':>7s} {'pitch':>7s} {'yaw':>7s} {'alt':>7s}   gnd tlt set")
     for n, f in figures.items():
         print(row(n, f) + ("   <- chosen" if n == chosen else ""))
+    study = {"base_settings": base_settings(),
+             "candidates": {n: CANDIDATES.get(n, {"controller": "pid"}) for n in figures},
+             "figures": figures, "chosen": chosen}
+    path = OUT / "altitude.json"
+    earlier = json.loads(path.read_text()) if path.is_file() else {}
     payload = {"campaign": "maneuvers", "seed": seed, "count": args.count,
                "rule": __doc__.split("The rule, fixed before any run: ")[1].split("\n\n")[0].replace("\n", " "),
-               "candidates": {n: CANDIDATES.get(n, {"controller": "pid"}) for n in figures},
-               "base_settings": base_settings(),
-               "figures": figures, "chosen": chosen}
-    (OUT / "altitude.json").write_text(jsonio.dumps(payload, indent=1))
+               "studies": add_study(earlier.get("studies", []) if earlier.get("count") == args.count else [], study)}
+    path.write_text(jsonio.dumps(payload, indent=1))
     print(f"wrote {OUT / 'altitude.json'}")
     return 0
 

@@ -33,3 +33,16 @@ def test_every_candidate_is_a_valid_mpc_block():
         scenario.check_controller_block("mpc", block, name)
     with pytest.raises(scenario.ScenarioError, match="acceleration_limits"):
         scenario.check_controller_block("mpc", {"acceleration_limits": [0.0, 0.0]}, "x")
+
+
+def test_every_candidate_builds_the_law_it_names():
+    """A block the schema takes can still name a law that cannot be built (a sink limit beyond what
+    the rotors can give): each candidate builds, as its runs would."""
+    import bench_altitude
+    from sixton_core.vehicle import VehicleParams, default_params_path
+    from sixton_mpc.parameters import build_controller
+
+    vehicle = VehicleParams.from_yaml(default_params_path())
+    for name, block in bench_altitude.CANDIDATES.items():
+        assert build_controller(vehicle, block) is not None, name
+

@@ -238,28 +238,29 @@ def tracking_section(tr) -> list[str]:
 
 
 def altitude_section(alt) -> list[str]:
-    """The altitude levers on the maneuvers campaign's training seed, and the rule's choice
-    (scripts/bench_altitude.py)."""
+    """The altitude levers on the maneuvers campaign's training seed, one table per study (the
+    profile each flew as base), and the rule's choice (scripts/bench_altitude.py)."""
     lines = ["## Altitude on random programs, lever by lever (scripts/bench_altitude.py)", ""]
     if alt is None:
         return [*lines, "(no bench_out/altitude.json: run scripts/bench_altitude.py)", ""]
     lines += [f"The maneuvers campaign's training seed ({alt['seed']}), runs 0..{alt['count'] - 1}, in process; "
               "median IAE against the set-points [rad s, m s], failures per criterion (a run can fail on several). "
-              f"The rule, fixed before the runs: {alt['rule']}", "",
-              "| candidate | changes | success | roll | pitch | yaw | altitude | ground / tilt / not settled |",
-              "|---|---|---|---|---|---|---|---|"]
-    if "base_settings" in alt:
-        then = ", ".join(f"`{k}` {v}" for k, v in alt["base_settings"].items())
-        lines[-3:-3] = [f"The profile then (base): {then}.", ""]
-    for name, f in alt["figures"].items():
-        change = alt["candidates"].get(name, {})
-        words = "the PID" if name == "pid" else (", ".join(f"`{k}` {v}" for k, v in change.items()) or "base")
-        iae = [_num(f["median_iae"][ch], "{:.3f}") for ch in CHANNELS]
-        fails = " / ".join(str(f["failures"][k]) for k in ("ground_contact", "tilt_limit_exceeded", "not_settled"))
-        mark = " (chosen)" if name == alt["chosen"] else ""
-        lines.append(f"| {name}{mark} | {words} | {f['successes']}/{f['flown_runs']} | " + " | ".join(iae)
-                     + f" | {fails} |")
-    return [*lines, ""]
+              f"The rule, fixed before the runs: {alt['rule']}", ""]
+    for number, study in enumerate(alt["studies"], 1):
+        then = ", ".join(f"`{k}` {v}" for k, v in study["base_settings"].items())
+        lines += [f"Study {number}, base: {then}.", "",
+                  "| candidate | changes | success | roll | pitch | yaw | altitude | ground / tilt / not settled |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for name, f in study["figures"].items():
+            change = study["candidates"].get(name, {})
+            words = "the PID" if name == "pid" else (", ".join(f"`{k}` {v}" for k, v in change.items()) or "base")
+            iae = [_num(f["median_iae"][ch], "{:.3f}") for ch in CHANNELS]
+            fails = " / ".join(str(f["failures"][k]) for k in ("ground_contact", "tilt_limit_exceeded", "not_settled"))
+            mark = " (chosen)" if name == study["chosen"] else ""
+            lines.append(f"| {name}{mark} | {words} | {f['successes']}/{f['flown_runs']} | " + " | ".join(iae)
+                         + f" | {fails} |")
+        lines.append("")
+    return lines
 
 
 def margins_section(mar) -> list[str]:

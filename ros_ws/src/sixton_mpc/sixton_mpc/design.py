@@ -124,6 +124,11 @@ FLIGHT_SETTINGS = MpcSettings(
     # cannot bind and names the authorities), and a row that binds costs the yaw turn its braking
     # (scripts/bench_flight.py --ablation, "without acceleration rows"; issue #13's notes)
     acceleration_limits=(0.0, 0.0, 0.0, 3.5),
+    # the row bounds the climb; a sink may take more of the range (a sink's rotors turn slower,
+    # their range left for roll and pitch grows): the symmetric row braked every start of a descent.
+    # Chosen by scripts/bench_altitude.py's rule on the maneuvers training seed (its study 2: the
+    # climb's limit raised cost yaw and ground contacts, the sink's did not; bench_out/altitude.json)
+    sink_acceleration_limit_mps2=5.0,
     # target calculation: the altitude aimed at is at most 6 m away (a long climb while tilted
     # otherwise holds the collective at its limit until the vehicle rolls over: the envelope_climb
     # scenario, scripts/bench_flight.py)

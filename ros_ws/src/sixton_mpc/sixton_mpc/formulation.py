@@ -82,6 +82,9 @@ class MpcSettings:
     # > 0: hard rows |eq. 3 acceleration of u| <= limit per channel roll, pitch, yaw [rad/s^2],
     # vertical [m/s^2]: what one channel may take of the rotors' range, the rest stays for the others
     acceleration_limits: tuple = (0.0, 0.0, 0.0, 0.0)
+    # > 0: the downward vertical row h_dd(u) >= -this [m/s^2] in place of -acceleration_limits[3],
+    # which then bounds the climb alone; 0: the vertical rows symmetric
+    sink_acceleration_limit_mps2: float = 0.0
     takeoff_altitude_m: float = 0.0   # > 0: below this h, level tilt references and the observer held
     takeoff_tilt_rate_radps: float = 1.0  # after lift-off the tilt references return at this rate [rad/s]
     # > 0: while landed the climb rows allow only this [m/s^2]: the rotors turn the vehicle to its
@@ -221,6 +224,10 @@ class MpcSettings:
              "must be >= 0")
         need(len(self.acceleration_limits) == 4 and all(math.isfinite(a) and a >= 0 for a in self.acceleration_limits),
              "acceleration_limits", "must be 4 finite numbers >= 0 (0: no rows for that channel)")
+        need(math.isfinite(self.sink_acceleration_limit_mps2) and self.sink_acceleration_limit_mps2 >= 0
+             and (self.sink_acceleration_limit_mps2 == 0 or self.acceleration_limits[3] > 0),
+             "sink_acceleration_limit_mps2", "must be >= 0 [m/s^2] and needs acceleration_limits[3] > 0 (the vertical "
+             "rows); 0: the downward row at acceleration_limits[3]")
         need(math.isfinite(self.takeoff_altitude_m) and self.takeoff_altitude_m >= 0, "takeoff_altitude_m",
              "must be >= 0 (0: no landed phase)")
         need(math.isfinite(self.takeoff_tilt_rate_radps) and self.takeoff_tilt_rate_radps > 0,
@@ -531,6 +538,11 @@ def _check_acceleration_limits(model: PredictionModel, settings: MpcSettings) ->
                 f"MPC setting 'acceleration_limits' [{row_axis}] = {row_limit:g} is at or above what the rotors can "
                 f"give the {channel_names[row_axis]} channel within their hard limits ({up:.3g} one way, "
                 f"{down:.3g} the other): its rows could never bind; 0 leaves them out")
+        if row_axis == 3 and settings.sink_acceleration_limit_mps2 >= down:
+            raise MpcConfigError(
+                f"MPC setting 'sink_acceleration_limit_mps2' = {settings.sink_acceleration_limit_mps2:g} is at or "
+                f"above the most the rotors can sink the vehicle within their hard limits ({down:.3g} m/s^2): its "
+                "row could never bind; 0 keeps it at acceleration_limits[3]")
 
 
 class _Rows:
@@ -577,16 +589,18 @@ class _Rows:
                 self._add(row, bound, "hard")
 
     def acceleration(self, block: int) -> None:
-        """The channel's eq. 3 acceleration of the input block within +-limit: hard, like the rotor
-        rows. Upwards the limit is on the net acceleration: the lift a tilt costs (the coupling
-        drift, <= 0) is added to what the rotors may give (a tilted hover still climbs)."""
+        """The channel's eq. 3 acceleration of the input block within +-limit (downwards within
+        sink_acceleration_limit_mps2 if set): hard, like the rotor rows. Upwards the limit is on
+        the net acceleration: the lift a tilt costs (the coupling drift, <= 0) is added to what the
+        rotors may give (a tilted hover still climbs)."""
         for channel, (accel, limit) in enumerate(zip(self.B_accel, self.settings.acceleration_limits, strict=True)):
             if limit <= 0:
                 continue
             for sign in (1.0, -1.0):
                 row = np.zeros(self.nvar)
                 row[block * N_U:(block + 1) * N_U] = sign * accel
-                index = self._add(row, limit, "hard")
+                sink = channel == 3 and sign < 0 and self.settings.sink_acceleration_limit_mps2 > 0
+                index = self._add(row, self.settings.sink_acceleration_limit_mps2 if sink else limit, "hard")
                 if channel == 3 and sign > 0:
                     self.climb.append(index)
                     if self.settings.kinematics == "body":

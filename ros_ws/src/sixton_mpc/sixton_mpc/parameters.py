@@ -56,6 +56,11 @@ MPC_ROWS = (
         "acceleration_limits",
         "hard rows |eq. 3 acceleration| <= limit: roll, pitch, yaw [rad/s^2], vertical [m/s^2]; 0: no row",
     ),
+    (
+        "sink_acceleration_limit_mps2",
+        "> 0: the downward vertical row h_dd >= -this [m/s^2], acceleration_limits[3] then the climb's alone",
+        (0.0, 100.0),
+    ),
     ("takeoff_altitude_m", "below this h: tilt references level, observer held; 0: no landed phase [m]", (0.0, 100.0)),
     ("takeoff_tilt_rate_radps", "after lift-off the tilt references return at this rate [rad/s]", (0.001, 100.0)),
     (

@@ -120,6 +120,19 @@ def test_acceleration_rows_bound_the_channels_acceleration(model):
     assert np.max(qp.G[hard] @ w - qp.bounds(np.zeros(8), np.zeros(4), -2.0)[hard]) < 1e-9
 
 
+def test_the_sink_limit_moves_the_downward_row_alone(model):
+    symmetric = condense(model, MpcSettings(acceleration_limits=(0.0, 0.0, 0.0, 3.0)))
+    sink = condense(model, MpcSettings(acceleration_limits=(0.0, 0.0, 0.0, 3.0), sink_acceleration_limit_mps2=5.0))
+    hard = np.array(symmetric.row_kinds) == "hard"
+    down = np.linalg.pinv(model.B_accel) @ np.array([0.0, 0.0, 0.0, -4.0])   # 4 m/s^2 down
+    w = np.concatenate([down, [0.0, 0.0]])
+    zero = (np.zeros(8), np.zeros(4), 0.0)
+    assert np.max(symmetric.G[hard] @ w - symmetric.bounds(*zero)[hard]) == pytest.approx(1.0, abs=1e-9)
+    assert np.max(sink.G[hard] @ w - sink.bounds(*zero)[hard]) < 0
+    up = np.concatenate([-down, [0.0, 0.0]])   # the climb row stays at 3
+    assert np.max(sink.G[hard] @ up - sink.bounds(*zero)[hard]) == pytest.approx(1.0, abs=1e-9)
+
+
 def test_lift_limited_tilt_keeps_the_lift_and_the_limit(vehicle):
     cos_min = lift_cos_min(vehicle, FLIGHT, 14.0)
     assert cos_min < lift_cos_min(vehicle, FLIGHT, 11.0) < 1   # a lower battery lifts less

@@ -62,6 +62,9 @@ def test_the_paper_profile_is_the_papers_formulation():
     # a yaw limit the rotors cannot reach either way (1.65 / 2.23 rad/s^2): rows that never bind
     ({"acceleration_limits": [0.0, 0.0, 2.5, 3.5]},
      r"'acceleration_limits' \[2\] = 2.5 is at or above what the rotors can give the yaw .* never bind"),
+    ({"sink_acceleration_limit_mps2": 30.0}, r"'sink_acceleration_limit_mps2' = 30 is at or above .* never bind"),
+    ({"acceleration_limits": [0.0] * 4, "sink_acceleration_limit_mps2": 2.0},
+     "'sink_acceleration_limit_mps2' must be >= 0 .* needs acceleration_limits"),
 ])
 def test_bad_parameters_name_the_field(vehicle, params, message):
     with pytest.raises(MpcConfigError, match=message):
