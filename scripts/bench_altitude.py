@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Benchmark: the MPC's altitude tracking on random programs, lever by lever (issue #32).
 
-On the maneuvers campaign (scripts/campaigns/maneuvers.yaml) the MPC's median altitude IAE is
+On the maneuvers campaign (sixton_orchestration/campaigns/maneuvers.yaml) the MPC's median altitude IAE is
 above the PID's; the whole gap lies after the shaped reference has arrived (the vehicle's
 vertical speed then). Each candidate below changes one lever of the flight profile's altitude
 loop and flies the first --count runs of the campaign's training seed (its `seed`) with the MPC;
@@ -31,9 +31,9 @@ from pathlib import Path
 import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import campaign as campaigns
 from sixton_core import jsonio
 from sixton_mpc.design import FLIGHT_SETTINGS
+from sixton_orchestration import campaign as campaigns
 
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "bench_out"

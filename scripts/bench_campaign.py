@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """Benchmark: campaign throughput and the shipped campaigns' success tables (issue #15).
 
-1. Step cost in process (scripts/orchestration/inprocess.py, one core): a 30 s nominal flight per
+1. Step cost in process (sixton_orchestration/inprocess.py, one core): a 30 s nominal flight per
    controller, each step's wall time split into simulator (step + measurement), shaper,
    controller (of which the solve) and the loop's own bookkeeping; the speed as x real time per
    core, with and without building the control law (a campaign builds one per run).
-2. The shipped campaigns (scripts/campaigns/: robustness, delay_sweep, envelope, maneuvers) at
+2. The shipped campaigns (sixton_orchestration/campaigns/: robustness, delay_sweep, envelope, maneuvers) at
    --count runs per controller on --workers processes: wall time, flights per second, success per
    controller with its 95 % Wilson interval and why the failed runs failed. A campaign with a
    holdout_seed (maneuvers) is flown on its seed and on its holdout_seed (--seeds): the figures a
@@ -33,10 +33,10 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import campaign as campaigns
-from orchestration import inprocess
-from orchestration import scenario as scenarios
 from sixton_core import jsonio
+from sixton_orchestration import campaign as campaigns
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 REPO = Path(__file__).resolve().parents[1]
 PHASES = ("simulator", "shaper", "controller", "solve", "loop")

@@ -67,9 +67,9 @@ def record(scenario_name: str, overrides: dict, shaper: dict | None = None
     its solver's work (steps, 2: GPAD iterations, exact-finish row changes), law) of one flight."""
     import dataclasses
 
-    from orchestration import inprocess
-    from orchestration import scenario as scenarios
     from sixton_core.vehicle import load_vehicle
+    from sixton_orchestration import inprocess
+    from sixton_orchestration import scenario as scenarios
 
     scenario, vehicle = scenarios.load(scenario_name), load_vehicle()
     if shaper:

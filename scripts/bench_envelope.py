@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Envelope sweep: where each controller flies, over tilt set-point x battery voltage x climb.
 
-Every grid point is one flight in process (scripts/orchestration/inprocess.py, the nodes' own
+Every grid point is one flight in process (sixton_orchestration/inprocess.py, the nodes' own
 objects) from the ground: set-point roll = +tilt, pitch = -tilt (the eq. 7 pattern, both axes),
 yaw pi/4, altitude = the climb, on a battery held at the given voltage from the start.
 
@@ -30,9 +30,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import campaign, inprocess
-from orchestration import scenario as scenarios
 from sixton_core import jsonio
+from sixton_orchestration import campaign, inprocess
+from sixton_orchestration import scenario as scenarios
 
 TILTS_RAD = tuple(round(float(v), 2) for v in np.linspace(0.1, 1.2, 12))
 VOLTAGES_V = (11.0, 12.0, 13.0, 14.0)
@@ -50,7 +50,7 @@ def scenario_for(controller: str, tilt: float, voltage: float, climb: float) -> 
 
 def success(data) -> dict:
     """The criteria of the module docstring for one flight: the campaigns' verdict
-    (scripts/orchestration/campaign/flight.py), against the flight's own final set-point."""
+    (sixton_orchestration/campaign/flight.py), against the flight's own final set-point."""
     return campaign.verdict(data)
 
 

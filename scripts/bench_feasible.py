@@ -7,7 +7,7 @@ lift m (g + a) + k_z v |v| with the attitude held; once holding the yaw (zero ya
 upper and lower rotors' drag torques cancel) and once giving it up (any yaw torque). Over 11.9-14 V
 for steady climbs of 0, 2, 5 and 10 m/s and for an upward acceleration at hover.
 
-Edge flights, in process (scripts/orchestration/inprocess.py), both controllers as shipped: from
+Edge flights, in process (sixton_orchestration/inprocess.py), both controllers as shipped: from
 the ground to 8 m, then down to 2 m at t = 11 s, 22 s in all; the altitude reference shaped to
 EDGE_CLIMB_MPS and EDGE_ACCEL_MPS2 (second-order shaper), no wind, the battery held at 11.9, 12.5
 and 13.2 V; the tilt set-point from t = 0, split equally over roll (+) and pitch (-), yaw 0.
@@ -43,10 +43,10 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
 from results_sections.flight import feasible_edge_table
 from sixton_core import jsonio
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 VOLTAGES_V = tuple(round(float(v), 3) for v in np.linspace(11.9, 14.0, 43))
 CLIMBS_MPS = (0.0, 2.0, 5.0, 10.0)

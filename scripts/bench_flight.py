@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Benchmark: flight quality of the MPC's profiles against the PID on the shipped scenarios,
-flown in process (scripts/orchestration/inprocess.py: the nodes' own objects without the
+flown in process (sixton_orchestration/inprocess.py: the nodes' own objects without the
 transport, deterministic).
 
 For every paper scenario (nominal, wind, battery and the aggressive variants) and every stress
@@ -24,10 +24,10 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
 from sixton_core import jsonio
 from sixton_mpc.design import FLIGHT_SETTINGS
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 PAPER_CASES = ("nominal", "wind", "battery", "aggressive_wind", "aggressive_battery")
 CHANNELS = ("roll", "pitch", "yaw", "altitude")
@@ -85,8 +85,8 @@ def longest_delay(overrides: dict | None, controller: str = "mpc") -> int:
     DELAY_MOTOR_LAG x slower succeeds by the delay_sweep campaign's verdict (0: not even the first)."""
     import dataclasses
 
-    from orchestration.campaign import verdict
     from sixton_core.vehicle import VehicleParams, default_params_path
+    from sixton_orchestration.campaign import verdict
 
     vehicle = VehicleParams.from_yaml(default_params_path()).perturbed(motor_lag_scale=DELAY_MOTOR_LAG)
     best = 0
@@ -127,7 +127,7 @@ def fly(case: str, controller: str, overrides: dict | None = None, vehicle=None)
 # (case, channel, metric) -> the largest ratio to the PID's figure that the tests accept. The
 # trade-offs behind the rest of the profile: the roll weight is what the delay margin allows
 # (--ablation's "what-if: roll weight 14 -> 40" row), the lag compensation brakes the tilt earlier
-# (the price of the command delay flown on every sampled vehicle, scripts/campaigns/delay_sweep.yaml).
+# (the price of the command delay flown on every sampled vehicle, sixton_orchestration/campaigns/delay_sweep.yaml).
 # Listed since the shaper's plan (tilt_preview, issue #32): the flight profile was chosen on
 # scripts/bench_tracking.py's seed 1 programs, where the yaw limiter's faster accelerations that
 # would meet these put a program's yaw IAE above the PID's (its yaw-limiter candidates); with the

@@ -28,9 +28,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
 from sixton_core import jsonio
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 
 def laws(vehicle) -> dict:

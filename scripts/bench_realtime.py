@@ -47,10 +47,10 @@ import numpy as np
 import psutil
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration.host_steal import QUIET_STEAL_PCT, host_steal, read_cpu_times, steal_over
-from orchestration.runner import Orchestrator, RunError, Scheduling
-from orchestration.scenario import load
 from sixton_core import jsonio
+from sixton_orchestration.host_steal import QUIET_STEAL_PCT, host_steal, read_cpu_times, steal_over
+from sixton_orchestration.runner import Orchestrator, RunError, Scheduling
+from sixton_orchestration.scenario import load
 from sixton_tools.run_data import load_run
 
 NODE_LABELS = {"sim_node": "sim", "mpc_node": "controller", "pid_node": "controller",

@@ -6,13 +6,13 @@ primary controller gets SIGKILL (the orchestrator respawns it) or SIGSTOP (resum
 Without a standby, a killed controller is respawned (Python start-up, configure, activate) and
 a hung one leaves the simulated ESCs on their fallback; with `--standby` the simulator applies
 the standby's commands once the primary's are late (sim_node, command_arbiter.py). For every
-case, from the bag alone (scripts/orchestration/faults.py): the longest gap between fresh
+case, from the bag alone (sixton_orchestration/faults.py): the longest gap between fresh
 commands [periods], the altitude lost and the attitude excursion over the next 5 s, and the
 takeovers. Goals (issue "Trust"): gap <= 3 periods, altitude lost <= 0.05 m, with a standby,
 and no takeover before the fault (a standby that takes over from a healthy primary is a fault of
 its own). A run with a standby that misses them keeps its run directory (logs, bag) in
 bench_out/standby_missed/<run>. Each run also reports the host's steal over it (the kernel's
-steal time as a share of the CPUs' runnable time, orchestration/host_steal.py): a host that
+steal time as a share of the CPUs' runnable time, sixton_orchestration/host_steal.py): a host that
 stalls the primary for 30 ms looks to the standby like a lost primary.
 
   scripts/bench_standby.py [--modes lockstep realtime] [--duration 20] [--at 8]
@@ -30,10 +30,10 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import faults
-from orchestration import scenario as scenarios
-from orchestration.host_steal import read_cpu_times, steal_over
 from sixton_core import jsonio
+from sixton_orchestration import faults
+from sixton_orchestration import scenario as scenarios
+from sixton_orchestration.host_steal import read_cpu_times, steal_over
 
 GAP_GOAL_PERIODS, ALTITUDE_GOAL_M = 3, 0.05
 

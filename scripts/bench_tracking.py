@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Benchmark: airborne tracking of the MPC against the PID behind the same shaper (issue #32),
-flown in process (scripts/orchestration/inprocess.py).
+flown in process (sixton_orchestration/inprocess.py).
 
 Programs at 5 m from t = 5 s: a doublet (roll +0.4 / -0.4 / 0, pitch +0.3 / -0.3 / 0, 1.5 s
 apart), tilt steps, a pi/2 yaw staircase at 0.3 rad roll, 0.5 rad steps with noisy sensors (5
@@ -29,10 +29,10 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
 from sixton_core import jsonio
 from sixton_mpc.design import FLIGHT_SETTINGS
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 CHANNELS = ("roll", "pitch", "yaw")
 START_S = 5.0                 # the programs start at 5 m from here; the figures count from here

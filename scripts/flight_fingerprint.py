@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 PAPER = ("nominal", "wind", "battery", "aggressive_wind", "aggressive_battery")
 FLIGHTS = ([(f"{name}_{c}", {}) for name in PAPER for c in ("mpc", "pid")]

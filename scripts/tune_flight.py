@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Tuning aid for the MPC's flight profile: a random search around a start point, each candidate
-flown in process (scripts/orchestration/inprocess.py) on the five paper scenarios and the stress
+flown in process (sixton_orchestration/inprocess.py) on the five paper scenarios and the stress
 scenarios, and scored on issue #13's targets (scripts/bench_flight.py's target_misses), GPAD's
 worst-step iterations and the longest command delay the nominal flight survives.
 

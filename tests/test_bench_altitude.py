@@ -27,7 +27,7 @@ def test_the_rule_takes_the_lowest_altitude_error_among_the_candidates_that_give
 
 def test_every_candidate_is_a_valid_mpc_block():
     import bench_altitude
-    from orchestration import scenario
+    from sixton_orchestration import scenario
 
     for name, block in bench_altitude.CANDIDATES.items():
         scenario.check_controller_block("mpc", block, name)

@@ -12,10 +12,9 @@ import numpy as np
 import pytest
 from testenv import REPO
 
-sys.path.insert(0, str(REPO / "scripts"))
 sys.path.insert(0, str(REPO / "ros_ws" / "src" / "sixton_mpc" / "test"))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 PAPER = ["nominal_mpc", "wind_mpc", "battery_mpc", "aggressive_wind_mpc", "aggressive_battery_mpc"]
 

@@ -1,5 +1,5 @@
 """The MPC's flight profile against the PID on every shipped scenario, flown in process (the
-nodes' own objects, scripts/orchestration/inprocess.py; the DDS runs of tests/test_scenarios.py
+nodes' own objects, sixton_orchestration/inprocess.py; the DDS runs of tests/test_scenarios.py
 fly the same).
 
 Targets (docs/guide.md "MPC profiles"; scripts/bench_flight.py prints the figures): on every paper
@@ -23,7 +23,7 @@ from testenv import REPO
 
 sys.path.insert(0, str(REPO / "scripts"))
 import bench_flight
-from orchestration import scenario as scenarios
+from sixton_orchestration import scenario as scenarios
 
 STRESS = sorted({n.removesuffix("_mpc") for n in scenarios.available() if n.startswith("envelope_")
                  and n.endswith("_mpc")})
@@ -58,7 +58,7 @@ def test_the_observers_rotor_model_keeps_the_motor_lag_out_of_the_disturbance(ve
     in 0.80 s, bench_flight.py --ablation)."""
     import dataclasses
 
-    from orchestration import inprocess
+    from sixton_orchestration import inprocess
 
     scenario = dataclasses.replace(scenarios.load("aggressive_wind_mpc"), duration_s=1.2)
     largest = {}
@@ -102,7 +102,7 @@ def test_a_tilt_set_point_beyond_the_limit_is_held_at_the_limit_not_followed(veh
     for 9 s and fell). The 1.0 rad step costs altitude for a while (3.2 m lowest, measured: the
     tilt comes faster than the collective can make up its lift), regained by the end."""
     import numpy as np
-    from orchestration import inprocess
+    from sixton_orchestration import inprocess
 
     data = inprocess.fly(scenarios.load("envelope_tilt_mpc"), vehicle=vehicle)
     st = data.state
@@ -119,9 +119,9 @@ def test_the_lag_compensation_keeps_the_mpc_flying_with_the_pids_command_delay(l
     campaign's verdict; the same law without lag_compensation_steps loses the roll loop."""
     import dataclasses
 
-    from orchestration import inprocess
-    from orchestration.campaign import verdict
     from sixton_core.vehicle import VehicleParams, default_params_path
+    from sixton_orchestration import inprocess
+    from sixton_orchestration.campaign import verdict
 
     slow_motors = VehicleParams.from_yaml(default_params_path()).perturbed(motor_lag_scale=1.5)
     for controller, overrides in (("mpc", {"lag_compensation_steps": lag_compensation_steps}), ("pid", None)):
@@ -173,7 +173,7 @@ def test_the_reference_plan_takes_out_the_lag_behind_the_shaped_ramp(vehicle):
     the MPC's roll and pitch IAE against the set-point are within the PID's, with at most 5 %
     overshoot (scripts/bench_tracking.py measures it on random programs)."""
     import bench_tracking
-    from orchestration import inprocess
+    from sixton_orchestration import inprocess
 
     scenario = _airborne_doublet()
     pid = inprocess.fly(scenario.with_overrides(controller="pid"), vehicle=vehicle)

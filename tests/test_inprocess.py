@@ -1,16 +1,12 @@
-"""The in-process path (scripts/orchestration/inprocess.py) is the DDS path without the
+"""The in-process path (sixton_orchestration/inprocess.py) is the DDS path without the
 transport: the same scenario flown both ways records the same states and commands, bit for bit
 (the bag's re-sent states, lockstep's repeats of an unanswered state, counted once)."""
-import sys
 
 import numpy as np
 import pytest
 from bag_check import read_topics
-from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 
 @pytest.mark.parametrize("name", ["nominal_mpc", "wind_pid"])

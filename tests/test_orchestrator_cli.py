@@ -15,8 +15,7 @@ def cli(*args, timeout_s: float = 600.0) -> subprocess.CompletedProcess:
 
 
 def test_list_names_every_shipped_scenario_with_its_description():
-    sys.path.insert(0, str(REPO / "scripts"))
-    from orchestration import scenario as scenarios
+    from sixton_orchestration import scenario as scenarios
 
     out = cli("list")
     assert out.returncode == 0, out.stderr
@@ -26,10 +25,9 @@ def test_list_names_every_shipped_scenario_with_its_description():
 
 
 def _orchestrator():
-    sys.path.insert(0, str(REPO / "scripts"))
-    import sixton_orchestrator
+    from sixton_orchestration import cli as orchestrator_cli
 
-    return sixton_orchestrator
+    return orchestrator_cli
 
 
 def test_an_explicit_out_is_the_run_directory_and_the_default_names_the_law():
@@ -37,14 +35,15 @@ def test_an_explicit_out_is_the_run_directory_and_the_default_names_the_law():
 
     run_dir_of = _orchestrator().run_dir_of
 
+    runs = REPO / "runs"
+
     def args(out=None, controller=None):
-        return argparse.Namespace(scenario="nominal_mpc", controller=controller, out=out)
+        return argparse.Namespace(scenario="nominal_mpc", controller=controller, out=out, runs_root=runs)
 
     # --out: the directory as given, whatever the law (no _pid appended)
     assert run_dir_of(args("/tmp/x/flight", "pid")) == Path("/tmp/x/flight")
     assert run_dir_of(args("flight")) == Path("flight")
     # the default: runs/<time>_<scenario>, and _<law> where --controller changes it
-    runs = REPO / "runs"
     assert run_dir_of(args(), "20250101-120000") == runs / "20250101-120000_nominal_mpc"
     assert run_dir_of(args(controller="mpc"), "20250101-120000") == runs / "20250101-120000_nominal_mpc"
     assert run_dir_of(args(controller="pid"), "20250101-120000") == runs / "20250101-120000_nominal_mpc_pid"

@@ -13,7 +13,6 @@ import pytest
 import yaml
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "scripts"))
 
 # each node as its module builds it: (module, class), the schema names it must declare
 _DECLARED = r"""
@@ -69,8 +68,8 @@ def test_no_node_declares_a_parameter_outside_a_schema():
 
 @pytest.mark.parametrize("controller", ["mpc", "pid"])
 def test_every_controller_node_key_is_validated_by_the_scenario_check(controller):
-    from orchestration import scenario
     from sixton_core.controller_parameters import CONTROLLER_NODE_PARAMETERS
+    from sixton_orchestration import scenario
 
     for p in CONTROLLER_NODE_PARAMETERS:
         scenario.check_controller_block(controller, {p.name: p.default}, controller)   # its default passes
@@ -103,8 +102,7 @@ def test_the_shared_constants_are_written_once():
     product source that writes 0.97, or a period / sample time of 0.01, has a second copy."""
     from sixton_core.constants import CONTROL_PERIOD_S, FAILSAFE_MV_SCALE
 
-    sources = [*sorted((REPO / "ros_ws" / "src").glob("sixton_*/sixton_*/*.py")),
-               *sorted((REPO / "scripts" / "orchestration").glob("*.py"))]
+    sources = sorted((REPO / "ros_ws" / "src").glob("sixton_*/sixton_*/**/*.py"))
     scale = re.compile(rf"(?<![\d.]){re.escape(repr(FAILSAFE_MV_SCALE))}(?!\d)")
     period = re.compile(rf"(period_s|sample_time_s|SAMPLE_TIME_S)[^\n#]*?[=:,(]\s*{re.escape(repr(CONTROL_PERIOD_S))}"
                         r"(?!\d)")

@@ -5,15 +5,11 @@ than the rotors can carry with any room to spare; the PID caps the tilt at what 
 carries at the measured voltage, and never touches the ground while the reference asks for
 0.5 m or more (before: it sank to the ground in each of these programs)."""
 import math
-import sys
 
 import numpy as np
 import pytest
-from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 EQ7 = {"roll": 0.2618, "pitch": -0.2618, "yaw": 0.7854, "altitude": 5.0}
 PROGRAMS = {

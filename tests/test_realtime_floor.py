@@ -109,7 +109,7 @@ def test_the_hosts_steal_is_set_beside_the_misses_on_the_control_cpu():
 
 
 def test_steal_over_a_run_is_a_share_of_the_cpus_runnable_time():
-    from orchestration.host_steal import steal_over
+    from sixton_orchestration.host_steal import steal_over
 
     before = np.array([[1.0, 100.0], [2.0, 200.0]])          # [steal, idle] [s] per CPU
     after = np.array([[1.5, 108.0], [2.5, 206.0]])           # 10 s later: 1 s stolen, 14 s idle

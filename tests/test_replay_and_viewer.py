@@ -12,8 +12,6 @@ from bag_check import read_topics
 from cdp_screenshot import chromium, free_port, screenshot
 from testenv import REPO, child_env, helper_command, require
 
-sys.path.insert(0, str(REPO / "scripts"))
-
 
 def test_replayed_states_make_a_fresh_mpc_command_what_was_recorded(flown, ros_domain):
     from ament_index_python.packages import get_package_prefix, get_package_share_directory

@@ -6,11 +6,9 @@ import sys
 
 import pytest
 import yaml
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 from testenv import REPO, child_env
-
-sys.path.insert(0, str(REPO / "scripts"))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
 
 BASE = {"controller": "mpc", "duration_s": 1.0,
         "setpoints": [{"time_s": 0.0, "roll": 0.0, "pitch": 0.0, "yaw": 0.0, "altitude": 1.0}]}

@@ -7,16 +7,13 @@ eq. 7, well above sensor-free numerical noise) and |h| error within 0.05 m (1 % 
 """
 import json
 import math
-import sys
 
 import numpy as np
 import pytest
 from bag_check import ALT_TOL, final_errors, read_topics, tracks
 from sixton_core import jsonio
+from sixton_orchestration import scenario as scenarios
 from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-from orchestration import scenario as scenarios
 
 SCENARIOS = scenarios.available()
 PAPER = [s for s in SCENARIOS if not s.startswith(("aggressive", "envelope", "yaw_seam"))]
@@ -52,8 +49,8 @@ def check_certified_statuses(run_dir, name: str):
     """Every MPC step reports GPAD's certified iteration bound beside its cap (the one the same
     law certifies when built in this process from the scenario: the node's parameters reached
     the law), and lies inside the operating envelope that bound covers (the flight never left it)."""
-    from orchestration import inprocess
     from sixton_core.vehicle import VehicleParams, default_params_path
+    from sixton_orchestration import inprocess
 
     statuses = read_topics(run_dir / "bag", {"/sixton/controller_status"})["/sixton/controller_status"]
     assert len(statuses) >= 3000

@@ -174,12 +174,9 @@ def test_sigusr1_prints_the_nodes_stacks_and_it_runs_on(ros_domain):
 
 
 def test_the_orchestrator_logs_the_stacks_of_a_node_still_running_after_sigint(ros_domain, tmp_path):
-    import sys
 
-    from testenv import REPO
 
-    sys.path.insert(0, str(REPO / "scripts"))
-    from orchestration.processes import NodeSpec, ProcessGroup
+    from sixton_orchestration.processes import NodeSpec, ProcessGroup
 
     group = ProcessGroup(tmp_path / "logs", child_env())
     group.start(NodeSpec("sim", "sixton_sim", "sim_node", parameters={"duration_s": 0.0}))

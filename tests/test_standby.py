@@ -2,16 +2,12 @@
 step and is never applied while the primary answers; a killed or hung primary is replaced
 within three periods at no measurable altitude cost; the old primary, back (respawned or
 resumed), is never applied again. The real-time figures are scripts/bench_standby.py's."""
-import sys
 
 import numpy as np
 import pytest
-from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-from orchestration import faults
-from orchestration import scenario as scenarios
-from orchestration.runner import Orchestrator
+from sixton_orchestration import faults
+from sixton_orchestration import scenario as scenarios
+from sixton_orchestration.runner import Orchestrator
 
 GAP_PERIODS, ALTITUDE_LOST_M = 3, 0.05   # the issue's goals
 

@@ -1,4 +1,4 @@
-"""Yaw across the +-pi seam (issue #32): the program of scripts/scenarios/yaw_seam_*.yaml,
+"""Yaw across the +-pi seam (issue #32): the program of sixton_orchestration/scenarios/yaw_seam_*.yaml,
 0 -> 3.0 -> -3.0 -> 3.1 rad at 4 m (3.0 -> -3.0 is 0.28 rad the short way, through pi), flown by
 both controllers in process, and once by the MPC through the orchestrator (DDS).
 
@@ -13,17 +13,13 @@ its reference heading was not continued).
 """
 import json
 import math
-import sys
 
 import numpy as np
 import pytest
 from bag_check import read_topics
 from sixton_core.angles import wrap_angle
-from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-from orchestration import inprocess
-from orchestration import scenario as scenarios
+from sixton_orchestration import inprocess
+from sixton_orchestration import scenario as scenarios
 
 CONTROLLERS = ["mpc", "pid"]
 SHORTEST_RAD = 3.0 + (2 * math.pi - 6.0) + abs(wrap_angle(3.1 - -3.0))   # 3.47 rad

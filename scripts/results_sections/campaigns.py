@@ -34,7 +34,7 @@ def campaigns_section(camp) -> list[str]:
                   f"workers: {c['flights']} flights in {c['wall_s']:.0f} s of wall time ({c['flights_per_s']:.1f} "
                   f"flights/s, {c['x_real_time_per_core']:.0f}x real time per core, the laws' builds included). "
                   "Success: no ground contact after take-off, the soft tilt limit held within 0.02 rad, settled in "
-                  "the last 3 s (scripts/orchestration/campaign/flight.py, verdict).", "",
+                  "the last 3 s (sixton_orchestration/campaign/flight.py, verdict).", "",
                   "| controller | runs | success | rate | 95 % Wilson | ground contact | tilt limit exceeded | "
                   "not settled | errors |", "|---|---|---|---|---|---|---|---|---|"]
         for controller, sm in c["summary"].items():
@@ -127,8 +127,8 @@ def maneuvers_section(name: str, c: dict) -> list[str]:
                      f"controller of {e['flight_s']:.0f} s flights, in process on {e['workers']} workers: "
                      f"{e['flights']} flights in {e['wall_s']:.0f} s of wall time "
                      f"({e['flights_per_s']:.1f} flights/s); table `{e['table']}`.")
-    lines += ["", "Each run flies its own sampled set-point program (scripts/orchestration/programs.py). Success "
-              "(scripts/orchestration/campaign/flight.py, program_verdict): no touchdown after take-off while the "
+    lines += ["", "Each run flies its own sampled set-point program (sixton_orchestration/programs.py). Success "
+              "(sixton_orchestration/campaign/flight.py, program_verdict): no touchdown after take-off while the "
               "shaped altitude reference asks 0.5 m or more, the tilt within pi/4 + 0.02 rad outside transients (1.5 s "
               "past a roll or pitch set-point change and its shaped reference's travel), settled in the last 3 s. "
               "A run that raised is counted apart, not in the rate. IAE against the set-points (yaw wrapped); "

@@ -14,7 +14,7 @@ def flight_section(flight) -> list[str]:
     lines = [
         "## Flight quality: MPC profiles against the PID (scripts/bench_flight.py)",
         "",
-        "In process, the nodes' own objects (scripts/orchestration/inprocess.py); 30 s flights. Overshoot "
+        "In process, the nodes' own objects (sixton_orchestration/inprocess.py); 30 s flights. Overshoot "
         "and 2 % settling of the first transient, IAE over the run against the set-point.",
         "",
     ]

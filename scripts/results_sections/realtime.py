@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from orchestration.host_steal import QUIET_STEAL_PCT
+from sixton_orchestration.host_steal import QUIET_STEAL_PCT
 
 from .common import _num, _present
 
@@ -72,7 +72,7 @@ def soak_floor(soak) -> tuple[dict, str]:
 
 
 def _steal(r) -> str:
-    """A run's host steal on the control CPU(s) and its misses at steal (orchestration/host_steal.py)."""
+    """A run's host steal on the control CPU(s) and its misses at steal (sixton_orchestration/host_steal.py)."""
     if not isinstance(r.get("control_steal_pct"), float) or math.isnan(r["control_steal_pct"]):
         return "-"
     return f"{r['control_steal_pct']:.1f} % / {r['misses_at_steal']}"

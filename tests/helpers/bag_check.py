@@ -1,7 +1,6 @@
 """Reading recorded runs with rosbags (an independent reader: not our own bag code)."""
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -41,9 +40,8 @@ ANGLE_TOL, ALT_TOL = 0.01, 0.05
 def final_errors(run_dir: Path, name: str):
     """Max |error| per channel over the final 3 s against the scenario's last setpoint; also the
     states and the commands (n, 6)."""
-    sys.path.insert(0, str(REPO / "scripts"))
-    from orchestration import scenario as scenarios
     from sixton_core.angles import wrap_angle
+    from sixton_orchestration import scenario as scenarios
 
     scen = scenarios.load(name)
     msgs = read_topics(run_dir / "bag", {"/sixton/state", "/sixton/motor_command"})

@@ -1,5 +1,5 @@
 """Filling the stack's messages from the step objects' results (no node): one place for what a
-node publishes and what an in-process flight records (scripts/orchestration/inprocess.py writes
+node publishes and what an in-process flight records (sixton_orchestration/inprocess.py writes
 the recorder's bag from the same functions, so both bags hold the same messages)."""
 from __future__ import annotations
 

@@ -144,7 +144,7 @@ FLIGHT_SETTINGS = MpcSettings(
     # turn (scripts/bench_flight.py --ablation, "without the yaw plan's drift")
     yaw_preview_drift=True,
     # the QP starts from the state two periods ahead (the last command held): the rotors' 20 ms
-    # lag as dead time: it buys periods of command delay on slower motors (scripts/campaigns/
+    # lag as dead time: it buys periods of command delay on slower motors (sixton_orchestration/campaigns/
     # delay_sweep.yaml, scripts/bench_margins.py) for a slightly slower large roll
     # (scripts/bench_flight.py --ablation, "without lag compensation")
     lag_compensation_steps=2,

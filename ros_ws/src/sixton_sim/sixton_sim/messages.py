@@ -1,5 +1,5 @@
 """VehicleState from a simulator Measurement (no node): what sim_node publishes and what an
-in-process flight records (scripts/orchestration/inprocess.py), from one function."""
+in-process flight records (sixton_orchestration/inprocess.py), from one function."""
 from __future__ import annotations
 
 from sixton_core import topics

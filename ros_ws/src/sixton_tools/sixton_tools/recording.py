@@ -1,7 +1,7 @@
 """What a run's bag holds (no node): the recorded topics with their types and QoS, as the
 recorder node subscribes to them and as rosbag2 writes them into metadata.yaml; and
 ``open_run_bag``, the same bag for a writer without DDS (an in-process flight,
-scripts/orchestration/inprocess.py)."""
+sixton_orchestration/inprocess.py)."""
 from __future__ import annotations
 
 from pathlib import Path

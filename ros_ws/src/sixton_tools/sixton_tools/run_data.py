@@ -151,7 +151,7 @@ def one_sample_per_step(data: RunData) -> RunData:
     state until it is answered, and the bag records every copy), and the first command and
     controller status answering each of those states (the watchdog's statuses before the first
     state and after the last are not a step's). This is what an in-process flight records
-    (scripts/orchestration/inprocess.py), so metrics of the two agree."""
+    (sixton_orchestration/inprocess.py), so metrics of the two agree."""
     st = data.state
     sequences = np.unique(st["sequence"])
     state = _first_per(st, st["sequence"], sequences)

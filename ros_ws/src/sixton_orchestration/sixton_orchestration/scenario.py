@@ -26,8 +26,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import yaml
+from ament_index_python.packages import get_package_share_directory
 
-SCENARIO_DIR = Path(__file__).resolve().parents[1] / "scenarios"
+# the shipped scenarios: installed with the package (setup.py), edited in its source scenarios/
+SCENARIO_DIR = Path(get_package_share_directory("sixton_orchestration")) / "scenarios"
 TOP_KEYS = {"name", "description", "controller", "mode", "duration_s", "setpoints", "disturbances", "shaper",
             "mpc", "pid"}
 SETPOINT_KEYS = {"time_s", "roll", "pitch", "yaw", "altitude"}
@@ -251,7 +253,7 @@ def read_yaml(name_or_path: str | Path, folder: Path, what: str, error: type[Val
 
 
 def load(name_or_path: str | Path) -> Scenario:
-    """A scenario by file path or by name (a file in scripts/scenarios/)."""
+    """A scenario by file path or by name (a file in sixton_orchestration/scenarios/)."""
     path, data = read_yaml(name_or_path, SCENARIO_DIR, "scenario", ScenarioError)
     return parse(data, path.stem, path)
 

@@ -26,7 +26,7 @@ A campaign file (YAML, validated: a wrong key or distribution is an error naming
 
     program: {...}                    # optional: each run flies a sampled set-point program (programs.py)
 
-With a ``program:`` block (scripts/orchestration/programs.py: ProgramSettings is its schema; {}
+With a ``program:`` block (sixton_orchestration/programs.py: ProgramSettings is its schema; {}
 takes every default) each run flies its own program of set-points, battery and gust instead of
 the base scenario's set-points and disturbances (so the parameters environment.* and
 setpoint.tilt_rad are refused beside it), and is judged by program_verdict instead of verdict.
@@ -39,7 +39,7 @@ Distributions: uniform [lo, hi]; normal {mean, std, min, max} (truncated by reje
 (seed, k) alone (numpy's SeedSequence), whatever else runs. The vehicle is perturbed in the
 simulator only: the controllers keep the nominal model, as a controller on a real vehicle does.
 
-Modes: ``inprocess`` (the nodes' objects in one process: scripts/orchestration/inprocess.py,
+Modes: ``inprocess`` (the nodes' objects in one process: sixton_orchestration/inprocess.py,
 deterministic) and ``dds`` (the full stack as processes in a ROS domain of its own, lockstep; the
 in-process path is this one without the transport: tests/test_inprocess.py). Engines: ``local``
 (a process pool) and ``ray`` (a local Ray, or a cluster's address); the same campaign and seed

@@ -7,11 +7,13 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from ament_index_python.packages import get_package_share_directory
 
 from .. import programs
 from .. import scenario as scenarios
 
-CAMPAIGN_DIR = Path(__file__).resolve().parents[2] / "campaigns"
+# the shipped campaigns: installed with the package (setup.py), edited in its source campaigns/
+CAMPAIGN_DIR = Path(get_package_share_directory("sixton_orchestration")) / "campaigns"
 TOP_KEYS = {"name", "description", "scenarios", "controllers", "count", "seed", "holdout_seed", "duration_s",
             "parameters", "program", "mpc", "pid"}
 PARAMETERS = {
@@ -212,7 +214,7 @@ def parse(data, name: str) -> Campaign:
 
 
 def load(name_or_path: str | Path) -> Campaign:
-    """A campaign by file path or by name (a file in scripts/campaigns/)."""
+    """A campaign by file path or by name (a file in sixton_orchestration/campaigns/)."""
     path, data = scenarios.read_yaml(name_or_path, CAMPAIGN_DIR, "campaign", CampaignError)
     try:
         return parse(data, path.stem)

@@ -227,8 +227,7 @@ def _ray_results(tasks, workers: int, address: str | None):
     every node needs this repository at the same path, set up with scripts/setup.sh)."""
     import ray
 
-    scripts_dir = str(Path(__file__).resolve().parents[2])
-    pythonpath = os.pathsep.join(p for p in (scripts_dir, os.environ.get("PYTHONPATH", "")) if p)
+    pythonpath = os.environ.get("PYTHONPATH", "")   # the install's (scripts/env.sh): this package's too
     init = {"address": address} if address else {"num_cpus": workers, "include_dashboard": False}
     ray.init(**init, log_to_driver=False, configure_logging=False,
              runtime_env={"env_vars": {"PYTHONPATH": pythonpath}})

@@ -2,14 +2,10 @@
 priority and CPUs, that a started process really runs under them, and clear refusals."""
 import os
 import subprocess
-import sys
 
 import pytest
-from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-from orchestration.processes import NodeSpec, apply_scheduling, fifo_refusal
-from orchestration.runner import CONTROL_PATH, OFF_PATH, RunError, Scheduling
+from sixton_orchestration.processes import NodeSpec, apply_scheduling, fifo_refusal
+from sixton_orchestration.runner import CONTROL_PATH, OFF_PATH, RunError, Scheduling
 
 LABELS = [*CONTROL_PATH, *OFF_PATH]
 
@@ -36,7 +32,7 @@ def test_fifo_and_pinning_keep_the_control_path_apart():
 
 
 def test_batched_logging_reaches_only_the_logging_nodes_command_lines():
-    from orchestration.processes import command_for
+    from sixton_orchestration.processes import command_for
 
     out = specs(Scheduling(logging_wake_period_s=0.05))
     for label in LABELS:
