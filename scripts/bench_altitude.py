@@ -13,7 +13,7 @@ count is at least the flight profile's, and whose median roll, pitch and yaw IAE
 (scripts/bench_campaign.py --only campaigns --campaigns maneuvers) and on the paper's targets
 (scripts/bench_flight.py), never here.
 
-  scripts/bench_altitude.py                 # 200 runs per candidate (~25 min on 2 cores)
+  scripts/bench_altitude.py                 # 100 runs per candidate (--count), every candidate
   scripts/bench_altitude.py --count 50 --only base,h2
 
 Output: a table on stdout and bench_out/altitude.json (each candidate's figures, the rule's

@@ -609,6 +609,29 @@ def _failsafe_summary(rows: list[dict]) -> dict:
             "within_40_ms": int(np.sum(np.asarray(delays) <= 40.0)), "stale_timeout_ms": 30.0}
 
 
+def _failsafe_harness(statuses: list):
+    """A fresh node per pair of processes (a reader matched to an earlier pair's writers heard the
+    new controller's first failsafe ~0.7 s late, while it reported 30 ms): it sends the reference
+    at 10 Hz and appends (monotonic time, ControllerStatus) to ``statuses``."""
+    import rclpy
+    from sixton_core import topics
+    from sixton_core.paper import EQ7_REFERENCE
+    from sixton_msgs.msg import ControllerStatus, FlightReference
+
+    node = rclpy.create_node("failsafe_bench")
+    ref_pub = node.create_publisher(FlightReference, topics.REFERENCE, topics.STREAM_QOS)
+    node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS,
+                             lambda m: statuses.append((time.monotonic(), m)), topics.STREAM_QOS)
+
+    def send_reference():
+        msg = FlightReference()
+        topics.fill_reference(msg, EQ7_REFERENCE)
+        ref_pub.publish(msg)
+
+    node.create_timer(0.1, send_reference)
+    return node
+
+
 def bench_failsafe(args, out_dir: Path) -> int:
     import re
     import signal
@@ -616,31 +639,12 @@ def bench_failsafe(args, out_dir: Path) -> int:
 
     import rclpy
     from ament_index_python.packages import get_package_prefix, get_package_share_directory
-    from sixton_core import topics
-    from sixton_core.paper import EQ7_REFERENCE
-    from sixton_msgs.msg import ControllerStatus, FlightReference
 
     floor = probe_floor(args.floor_duration)
     sim_exe = f"{get_package_prefix('sixton_sim')}/lib/sixton_sim/sim_node"
     mpc_exe = f"{get_package_prefix('sixton_mpc')}/lib/sixton_mpc/mpc_node"
     mpc_yaml = f"{get_package_share_directory('sixton_mpc')}/config/mpc.yaml"
-    statuses: list[tuple[float, ControllerStatus]] = []
-
-    def harness():
-        """A fresh node per pair of processes (a reader matched to an earlier pair's writers
-        heard the new controller's first failsafe ~0.7 s late, while it reported 30 ms)."""
-        node = rclpy.create_node("failsafe_bench")
-        ref_pub = node.create_publisher(FlightReference, topics.REFERENCE, topics.STREAM_QOS)
-        node.create_subscription(ControllerStatus, topics.CONTROLLER_STATUS,
-                                 lambda m: statuses.append((time.monotonic(), m)), topics.STREAM_QOS)
-
-        def send_reference():
-            msg = FlightReference()
-            topics.fill_reference(msg, EQ7_REFERENCE)
-            ref_pub.publish(msg)
-
-        node.create_timer(0.1, send_reference)
-        return node
+    statuses: list = []
 
     def spin(seconds: float, until=lambda: False) -> None:
         end = time.monotonic() + seconds
@@ -651,7 +655,7 @@ def bench_failsafe(args, out_dir: Path) -> int:
     rclpy.init()
     try:
         for round_ in range(args.failsafe_rounds):
-            node = harness()
+            node = _failsafe_harness(statuses)
             statuses.clear()
             sim = subprocess.Popen([sim_exe, "--ros-args", "-p", "mode:=realtime"], stdout=subprocess.DEVNULL,
                                    stderr=subprocess.STDOUT)

@@ -158,3 +158,23 @@ def test_the_law_solves_with_gpad():
         build_controller(inprocess_vehicle(), {"solver": "osqp"})
     with pytest.raises(MpcConfigError, match="implementation"):
         build_controller(inprocess_vehicle(), {"implementation": "generated"})   # one law: no such parameter
+
+
+def test_the_codegen_command_writes_a_bundle_and_names_a_bad_input(tmp_path):
+    """``python -m sixton_mpc.codegen`` (docs/guide.md): a bundle for the node's parameters, and
+    one line naming what is wrong otherwise (never a traceback)."""
+    import subprocess
+
+    from testenv import child_env
+
+    def run(*args):
+        return subprocess.run([sys.executable, "-m", "sixton_mpc.codegen", *args], env=child_env(),
+                              capture_output=True, text=True, timeout=300)
+
+    done = run("--out", str(tmp_path / "bundle"), "--set", "profile=paper")
+    assert done.returncode == 0 and "wrote the" in done.stdout, done.stderr
+    assert (tmp_path / "bundle" / "sixton_mpc_step.c").is_file()
+    for args, named in ((["--set", "horizon=0"], "horizon"), (["--vehicle", str(tmp_path / "none.yaml")], "none.yaml"),
+                        (["--set", "horizon=[1"], "--set horizon")):
+        bad = run("--out", str(tmp_path / "bad"), *args)
+        assert bad.returncode == 2 and named in bad.stderr and "Traceback" not in bad.stderr, bad.stderr

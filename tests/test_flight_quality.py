@@ -167,7 +167,7 @@ def _doublet_figures(data, channel):
 
 def test_the_reference_plan_takes_out_the_lag_behind_the_shaped_ramp(vehicle):
     """Issue #32: with its references held over the horizon (and led along their rates,
-    bench_tracking.WITHOUT_PLAN) the flight profile lags a 1 rad/s ramp by about 0.09 rad and
+    bench_tracking.WITHOUT_PLAN) the flight profile lags a 1 rad/s ramp (the test measures by how much) and
     integrates more error against the set-point than the PID behind the same shaper. With the
     shaper's plan as the stage references (tilt_preview, the flight profile) the lag is gone and
     the MPC's roll and pitch IAE against the set-point are within the PID's, with at most 5 %

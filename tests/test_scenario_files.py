@@ -26,6 +26,10 @@ BASE = {"controller": "mpc", "duration_s": 1.0,
     ({"shaper": {"mdoe": "slew"}}, r"shaper: unknown key\(s\) \['mdoe'\]"),
     ({"shaper": {"rate_limits": [1.0, -1.0, 1.0, 1.0]}}, "shaper: shaper rate_limits must be 4 numbers > 0"),
     ({"mpc": {"stale_timeout_s": "soon"}}, "mpc: parameter 'stale_timeout_s' must be a finite number"),
+    # the simulator's ranges, before any process starts
+    ({"disturbances": {"attitude_noise_rad": 2}}, r"disturbances.attitude_noise_rad: must be <= 1"),
+    ({"disturbances": {"altitude_noise_m": -0.1}}, r"disturbances.altitude_noise_m: must be >= 0"),
+    ({"duration_s": 2e6}, r"duration_s: must be <= 1e\+06"),
 ])
 def test_a_bad_block_is_an_error_naming_the_key(extra, message):
     with pytest.raises(scenarios.ScenarioError, match=message):
@@ -38,6 +42,24 @@ def test_a_valid_block_reaches_the_law():
 
     law = inprocess.build_law(sc, VehicleParams.from_yaml(default_params_path()))
     assert law.settings.horizon == 30 and law.settings.terminal_cost == "none"   # paper profile
+
+
+def test_the_run_writes_the_blocks_as_the_nodes_declare_them(tmp_path):
+    """An integer for a float parameter (rho_stage: 1000, rate_limits: [1, 1, 1, 10]) is valid in a
+    scenario; the node's parameter file holds it as a float (rclpy refuses an INTEGER for a DOUBLE)."""
+    from sixton_orchestration.runner import node_specs
+
+    sc = scenarios.parse({**BASE, "mpc": {"rho_stage": 1000, "horizon": 30},
+                          "shaper": {"rate_limits": [1, 1, 1, 10]}}, "ints")
+    node_specs(sc, tmp_path, tmp_path / "bag", respawn_controller=False)
+    controller = yaml.safe_load((tmp_path / "params" / "controller.yaml").read_text())
+    law = next(iter(controller.values()))["ros__parameters"]
+    assert law["rho_stage"] == 1000.0 and isinstance(law["rho_stage"], float) and law["horizon"] == 30
+    assert isinstance(law["horizon"], int)
+    shaper = next(iter(yaml.safe_load((tmp_path / "params" / "shaper.yaml").read_text()).values()))
+    assert all(isinstance(v, float) for v in shaper["ros__parameters"]["rate_limits"])
+    with pytest.raises(scenarios.ScenarioError, match="duration_s"):
+        sc.with_overrides(duration_s=2e6)
 
 
 def test_switching_the_controller_checks_the_other_block():

@@ -14,6 +14,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <!-- PyPI only (rosdep's -pip keys); the venv installs them from requirements.lock -->
   <test_depend>python3-osqp-pip</test_depend>
+  <test_depend>python3-quadprog-pip</test_depend>
 
   <!-- the unit tests fly the law on the simulator -->
   <test_depend>sixton_sim</test_depend>

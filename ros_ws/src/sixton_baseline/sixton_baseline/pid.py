@@ -327,8 +327,8 @@ class PidGains:
                 raise PidConfigError(f"PID gain '{name}' must be finite and >= 0, got {value}")
         if self.climb_limit <= 0 or self.vertical_acceleration_limit <= 0:
             raise PidConfigError("PID climb_limit and vertical_acceleration_limit must be > 0")
-        if not (math.isfinite(self.thrust_margin) and 0 <= self.thrust_margin < 0.5):
-            raise PidConfigError(f"PID gain 'thrust_margin' must be in [0, 0.5) (a share of the full thrust), "
+        if not (math.isfinite(self.thrust_margin) and 0 <= self.thrust_margin <= 0.49):
+            raise PidConfigError(f"PID gain 'thrust_margin' must be in [0, 0.49] (a share of the full thrust), "
                                  f"got {self.thrust_margin}")
         if not (math.isfinite(self.design_voltage_v) and self.design_voltage_v > 0):
             raise PidConfigError(f"PID gain 'design_voltage_v' must be a voltage > 0 V, got {self.design_voltage_v}")
@@ -480,12 +480,12 @@ PID_PARAMETERS = (*from_settings(PidGains(), (
     ("altitude_kp", "altitude loop P gain [1/s]", (0.0, 1e3)),
     ("climb_kp", "climb-rate loop P gain [1/s]", (0.0, 1e3)),
     ("climb_ki", "climb-rate loop I gain [1/s^2]", (0.0, 1e3)),
-    ("climb_limit", "climb-rate set-point limit [m/s]", (0.0, 1e3)),
-    ("vertical_acceleration_limit", "vertical acceleration limit [m/s^2]", (0.0, 1e3)),
+    ("climb_limit", "climb-rate set-point limit [m/s]", (1e-3, 1e3)),
+    ("vertical_acceleration_limit", "vertical acceleration limit [m/s^2]", (1e-3, 1e3)),
     ("derivative_filter_s", "derivative filter time constant [s]", (0.0, 10.0)),
-    ("takeoff_altitude_m", "below this altitude: level set-points, integrators held [m]", (-100.0, 1000.0)),
+    ("takeoff_altitude_m", "below this altitude: level set-points, integrators held [m]", (0.0, 1000.0)),
     ("thrust_margin", "share of the full thrust the collective leaves to the attitude torques; the tilt "
-     "set-point is capped so that the rest carries the weight [-]", (0.0, 1.0)),
+     "set-point is capped so that the rest carries the weight [-]", (0.0, 0.49)),
     ("design_voltage_v", "battery voltage the tilt cap assumes when none is measured [V]", (1.0, 100.0)),
 )), Param("sample_time_s", SAMPLE_TIME_S, "control period [s]", (1e-4, 1.0)))
 

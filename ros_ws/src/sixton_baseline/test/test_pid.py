@@ -239,3 +239,16 @@ def test_nan_gives_the_failsafe(vehicle):
     result = ctl.step([math.nan] * 8, np.zeros(8))
     assert result.failsafe_reason == "state has NaN/inf"
     assert np.allclose(result.mv, 0.97 * vehicle.hover_mv(14.0))
+
+
+def test_every_range_the_schema_advertises_the_gains_accept():
+    """The node's parameter descriptors (PID_PARAMETERS' ranges) and PidGains.validate agree: both
+    ends of each range build (a range wider than validate's advertised values the node refused)."""
+    from sixton_baseline.pid import PID_PARAMETERS
+
+    for p in PID_PARAMETERS:
+        if p.span is None:
+            continue
+        for end in p.span:
+            value = [end] * p.length if p.length else (int(end) if type(p.default) is int else end)
+            pid_settings_of({p.name: value})

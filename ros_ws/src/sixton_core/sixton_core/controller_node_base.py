@@ -69,7 +69,10 @@ class ControllerNodeBase(LifecycleNode):
         try:
             vehicle = type(self).load_vehicle(self.get_parameter("vehicle_params_file").value)
             self.law = self.build_law(vehicle, self.get_parameter("failsafe_mv_scale").value)
-        except ValueError as exc:   # every configuration error of the laws and the constants is one
+        # every configuration error of the laws and the constants is a ValueError; building a law
+        # can also fail outside the parameters (the MPC's generated step: no C compiler, its
+        # CodegenError a RuntimeError; a file it cannot write): each a line, not a silent failure
+        except (ValueError, RuntimeError, OSError) as exc:
             self.get_logger().error(f"configure failed: {exc}")
             return TransitionCallbackReturn.FAILURE
         self.stale_timeout_s = self.get_parameter("stale_timeout_s").value

@@ -2,7 +2,7 @@
 its unit ("[s]"; "[-]" dimensionless), range, choices, list length, read-only. The type is the
 default's. Every node declares its ROS parameters from its table (``declare``); the orchestrator
 checks scenario blocks and the values it is about to give a node against the same table
-(``check``); docs/guide.md's parameter tables are made from them (scripts/parameter_tables.py).
+(``check``); docs/parameters.md's tables are made from them (scripts/parameter_tables.py).
 A default is written once: in the settings dataclass the table takes it from."""
 from __future__ import annotations
 
@@ -91,12 +91,6 @@ def _typed(p: Param, value, where: str):
     if p.span is not None and not p.span[0] <= value <= p.span[1]:
         raise ValueError(f"{_at(where)}parameter '{p.name}' must be in [{p.span[0]}, {p.span[1]}], got {value!r}")
     return value
-
-
-def typed(p: Param, value, where: str):
-    """``value`` checked against ``p`` (type, finite, list length, choices, range) and converted to
-    its type (ints to float where a float is asked); ValueError naming the parameter."""
-    return _typed(p, value, where)
 
 
 def check(values: dict, schema: Sequence[Param], where: str) -> dict:

@@ -290,3 +290,9 @@ def build_library(controller: MpcDesign, cc: str = "cc") -> Path:
     return library
 
 
+if __name__ == "__main__":
+    # python -m sixton_mpc.codegen: the command line lives in codegen_cli (it builds the law
+    # through parameters.build_controller, which imports this module)
+    from sixton_mpc.codegen_cli import main
+
+    raise SystemExit(main())

@@ -1,14 +1,14 @@
 """``python -m sixton_mpc.codegen``'s command line: the step of one MPC configuration (the node's
 parameters, YAML values) as a buildable C bundle (codegen.generate). A module apart from codegen
 so that no import cycle runs through them: the law is built by parameters.build_controller, which
-imports codegen itself (implementation: generated)."""
+imports codegen itself (the node's law is the generated step)."""
 from __future__ import annotations
 
 import argparse
 import sys
 
 import yaml
-from sixton_core.vehicle import load_vehicle
+from sixton_core.vehicle import VehicleConfigError, load_vehicle
 
 from .codegen import CodegenError, generate
 from .formulation import MpcConfigError
@@ -30,11 +30,15 @@ def main(argv: list[str] | None = None) -> int:
         if not sep or not name:
             print(f"codegen: --set needs NAME=VALUE, got {item!r}", file=sys.stderr)
             return 2
-        params[name] = yaml.safe_load(value)
+        try:
+            params[name] = yaml.safe_load(value)
+        except yaml.YAMLError as exc:
+            print(f"codegen: --set {name}: not a YAML value ({value!r}): {exc}".splitlines()[0], file=sys.stderr)
+            return 2
     try:
         law = build_controller(load_vehicle(args.vehicle), params)
         out = generate(law, args.out)
-    except (MpcConfigError, CodegenError, OSError) as exc:
+    except (MpcConfigError, VehicleConfigError, CodegenError, OSError) as exc:
         print(f"codegen: {exc}", file=sys.stderr)
         return 2
     print(f"codegen: wrote the {law.qp.n_var}-variable, {law.qp.n_con}-row MPC step to {out} "

@@ -146,11 +146,3 @@ class MpcController(MpcDesign):
                              within_envelope=self.envelope.contains(np.array(info.state_used),
                                                                     np.array(info.reference_used), d),
                              suboptimality_bound=info.gap if info.gap != -1 else -1.0)
-
-
-if __name__ == "__main__":
-    # python -m sixton_mpc.codegen: the command line lives in codegen_cli (it builds the law
-    # through parameters.build_controller, which imports this module for implementation: generated)
-    from sixton_mpc.codegen_cli import main
-
-    raise SystemExit(main())

@@ -237,8 +237,8 @@ class MpcSettings:
         need(math.isfinite(self.takeoff_climb_accel_mps2) and 0 <= self.takeoff_climb_accel_mps2
              and (self.acceleration_limits[3] == 0 or self.takeoff_climb_accel_mps2 <= self.acceleration_limits[3]),
              "takeoff_climb_accel_mps2", "must be in [0, acceleration_limits[3]] (0: no take-off limit)")
-        need(math.isfinite(self.thrust_margin) and 0 <= self.thrust_margin < 1, "thrust_margin",
-             "must be in [0, 1) (0: tilt limits not tightened)")
+        need(math.isfinite(self.thrust_margin) and 0 <= self.thrust_margin <= 0.99, "thrust_margin",
+             "must be in [0, 0.99] (0: tilt limits not tightened)")
         need(math.isfinite(self.design_voltage_v) and self.design_voltage_v > 0, "design_voltage_v", "must be > 0 V")
 
     def soft_row_stages(self) -> list[int]:

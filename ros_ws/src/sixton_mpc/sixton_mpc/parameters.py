@@ -58,7 +58,7 @@ MPC_ROWS = (
     ),
     (
         "sink_acceleration_limit_mps2",
-        "> 0: the downward vertical row h_dd >= -this [m/s^2], acceleration_limits[3] then the climb's alone",
+        "> 0: the downward vertical row h_dd >= -this, acceleration_limits[3] then the climb's alone [m/s^2]",
         (0.0, 100.0),
     ),
     ("takeoff_altitude_m", "below this h: tilt references level, observer held; 0: no landed phase [m]", (0.0, 100.0)),
@@ -107,7 +107,7 @@ MPC_ROWS = (
     (
         "thrust_margin",
         "tilt limit tightened so that the rotors still lift (1 + margin) x weight at the design voltage; 0: off [-]",
-        (0.0, 1.0),
+        (0.0, 0.99),
     ),
     (
         "feasible_target",
@@ -190,7 +190,7 @@ PROFILE_PARAMETER = Param(
 
 def law_parameters(profile: str = "flight") -> tuple[Param, ...]:
     """The MPC node's law parameters with ``profile``'s defaults (one schema, sixton_core.schema)."""
-    if profile not in PROFILES:
+    if not isinstance(profile, str) or profile not in PROFILES:
         raise MpcConfigError(f"parameter 'profile' must be one of {sorted(PROFILES)}, got {profile!r}")
     settings, solver, observer = PROFILES[profile]
     return (

@@ -5,8 +5,8 @@
  * IN: per step 18 + 8 SIXTON_MPC_PLAN_STEPS doubles (native byte order): x[8] r[8], the battery
  * voltage [V], 1 if the step had the reference plan (0: sixton_mpc_step without it), the plan's
  * values and its rates (each SIXTON_MPC_PLAN_STEPS x 4, row-major; the tilt_preview law's). OUT: per step
- * mv[6], iterations, solver status, failsafe, and the fastest of PASSES timings of the whole
- * step [ns] (each pass replays the sequence from sixton_mpc_init, so every pass sees the same
+ * mv[6], iterations, solver status, failsafe, the fastest of PASSES timings of the whole step
+ * [ns], and the exact finish's row changes (exact_finish_steps) (each pass replays the sequence from sixton_mpc_init, so every pass sees the same
  * warm starts). PASSES 0: one pass, no clock read (under qemu: the instruction counts come from
  * qemu's log, split at step_boundary(), which runs before sixton_mpc_init and before each step:
  * the first part is the set-up, then one per step). */

@@ -58,6 +58,7 @@ def test_the_paper_profile_is_the_papers_formulation():
     ({"state_weights": [1.0, 2.0]}, "parameter 'state_weights' must be a list of 8 finite numbers"),
     ({"eps": float("nan")}, "parameter 'eps' must be a finite number"),
     ({"profile": "race"}, r"parameter 'profile' must be one of \['flight', 'paper'\]"),
+    ({"profile": ["flight"]}, r"parameter 'profile' must be one of \['flight', 'paper'\]"),
     ({"acceleration_limits": [0.0, 0.0, -1.0, 0.0]}, "acceleration_limits"),
     # a yaw limit the rotors cannot reach either way (1.65 / 2.23 rad/s^2): rows that never bind
     ({"acceleration_limits": [0.0, 0.0, 2.5, 3.5]},

@@ -13,7 +13,7 @@ from pathlib import Path
 import yaml
 
 from .processes import LaunchError, NodeSpec, ProcessGroup, fifo_refusal
-from .scenario import Scenario
+from .scenario import Scenario, ScenarioError, typed_controller_block, typed_shaper_block
 
 CONTROLLER_NODES = {"mpc": ("sixton_mpc", "mpc_node", "sixton_mpc", "mpc.yaml"),
                     "pid": ("sixton_baseline", "pid_node", "sixton_pid", "pid.yaml")}
@@ -62,6 +62,16 @@ class DomainLease:
 def _params_file(path: Path, node_name: str, params: dict) -> Path:
     path.write_text(yaml.safe_dump({node_name: {"ros__parameters": params}}, sort_keys=False))
     return path
+
+
+def _checked(values: dict, schema, where: str) -> dict:
+    """sixton_core.schema.check, its ValueError a ScenarioError (the CLI's one-line error)."""
+    from sixton_core.schema import check
+
+    try:
+        return check(values, schema, where)
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def _share(package: str, name: str) -> Path:
@@ -146,10 +156,9 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     names = controller_node_names(scenario, standby)
     flat = [v for point in scenario.wind_up for v in point]
     battery = [v for point in scenario.battery for v in point]
-    from sixton_core.schema import check
     from sixton_sim.settings import SIM_PARAMETERS
 
-    sim_values = check({
+    sim_values = _checked({
         "mode": scenario.mode, "duration_s": scenario.duration_s, "wind_up_profile": flat,
         "battery_profile": battery, "altitude_noise_m": scenario.altitude_noise_m,
         "attitude_noise_rad": scenario.attitude_noise_rad, "noise_seed": scenario.noise_seed,
@@ -162,9 +171,10 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         **(sim_params or {})}, SIM_PARAMETERS, "simulator")
     sim = _params_file(params / "sim.yaml", "sixton_sim", sim_values)
     shaper = _params_file(params / "shaper.yaml", "sixton_reference_shaper",
-                          {**{k: v for k, v in scenario.shaper.items()}, "schedule": scenario.schedule_parameter()})
+                          {**typed_shaper_block(scenario.shaper), "schedule": scenario.schedule_parameter()})
     package, exe, node_name, yaml_name = CONTROLLER_NODES[scenario.controller]
-    overrides = dict(scenario.mpc if scenario.controller == "mpc" else scenario.pid)
+    block = scenario.mpc if scenario.controller == "mpc" else scenario.pid
+    overrides = typed_controller_block(scenario.controller, block)
     # lockstep: answer each state with its own reference (deterministic); wall-time gaps there
     # are the orchestrator's and the machine's, not the vehicle's: a generous stale timeout
     overrides.setdefault("sync_reference", lockstep)

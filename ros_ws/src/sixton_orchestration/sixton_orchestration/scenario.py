@@ -89,6 +89,30 @@ def check_controller_block(controller: str, block: dict, where: str) -> None:
         raise ScenarioError(str(exc)) from None
 
 
+def typed_controller_block(controller: str, block: dict) -> dict:
+    """A checked ``mpc:`` or ``pid:`` block's values as the node declares them: 1000 for a float
+    parameter is 1000.0 in the node's parameter file (rclpy refuses an INTEGER for a DOUBLE)."""
+    from sixton_core.schema import check
+
+    if controller == "mpc":
+        from sixton_mpc.parameters import PROFILE_PARAMETER, law_parameters
+
+        law = (PROFILE_PARAMETER, *law_parameters(block.get("profile", PROFILE_PARAMETER.default)))
+    else:
+        from sixton_baseline.pid import PID_PARAMETERS
+
+        law = PID_PARAMETERS
+    return check(block, (*_controller_node_schema(), *law), controller)
+
+
+def typed_shaper_block(block: dict) -> dict:
+    """A checked ``shaper:`` block's values as the shaper node declares them."""
+    from sixton_core.reference_shaper import SHAPER_PARAMETERS
+    from sixton_core.schema import check
+
+    return check(block, SHAPER_PARAMETERS, "shaper")
+
+
 def check_shaper_block(block: dict, where: str = "shaper") -> None:
     from sixton_core.reference_shaper import ShaperConfigError, shaper_settings_of
 
@@ -104,6 +128,19 @@ def _number(value, where: str, minimum: float | None = None) -> float:
     if minimum is not None and value < minimum:
         raise ScenarioError(f"{where}: must be >= {minimum}, got {value!r}")
     return float(value)
+
+
+def _sim_number(value, where: str, sim_name: str, low: float | None = None) -> float:
+    """A number the simulator takes as its parameter ``sim_name``: within that parameter's range
+    (sixton_sim.settings, one schema; ``low`` raises its lower end), ScenarioError naming ``where``."""
+    from sixton_sim.settings import SIM_PARAMETERS
+
+    lo, hi = next(p.span for p in SIM_PARAMETERS if p.name == sim_name)
+    lo = lo if low is None else max(lo, low)
+    number = _number(value, where, lo)
+    if number > hi:
+        raise ScenarioError(f"{where}: must be <= {hi:g}, got {value!r}")
+    return number
 
 
 def _mapping(value, where: str, allowed: set[str]) -> dict:
@@ -162,7 +199,7 @@ class Scenario:
         if mode:
             out.mode = _choice(mode, "mode", ("lockstep", "realtime"))
         if duration_s is not None:
-            out.duration_s = _number(duration_s, "duration_s", 0.01)
+            out.duration_s = _sim_number(duration_s, "duration_s", "duration_s", 0.01)
         return out
 
     def schedule_parameter(self) -> list[float]:
@@ -225,13 +262,15 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         name=str(data.get("name", name)), description=description,
         controller=controller,
         mode=_choice(data.get("mode", "lockstep"), "mode", ("lockstep", "realtime")),
-        duration_s=_number(data["duration_s"], "duration_s", 0.01), setpoints=parsed_sp,
+        duration_s=_sim_number(data["duration_s"], "duration_s", "duration_s", 0.01), setpoints=parsed_sp,
         wind_up=_profile(dist["wind_up"], "disturbances.wind_up") if "wind_up" in dist else
         _sim_default_points("wind_up_profile"),
         battery=_profile(dist["battery"], "disturbances.battery") if "battery" in dist else
         _sim_default_points("battery_profile"),
-        altitude_noise_m=_number(dist.get("altitude_noise_m", 0.0), "disturbances.altitude_noise_m", 0.0),
-        attitude_noise_rad=_number(dist.get("attitude_noise_rad", 0.0), "disturbances.attitude_noise_rad", 0.0),
+        altitude_noise_m=_sim_number(dist.get("altitude_noise_m", 0.0), "disturbances.altitude_noise_m",
+                                     "altitude_noise_m"),
+        attitude_noise_rad=_sim_number(dist.get("attitude_noise_rad", 0.0), "disturbances.attitude_noise_rad",
+                                       "attitude_noise_rad"),
         noise_seed=seed, command_delay_steps=delay, shaper=shaper, mpc=dict(data.get("mpc") or {}),
         pid=dict(data.get("pid") or {}),
         source=source)
