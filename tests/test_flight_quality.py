@@ -185,3 +185,13 @@ def test_the_reference_plan_takes_out_the_lag_behind_the_shaped_ramp(vehicle):
         iae, overshoot, lag = _doublet_figures(planned, channel)
         assert held_lag > 0.06 and held_iae > pid_iae, (channel, held_lag, held_iae, pid_iae)
         assert abs(lag) < 0.02 and iae <= pid_iae and overshoot <= 5.0, (channel, lag, iae, pid_iae, overshoot)
+
+
+def test_every_ablation_and_what_if_row_is_a_law_that_builds(vehicle):
+    """bench_flight.py --ablation takes back one flight-profile change per row: each row, with the
+    settings that change needs beside it, must still be a valid law (a row the profile outgrew
+    stopped the benchmark half-way)."""
+    from sixton_mpc.parameters import build_controller
+
+    for name, overrides in bench_flight.ABLATION.items():
+        assert build_controller(vehicle, dict(overrides)) is not None, name
