@@ -204,7 +204,8 @@ def test_states_far_ahead_of_their_references_are_each_answered_with_their_own(r
     assert "latest reference" not in out, out[-1500:]
 
 
-@pytest.mark.parametrize(("param", "message"), [("horizon:=0", "horizon"), ("solver:=cvx", "solver must be"),
+@pytest.mark.parametrize(("param", "message"), [("horizon:=0", "horizon"),
+                                                ("solver:=cvx", "parameter 'solver' must be one of"),
                                                 ("state_weights:=[1.0, 2.0]", "state_weights"),
                                                 ("control_horizon:=30", "control_horizon"),
                                                 ("envelope_error_max:=[1.0, 2.0]",
