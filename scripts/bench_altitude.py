@@ -45,14 +45,6 @@ LEVERS = ("state_weights", "acceleration_limits", "sink_acceleration_limit_mps2"
           "descent_brake_share")
 
 
-def _weights(h: float = 1.0, h_dot: float = 1.0) -> list[float]:
-    """The flight profile's state weights with the altitude's (index 6) and vertical speed's (7) scaled."""
-    w = list(FLIGHT_SETTINGS.state_weights)
-    w[6] *= h
-    w[7] *= h_dot
-    return w
-
-
 def _acceleration(vertical_mps2: float) -> list[float]:
     return [*FLIGHT_SETTINGS.acceleration_limits[:3], vertical_mps2]
 
@@ -61,7 +53,7 @@ def _acceleration(vertical_mps2: float) -> list[float]:
 # of the climb and the descent: on the training seed's programs the MPC's altitude error exceeds
 # the PID's while it climbs (the climb row's acceleration limit) and while it sinks towards a low
 # set-point (the braking curve: sink rate within descent_rate_gain x the height left, and within
-# what braking at descent_brake_share of full thrust stops from), the state weights beside them
+# what braking at descent_brake_share of full thrust stops from)
 CANDIDATES: dict[str, dict] = {
     "base": {},
     "sink1.0": {"descent_rate_gain": 1.0},

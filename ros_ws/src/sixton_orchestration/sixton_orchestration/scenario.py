@@ -81,17 +81,13 @@ def check_controller_block(controller: str, block: dict, where: str) -> None:
             pid_settings_of(law)
     except ValueError as exc:
         raise ScenarioError(f"{where}: {exc}") from None
-    from sixton_core.schema import check
-
-    try:
-        check({k: v for k, v in block.items() if k in CONTROLLER_NODE_KEYS}, _controller_node_schema(), where)
-    except ValueError as exc:
-        raise ScenarioError(str(exc)) from None
+    typed_controller_block(controller, block, where)   # the node's own keys, against its schema
 
 
-def typed_controller_block(controller: str, block: dict) -> dict:
-    """A checked ``mpc:`` or ``pid:`` block's values as the node declares them: 1000 for a float
-    parameter is 1000.0 in the node's parameter file (rclpy refuses an INTEGER for a DOUBLE)."""
+def typed_controller_block(controller: str, block: dict, where: str | None = None) -> dict:
+    """An ``mpc:`` or ``pid:`` block's values as the node declares them (every key against the
+    node's whole schema; ScenarioError naming it): 1000 for a float parameter is 1000.0 in the
+    node's parameter file (rclpy refuses an INTEGER for a DOUBLE)."""
     from sixton_core.schema import check
 
     if controller == "mpc":
@@ -102,7 +98,10 @@ def typed_controller_block(controller: str, block: dict) -> dict:
         from sixton_baseline.pid import PID_PARAMETERS
 
         law = PID_PARAMETERS
-    return check(block, (*_controller_node_schema(), *law), controller)
+    try:
+        return check(block, (*_controller_node_schema(), *law), where or controller)
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def typed_shaper_block(block: dict) -> dict:
