@@ -42,7 +42,7 @@ TRACKING_TOLERANCE = 0.02      # the rule: roll, pitch and yaw median IAE within
 # the settings the candidates change: "base" is the profile as shipped when a study runs, and the
 # JSON keeps these values of it per study (once a choice lands, base is that choice: a new study)
 LEVERS = ("state_weights", "acceleration_limits", "sink_acceleration_limit_mps2", "descent_rate_gain",
-          "descent_brake_share")
+          "descent_brake_share", "braking_acceleration_limit_mps2")
 
 
 def _acceleration(vertical_mps2: float) -> list[float]:
@@ -66,6 +66,13 @@ CANDIDATES: dict[str, dict] = {
     "climb5_down3.5": {"acceleration_limits": _acceleration(5.0), "sink_acceleration_limit_mps2": 3.5},
     "climb4.25_down3.5": {"acceleration_limits": _acceleration(4.25), "sink_acceleration_limit_mps2": 3.5},
     "down5": {"sink_acceleration_limit_mps2": 5.0},
+    # study 3 (down5 chosen): climb5's ground contact (training run 2) came while braking a fast
+    # sink with every rotor at its limit, no roll torque left. The climb rows' limit apart while
+    # sinking (braking_acceleration_limit_mps2): a fast climb from rest, braking within less
+    "climb5_brake3.5": {"acceleration_limits": _acceleration(5.0), "braking_acceleration_limit_mps2": 3.5},
+    "climb5_brake4.25": {"acceleration_limits": _acceleration(5.0), "braking_acceleration_limit_mps2": 4.25},
+    "climb4.25_brake3.5": {"acceleration_limits": _acceleration(4.25), "braking_acceleration_limit_mps2": 3.5},
+    "brake5": {"braking_acceleration_limit_mps2": 5.0},
 }
 
 

@@ -178,3 +178,24 @@ def test_the_codegen_command_writes_a_bundle_and_names_a_bad_input(tmp_path):
                         (["--set", "horizon=[1"], "--set horizon")):
         bad = run("--out", str(tmp_path / "bad"), *args)
         assert bad.returncode == 2 and named in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
+
+
+def test_the_product_law_flies_the_oracles_flight_braking_a_sink():
+    """The climb rows' braking limit (braking_acceleration_limit_mps2), blended in with the sink
+    rate: on the low-voltage descent the product flies the oracle's flight, and the limit changes
+    that flight (the rows bind while braking). Flown alone, not shadowed: braking on the rows, the
+    shadowed step's observer (fed its own commands, not the applied ones) drifts from the
+    oracle's."""
+    braking = {"profile": "flight", "acceleration_limits": [0.0, 0.0, 0.0, 5.0],
+               "braking_acceleration_limit_mps2": 3.0}
+    scenario = scenarios.load("envelope_low_voltage_descent_mpc")
+    flights = {}
+    for limit in (3.0, 0.0):
+        product_law = inprocess.build_law(scenario, inprocess_vehicle(), {**braking,
+                                                                          "braking_acceleration_limit_mps2": limit})
+        flights[limit] = inprocess.fly(scenario, vehicle=inprocess_vehicle(), law=product_law)
+        if limit:
+            oracle = inprocess.fly(scenario, vehicle=inprocess_vehicle(), law=python_twin(product_law))
+            for key in ("roll", "pitch", "yaw", "altitude"):
+                assert np.max(np.abs(oracle.state[key] - flights[limit].state[key])) < 1e-9, key
+    assert np.max(np.abs(flights[3.0].state["altitude"] - flights[0.0].state["altitude"])) > 1e-3

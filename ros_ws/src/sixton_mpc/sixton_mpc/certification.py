@@ -173,9 +173,10 @@ def _parameter_boxes(qp: CondensedQP, model: PredictionModel, envelope: Operatin
 
 
 def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None,
-                   lowest_descent_shift: float = 0.0) -> np.ndarray:
+                   lowest_descent_shift: float = 0.0, lowest_climb_shift: float = 0.0) -> np.ndarray:
     """The smallest b_i over the envelope; ``lowest_tilt_rad``: the tightest tilt limit the
-    controller may put in the tilt rows' place (MpcSettings.thrust_margin), None if it keeps them."""
+    controller may put in the tilt rows' place (MpcSettings.thrust_margin), None if it keeps them;
+    the shifts: the most the step lowers the descent and the climb rows by."""
     centre, radius, gain = b_box
     low = _affine_range(qp.b0, gain, centre, radius)[0]
     if lowest_tilt_rad is not None:
@@ -183,6 +184,8 @@ def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None,
         low[tilt] -= qp.b0[tilt] - lowest_tilt_rad     # those rows' b0 is the soft tilt limit
     if qp.descent_rows is not None and len(qp.descent_rows):
         low[qp.descent_rows] += min(0.0, lowest_descent_shift)   # the braking curve (descent_bound_shift)
+    if qp.climb_rows is not None and len(qp.climb_rows):
+        low[qp.climb_rows] += min(0.0, lowest_climb_shift)       # a braking limit (braking_climb_shift)
     # The lift drift g (cos phi cos theta - 1) <= 0 enters the climb rows as b_lift * drift with
     # b_lift <= 0 (formulation.py): it only ever raises those bounds, so their lowest value over
     # the envelope is the one without it.
@@ -192,7 +195,8 @@ def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None,
 
 def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
                        slack: float, lowest_tilt_rad: float | None = None,
-                       lag: LagPrediction | None = None, lowest_descent_shift: float = 0.0) -> SlaterCertificate | None:
+                       lag: LagPrediction | None = None, lowest_descent_shift: float = 0.0,
+                       lowest_climb_shift: float = 0.0) -> SlaterCertificate | None:
     """The certificate for the Slater point with both slacks at ``slack``; None if that point is
     not strictly feasible over the whole envelope."""
     envelope.validate()
@@ -200,7 +204,7 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
     nu = qp.n_inputs
     blocks = nu // N_U
     w_hat = np.concatenate([np.tile((u_lo + u_hi) / 2, blocks), [slack, slack]])
-    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad, lowest_descent_shift)
+    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad, lowest_descent_shift, lowest_climb_shift)
     row_margin = b_low - qp.G @ w_hat
     if not np.all(row_margin > 0):
         return None
@@ -226,12 +230,12 @@ def slater_certificate(qp: CondensedQP, model: PredictionModel, envelope: Operat
 
 def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: OperatingEnvelope,
                    lowest_tilt_rad: float | None = None, lag: LagPrediction | None = None,
-                   lowest_descent_shift: float = 0.0):
+                   lowest_descent_shift: float = 0.0, lowest_climb_shift: float = 0.0):
     """Certify ``solver`` (a gpad.Solver of this QP) over the envelope with the Slater slack that
     gives the smallest iteration bound; returns (certificate, dual_bound). The solver keeps it."""
     envelope.validate()
     _, b_box, u_lo, u_hi = _parameter_boxes(qp, model, envelope, lag)
-    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad, lowest_descent_shift)
+    b_low = _lowest_bounds(qp, b_box, lowest_tilt_rad, lowest_descent_shift, lowest_climb_shift)
     # the slack must cover the worst soft-row excess of the mid-range input over the envelope
     u_mid = np.tile((u_lo + u_hi) / 2, qp.n_inputs // N_U)
     soft = np.array([kind in SOFT_KINDS for kind in qp.row_kinds])
@@ -240,7 +244,8 @@ def certify_solver(solver, qp: CondensedQP, model: PredictionModel, envelope: Op
     shrink = 1 - 8 * float(np.finfo(solver.dtype).eps)
     best = None
     for extra in np.geomspace(1e-3, 1e2, 61):
-        cert = slater_certificate(qp, model, envelope, floor + extra, lowest_tilt_rad, lag, lowest_descent_shift)
+        cert = slater_certificate(qp, model, envelope, floor + extra, lowest_tilt_rad, lag, lowest_descent_shift,
+                                  lowest_climb_shift)
         if cert is None:
             continue
         dual_bound = solver.certify(cert.row_margin * shrink, cert.gap_bound / shrink)

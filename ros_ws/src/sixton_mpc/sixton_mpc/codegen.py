@@ -127,6 +127,8 @@ def _step_scalars(controller: MpcDesign) -> dict:
         "SMPC_TILT_PREVIEW": int(settings.tilt_preview), "SMPC_PLAN_STEPS": "SIXTON_MPC_PLAN_STEPS",
         "SMPC_LEAD_STEPS": controller.plan_steps - settings.horizon if settings.tilt_preview else 0,
         "SMPC_CLIMB_ACCEL_LIMIT": settings.acceleration_limits[3],
+        "SMPC_BRAKING_ACCEL_LIMIT": settings.braking_acceleration_limit_mps2,
+        "SMPC_BRAKING_BLEND_SPEED": settings.braking_blend_speed_mps,
         "SMPC_YAW_RATE_LIMIT": settings.yaw_reference_limits[0] if yaw_on else 0.0,
         "SMPC_YAW_ACCEL_LIMIT": settings.yaw_reference_limits[1] if yaw_on else 0.0,
         "SMPC_YAW_LEAD_RAD": settings.yaw_reference_lead_rad,

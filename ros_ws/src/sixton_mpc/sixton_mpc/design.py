@@ -34,6 +34,7 @@ from .formulation import (
     N_X,
     MpcConfigError,
     MpcSettings,
+    braking_climb_shift,
     condense,
     descent_bound_shift,
     lag_prediction,
@@ -280,9 +281,12 @@ class MpcDesign:
             # (its lowest: no deceleration left, the rows then ask no sink at the stage's height)
             descent_low = descent_bound_shift(self.envelope.state_box()[1][6] - settings.min_altitude_m,
                                               settings.descent_rate_gain, 1.0, 0.0)
+            # a braking limit below the climb's lowers the climb rows at the fastest sink
+            climb_low = braking_climb_shift(settings.acceleration_limits[3], settings.braking_acceleration_limit_mps2,
+                                            1.0, -1.0)
             self.certificate, self.dual_bound = certify_solver(
                 self._gpad, self.qp, self.model, self.envelope, lowest,
-                self.lag if settings.lag_compensation_steps else None, descent_low)
+                self.lag if settings.lag_compensation_steps else None, descent_low, climb_low)
             self.iteration_bound = self._gpad.iteration_bound
         else:   # OSQP: the test oracle's reference solver (test/python_law.py), no certificate
             self.certificate, self.dual_bound, self.iteration_bound = None, 0.0, 0

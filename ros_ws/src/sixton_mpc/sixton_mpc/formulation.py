@@ -85,6 +85,12 @@ class MpcSettings:
     # > 0: the downward vertical row h_dd(u) >= -this [m/s^2] in place of -acceleration_limits[3],
     # which then bounds the climb alone; 0: the vertical rows symmetric
     sink_acceleration_limit_mps2: float = 0.0
+    # > 0: while the vehicle sinks the climb rows allow this in place of acceleration_limits[3]
+    # [m/s^2], blended from it at h_dot = 0 to this at h_dot = -braking_blend_speed_mps: braking a
+    # sink may take a different share of the rotors' range than a climb from rest (braking with
+    # every rotor at its limit leaves no roll or pitch torque)
+    braking_acceleration_limit_mps2: float = 0.0
+    braking_blend_speed_mps: float = 0.5
     takeoff_altitude_m: float = 0.0   # > 0: below this h, level tilt references and the observer held
     takeoff_tilt_rate_radps: float = 1.0  # after lift-off the tilt references return at this rate [rad/s]
     # > 0: while landed the climb rows allow only this [m/s^2]: the rotors turn the vehicle to its
@@ -228,6 +234,12 @@ class MpcSettings:
              and (self.sink_acceleration_limit_mps2 == 0 or self.acceleration_limits[3] > 0),
              "sink_acceleration_limit_mps2", "must be >= 0 [m/s^2] and needs acceleration_limits[3] > 0 (the vertical "
              "rows); 0: the downward row at acceleration_limits[3]")
+        need(math.isfinite(self.braking_acceleration_limit_mps2) and self.braking_acceleration_limit_mps2 >= 0
+             and (self.braking_acceleration_limit_mps2 == 0 or self.acceleration_limits[3] > 0),
+             "braking_acceleration_limit_mps2", "must be >= 0 [m/s^2] and needs acceleration_limits[3] > 0 (the "
+             "climb rows); 0: the climb rows at acceleration_limits[3] while sinking too")
+        need(math.isfinite(self.braking_blend_speed_mps) and self.braking_blend_speed_mps > 0,
+             "braking_blend_speed_mps", "must be > 0 [m/s]")
         need(math.isfinite(self.takeoff_altitude_m) and self.takeoff_altitude_m >= 0, "takeoff_altitude_m",
              "must be >= 0 (0: no landed phase)")
         need(math.isfinite(self.takeoff_tilt_rate_radps) and self.takeoff_tilt_rate_radps > 0,
@@ -538,6 +550,11 @@ def _check_acceleration_limits(model: PredictionModel, settings: MpcSettings) ->
                 f"MPC setting 'acceleration_limits' [{row_axis}] = {row_limit:g} is at or above what the rotors can "
                 f"give the {channel_names[row_axis]} channel within their hard limits ({up:.3g} one way, "
                 f"{down:.3g} the other): its rows could never bind; 0 leaves them out")
+        if row_axis == 3 and settings.braking_acceleration_limit_mps2 >= up:
+            raise MpcConfigError(
+                f"MPC setting 'braking_acceleration_limit_mps2' = {settings.braking_acceleration_limit_mps2:g} is at "
+                f"or above the most the rotors can lift the vehicle within their hard limits ({up:.3g} m/s^2): "
+                "the climb rows could never bind while sinking; 0 keeps them at acceleration_limits[3]")
         if row_axis == 3 and settings.sink_acceleration_limit_mps2 >= down:
             raise MpcConfigError(
                 f"MPC setting 'sink_acceleration_limit_mps2' = {settings.sink_acceleration_limit_mps2:g} is at or "
@@ -689,6 +706,17 @@ def descent_bound_shift(height_m: float, gain_per_s: float, brake_accel_mps2: fl
         return 0.0
     f = height_m if floor_height_m is None else floor_height_m
     return min(0.0, math.sqrt(2 * brake_accel_mps2 * max(f, 0.0)) - gain_per_s * height_m)
+
+
+def braking_climb_shift(climb_limit_mps2: float, braking_limit_mps2: float, blend_speed_mps: float,
+                        climb_rate_mps: float) -> float:
+    """What the climb rows' b moves by while the vehicle sinks at -``climb_rate_mps`` [m/s]: from
+    0 at h_dot >= 0 to braking - climb limit [m/s^2] at h_dot <= -``blend_speed_mps``, linear in
+    between (braking_acceleration_limit_mps2; 0 with that setting 0)."""
+    if braking_limit_mps2 <= 0:
+        return 0.0
+    share = min(1.0, max(0.0, -climb_rate_mps / blend_speed_mps))
+    return share * (braking_limit_mps2 - climb_limit_mps2)
 
 
 def descent_brake_accel(share: float, cos_min: float, thrust_margin: float, cos_tilt: float,

@@ -61,6 +61,13 @@ MPC_ROWS = (
         "> 0: the downward vertical row h_dd >= -this, acceleration_limits[3] then the climb's alone [m/s^2]",
         (0.0, 100.0),
     ),
+    (
+        "braking_acceleration_limit_mps2",
+        "> 0: while sinking the climb rows allow this, blended in over braking_blend_speed_mps; 0: "
+        "acceleration_limits[3] [m/s^2]",
+        (0.0, 100.0),
+    ),
+    ("braking_blend_speed_mps", "the sink rate at which the braking limit holds in full [m/s]", (0.001, 100.0)),
     ("takeoff_altitude_m", "below this h: tilt references level, observer held; 0: no landed phase [m]", (0.0, 100.0)),
     ("takeoff_tilt_rate_radps", "after lift-off the tilt references return at this rate [rad/s]", (0.001, 100.0)),
     (

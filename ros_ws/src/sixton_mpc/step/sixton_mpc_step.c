@@ -248,6 +248,13 @@ static double descent_bound_shift(double height_m, double floor_height_m, double
     return shift < 0 ? shift : 0;
 }
 
+/* formulation.braking_climb_shift: the climb rows' b moved while sinking, blended in over the
+ * blend speed from 0 at h_dot = 0 to the braking limit less the climb's */
+static double braking_climb_shift(double climb_rate_mps) {
+    double share = min2(1.0, max2(0.0, -climb_rate_mps / SMPC_BRAKING_BLEND_SPEED));
+    return share * (SMPC_BRAKING_ACCEL_LIMIT - SMPC_CLIMB_ACCEL_LIMIT);
+}
+
 /* formulation.descent_brake_accel: the share of full thrust's upward deceleration at the tilt */
 static double descent_brake_accel(double cos_min, double cos_tilt) {
     double full_over_weight = (1 + SMPC_THRUST_MARGIN) * cos_tilt / cos_min;
@@ -526,6 +533,10 @@ int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x_in[N_X], con
     if (SMPC_TAKEOFF_CLIMB_ACCEL > 0 && x[6] < SMPC_TAKEOFF_ALTITUDE_M)
         for (k = 0; k < SMPC_N_CLIMB_ROWS; ++k)
             b[SMPC_CLIMB_ROWS[k]] += SMPC_TAKEOFF_CLIMB_ACCEL - SMPC_CLIMB_ACCEL_LIMIT;
+    if (SMPC_BRAKING_ACCEL_LIMIT > 0) {
+        double shift = braking_climb_shift(x_qp[7]);
+        for (k = 0; k < SMPC_N_CLIMB_ROWS; ++k) b[SMPC_CLIMB_ROWS[k]] += shift;
+    }
     if (SMPC_HAS_LIFT_LIMIT)
         for (k = 0; k < SMPC_N_TILT_ROWS; ++k) b[SMPC_TILT_ROWS[k]] += limits[SMPC_TILT_AXIS[k]] - SMPC_MAX_TILT_RAD;
     if (SMPC_DESCENT_BRAKE_SHARE > 0) { /* the braking curve at the height the QP starts from */

@@ -24,6 +24,7 @@ from sixton_mpc.formulation import (
     N_X,
     CondensedQP,
     body_rates,
+    braking_climb_shift,
     braking_cos_min,
     descent_bound_shift,
     descent_brake_accel,
@@ -311,6 +312,9 @@ class PythonMpcLaw(MpcDesign):
         b = self.qp.bounds(x_qp, d, known[3], angle_drift)
         if self.settings.takeoff_climb_accel_mps2 > 0 and x[6] < self.settings.takeoff_altitude_m:
             b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]
+        s = self.settings
+        b[self.qp.climb_rows] += braking_climb_shift(s.acceleration_limits[3], s.braking_acceleration_limit_mps2,
+                                                     s.braking_blend_speed_mps, x_qp[7])
         if self._cos_min is not None:
             b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
         if self.settings.descent_brake_share > 0:
