@@ -9,9 +9,11 @@ the PID flies them once, as the bar.
 
 The rule, fixed before any run: the candidate with the lowest median altitude IAE whose success
 count is at least the flight profile's, and whose median roll, pitch and yaw IAE are each within
-2 % of the flight profile's. The chosen one is then judged on the campaign's held-out seed
-(scripts/bench_campaign.py --only campaigns --campaigns maneuvers) and on the paper's targets
-(scripts/bench_flight.py), never here.
+2 % of the flight profile's. The chosen one is then judged on the paper's targets
+(scripts/bench_flight.py's, flown here in process): a miss beyond its known gap rejects it and the
+rule's next candidate is judged, down to base (the profile as shipped, which holds them). What
+is adopted is judged on the campaign's held-out seed (scripts/bench_campaign.py --only campaigns
+--campaigns maneuvers), never here.
 
   scripts/bench_altitude.py                 # 100 runs per candidate (--count), every candidate
   scripts/bench_altitude.py --count 50 --only base,h2
@@ -93,9 +95,11 @@ def fly(name: str, block: dict, controller: str, count: int, workers: int) -> di
 
     out = OUT / "altitude" / name
     table = out / "runs" / "results.parquet"
+    key_file = out / "law.txt"
     before = (out / f"maneuvers_{name}.yaml").read_text() if (out / f"maneuvers_{name}.yaml").is_file() else None
     path = candidate_file(name, block, [controller], count, OUT / "altitude" / ".next")
-    if before == path.read_text() and table.is_file():
+    law = law_key()
+    if before == path.read_text() and table.is_file() and key_file.is_file() and key_file.read_text() == law:
         print(f"  [{name}] flown before with this file: {table}", flush=True)   # the same runs: kept
     else:
         if out.exists():
@@ -104,11 +108,24 @@ def fly(name: str, block: dict, controller: str, count: int, workers: int) -> di
         path = Path(shutil.move(str(path), out / path.name))
         table = campaigns.run_campaign(path, out / "runs", workers=workers, count=count,
                                        progress=lambda line: print(f"  [{name}] {line}", flush=True))
+        key_file.write_text(law)
     t = pq.read_table(table).to_pydict()
     errors = [e for e in t.get("error", []) if e]
     if t["run_index"] and len(errors) == len(t["run_index"]):   # a law that cannot be built: no figures
         raise SystemExit(f"bench_altitude: candidate {name}: every run raised, e.g. {errors[0]}")
     return campaigns.maneuver_figures(t, list(range(len(t["run_index"]))))
+
+
+def law_key() -> str:
+    """What a candidate's runs were flown with beyond its file: the flight profile as shipped and
+    the law's sources (their tree and any change not committed); runs kept only if it matches."""
+    import subprocess
+
+    def git(*args):
+        return subprocess.run(["git", "-C", str(REPO), *args], capture_output=True, text=True).stdout
+
+    return "\n".join([repr(FLIGHT_SETTINGS), git("rev-parse", "HEAD:ros_ws/src"),
+                      git("diff", "HEAD", "--", "ros_ws/src")])
 
 
 def base_settings() -> dict:
@@ -123,16 +140,46 @@ def add_study(studies: list[dict], study: dict) -> list[dict]:
     return [*kept, study]
 
 
-def choose(figures: dict) -> str:
-    """The rule of the module's docstring over {candidate: maneuver_figures}."""
+def ranked(figures: dict) -> list[str]:
+    """The candidates the rule admits, best first (base among them)."""
     base = figures["base"]
 
     def fits(f):
         return f["successes"] >= base["successes"] and all(
             f["median_iae"][ch] <= (1 + TRACKING_TOLERANCE) * base["median_iae"][ch] for ch in ("roll", "pitch", "yaw"))
 
-    eligible = [n for n, f in figures.items() if n != "pid" and fits(f)]
-    return min(eligible, key=lambda n: figures[n]["median_iae"]["altitude"])
+    return sorted((n for n, f in figures.items() if n != "pid" and fits(f)),
+                  key=lambda n: figures[n]["median_iae"]["altitude"])
+
+
+def adopt(order: list[str], judge) -> tuple[str, dict]:
+    """The rule's candidates ``order`` judged in turn by ``judge(name)`` (the targets it misses)
+    down to the first that misses none, base (the profile as shipped) ending the search:
+    (adopted, {judged name: misses})."""
+    judged = {}
+    for name in order:
+        if name == "base":
+            return "base", judged
+        judged[name] = judge(name)
+        if not judged[name]:
+            return name, judged
+    return "base", judged
+
+
+def paper_target_misses(block: dict) -> list[str]:
+    """The paper targets (scripts/bench_flight.py's) the flight profile with ``block`` misses
+    beyond their known gaps, as text; empty when they hold."""
+    import bench_flight
+
+    misses = []
+    for case in bench_flight.PAPER_CASES:
+        flight = bench_flight.fly(case, "mpc", {"profile": "flight", **block})
+        pid = bench_flight.fly(case, "pid")
+        paper = bench_flight.fly(case, "mpc", {"profile": "paper"})
+        for m in bench_flight.target_misses(case, flight, pid, paper):
+            if not (m["known_gap"] and m["value"] <= m["known_gap"] * m["bound"]):
+                misses.append(f"{case} {m['channel']} {m['metric']} {m['value']:.3f} > {m['against']} {m['bound']:.3f}")
+    return misses
 
 
 def row(name: str, f: dict) -> str:
@@ -160,16 +207,27 @@ def main() -> int:
     figures = {"pid": fly("pid", {}, "pid", args.count, args.workers)}
     for n in names:
         figures[n] = fly(n, CANDIDATES[n], "mpc", args.count, args.workers)
-    chosen = choose(figures)
+    order = ranked(figures)
+    chosen = order[0]
+
+    def judge(name):
+        print(f"  [{name}] the paper targets ...", flush=True)
+        return paper_target_misses(CANDIDATES[name])
+
+    adopted, judged = adopt(order, judge)
     seed = campaigns.load("maneuvers").seed
     print(f"\nmaneuvers seed {seed}, runs 0..{args.count - 1}: median IAE against the set-points "
           "[rad s, m s]; failures: ground, tilt, not settled")
     print(f"{'candidate':12s} {'success':9s} {'roll':>7s} {'pitch':>7s} {'yaw':>7s} {'alt':>7s}   gnd tlt set")
     for n, f in figures.items():
-        print(row(n, f) + ("   <- chosen" if n == chosen else ""))
+        print(row(n, f) + ("   <- the rule's choice" if n == chosen else "")
+              + ("   <- adopted" if n == adopted and n != "base" else ""))
+    for name, misses in judged.items():
+        print(f"paper targets with {name}: " + ("hold" if not misses else "missed: " + "; ".join(misses)))
+    print(f"adopted: {adopted}" + (" (the profile as shipped stays)" if adopted == "base" else ""))
     study = {"base_settings": base_settings(),
              "candidates": {n: CANDIDATES.get(n, {"controller": "pid"}) for n in figures},
-             "figures": figures, "chosen": chosen}
+             "figures": figures, "chosen": chosen, "paper_target_misses": judged, "adopted": adopted}
     path = OUT / "altitude.json"
     earlier = json.loads(path.read_text()) if path.is_file() else {}
     payload = {"campaign": "maneuvers", "seed": seed, "count": args.count,

@@ -1,4 +1,5 @@
-"""scripts/bench_altitude.py's rule (issue #32): the candidate it chooses on the training seed."""
+"""scripts/bench_altitude.py's rule (issue #32): the candidate it chooses on the training seed,
+and what it adopts once the paper's targets have judged it."""
 import sys
 from pathlib import Path
 
@@ -20,9 +21,28 @@ def test_the_rule_takes_the_lowest_altitude_error_among_the_candidates_that_give
                "yaw_worse": _figures(99, yaw=4.0 * 1.03, altitude=10.6),
                "roll_within_2pct": _figures(99, roll=1.019, altitude=11.5),
                "higher": _figures(100, altitude=12.5)}
-    assert bench_altitude.choose(figures) == "roll_within_2pct"
+    assert bench_altitude.ranked(figures) == ["roll_within_2pct", "base", "higher"]
     del figures["roll_within_2pct"]
-    assert bench_altitude.choose(figures) == "base"
+    assert bench_altitude.ranked(figures) == ["base", "higher"]
+
+
+def test_a_choice_that_misses_a_paper_target_is_not_adopted():
+    import bench_altitude
+
+    misses = {"best": ["nominal roll overshoot_pct 7.8 > target 5.0"], "next": [], "third": []}
+    assert bench_altitude.adopt(["best", "next", "base", "third"], misses.get) == ("next", {"best": misses["best"],
+                                                                                             "next": []})
+    assert bench_altitude.adopt(["best", "base", "next"], misses.get) == ("base", {"best": misses["best"]})
+    assert bench_altitude.adopt(["base", "best"], misses.get) == ("base", {})
+
+
+def test_the_paper_targets_judge_the_profile_and_a_faster_climb():
+    """As shipped the flight profile misses no paper target beyond its known gaps; a 5 m/s^2 climb
+    row (study 3's choice on the training seed) misses some: what the judgement is there for."""
+    import bench_altitude
+
+    assert bench_altitude.paper_target_misses({}) == []
+    assert bench_altitude.paper_target_misses(bench_altitude.CANDIDATES["climb5_brake3.5"])
 
 
 def test_every_candidate_is_a_valid_mpc_block():

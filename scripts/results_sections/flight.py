@@ -256,10 +256,19 @@ def altitude_section(alt) -> list[str]:
             words = "the PID" if name == "pid" else (", ".join(f"`{k}` {v}" for k, v in change.items()) or "base")
             iae = [_num(f["median_iae"][ch], "{:.3f}") for ch in CHANNELS]
             fails = " / ".join(str(f["failures"][k]) for k in ("ground_contact", "tilt_limit_exceeded", "not_settled"))
-            mark = " (chosen)" if name == study["chosen"] else ""
+            adopted = study.get("adopted", study["chosen"])    # studies 1-2: the choice held the targets
+            marks = [word for word, n in (("chosen", study["chosen"]), ("adopted", adopted)) if n == name != "base"]
+            mark = f" ({', '.join(marks)})" if marks else ""
             lines.append(f"| {name}{mark} | {words} | {f['successes']}/{f['flown_runs']} | " + " | ".join(iae)
                          + f" | {fails} |")
         lines.append("")
+        for name, misses in study.get("paper_target_misses", {}).items():
+            verdict = "held" if not misses else "missed " + "; ".join(misses)
+            lines.append(f"- {name} on the paper's targets (scripts/bench_flight.py): {verdict}")
+        if study.get("adopted") == "base":
+            lines.append("- adopted: none; the flight profile as shipped stays")
+        if study.get("paper_target_misses") or study.get("adopted") == "base":
+            lines.append("")
     return lines
 
 
