@@ -28,11 +28,12 @@ FLIGHTS = ([(f"{name}_{c}", {}) for name in PAPER for c in ("mpc", "pid")]
               ("envelope_tilt_mpc", {}), ("nominal_mpc", {"profile": "paper"})])
 
 
-def fingerprint(data) -> str:
+def fingerprint(data, without: tuple[str, ...] = ()) -> str:
+    """SHA-256 over every series' times and columns (by name), the columns ``without`` left out."""
     digest = hashlib.sha256()
     for series in (data.state, data.reference, data.command):
         digest.update(np.ascontiguousarray(series.t, dtype=float).tobytes())
-        for key in sorted(series.values):
+        for key in sorted(set(series.values) - set(without)):
             digest.update(key.encode())
             digest.update(np.ascontiguousarray(series.values[key], dtype=float).tobytes())
     return digest.hexdigest()
@@ -41,13 +42,15 @@ def fingerprint(data) -> str:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--only", nargs="+", help="these scenario names only")
+    parser.add_argument("--without", nargs="+", default=[],
+                        help="columns left out (new ones, to compare with a fingerprint from before them)")
     args = parser.parse_args()
     for name, overrides in FLIGHTS:
         if args.only and name not in args.only:
             continue
         data = inprocess.fly(scenarios.load(name), law_overrides=overrides or None)
         label = name + "".join(f" {k}={v}" for k, v in overrides.items())
-        print(f"{fingerprint(data)}  {label}", flush=True)
+        print(f"{fingerprint(data, tuple(args.without))}  {label}", flush=True)
     return 0
 
 

@@ -16,7 +16,7 @@ from sixton_orchestration import scenario as scenarios
 from testenv import REPO
 
 SCENARIOS = scenarios.available()
-PAPER = [s for s in SCENARIOS if not s.startswith(("aggressive", "envelope", "yaw_seam"))]
+PAPER = [s for s in SCENARIOS if not s.startswith(("aggressive", "envelope", "yaw_seam", "horizontal"))]
 STRESS_MPC = [s for s in SCENARIOS if s.startswith("envelope") and s.endswith("_mpc")]
 RESULTS = REPO / "runs" / "test_scenarios"
 
@@ -96,6 +96,7 @@ def test_rrd_of_a_run_holds_the_expected_entities(flown):
     assert all(rows[f"/mv/mv{i}"] >= 3000 for i in range(1, 7))
     assert rows["/solver/iterations"] >= 3000 and rows["/solver/solve_time_ms"] >= 3000
     assert rows["/world/vehicle"] >= 700  # 25 Hz pose
+    assert all(rows[f"/wind/wind_{axis}"] >= 3000 for axis in ("east", "north", "up"))
     for part in ("body", "arms", "rotors"):
         assert rows[f"/world/vehicle/{part}"] == 1
 
@@ -130,6 +131,10 @@ def test_rrd_channels_hold_the_bags_values_and_the_file_its_blueprint(flown):
         assert len(shown) >= 3000 and set(shown) <= set(bag)
         wrong = [t for t, v in shown.items() if v != pytest.approx(getattr(bag[t], channel), abs=1e-12)]
         assert wrong == [], f"{channel}: {len(wrong)} values differ from the bag, first at {wrong[:3]} ms"
+    for name, axis in (("east", "x"), ("north", "y"), ("up", "z")):
+        shown = _rrd_scalars(reader, f"/wind/wind_{name}")
+        assert len(shown) >= 3000 and set(shown) <= set(bag)
+        assert all(v == getattr(bag[t].wind_velocity, axis) for t, v in shown.items()), name
     blueprint = reader.blueprints()
     assert len(blueprint) == 1
     views = set()
@@ -143,7 +148,8 @@ def test_rrd_channels_hold_the_bags_values_and_the_file_its_blueprint(flown):
                      ("TimeSeries", "/states/yaw", "yaw [rad]"), ("TimeSeries", "/states/altitude", "altitude [m]"),
                      ("TimeSeries", "/mv", "MV [(RPS)^2] and hard limits"),
                      ("TimeSeries", "/solver/iterations", "solver iterations"),
-                     ("TimeSeries", "/solver/solve_time_ms", "solve time [ms]"), ("3D", "/world", "vehicle")}
+                     ("TimeSeries", "/solver/solve_time_ms", "solve time [ms]"),
+                     ("TimeSeries", "/wind", "wind, world ENU [m/s]"), ("3D", "/world", "vehicle")}
 
 
 def test_report_holds_figures_and_metrics(flown):

@@ -74,6 +74,10 @@ def build_simulator(scenario: Scenario, vehicle):
     from sixton_sim.simulator import Disturbances, Profile, SixtonSimulator
 
     disturbances = Disturbances(wind_up_mps=Profile.from_points(scenario.wind_up, "wind_up"),
+                                wind_east_mps=Profile.from_points(scenario.wind_east, "wind_east"),
+                                wind_north_mps=Profile.from_points(scenario.wind_north, "wind_north"),
+                                turbulence_wind20_mps=scenario.turbulence_wind20_mps,
+                                turbulence_seed=scenario.turbulence_seed,
                                 battery_voltage_v=Profile.from_points(scenario.battery, "battery"),
                                 altitude_noise_m=scenario.altitude_noise_m,
                                 attitude_noise_rad=scenario.attitude_noise_rad, seed=scenario.noise_seed)
@@ -226,7 +230,7 @@ class _Recorder:
     """Preallocated columns of one flight, turned into a RunData at the end."""
 
     STATE = ("roll", "pitch", "yaw", "altitude", "roll_rate", "pitch_rate", "yaw_rate", "climb_rate",
-             "battery_voltage", "wind_up", "on_ground")
+             "battery_voltage", "wind_east", "wind_north", "wind_up", "on_ground")
     # ControllerStatus's field names, as a bag's columns (run_data.py): polish_steps holds
     # ControlResult.exact_finish_steps (the recorded name is kept)
     STATUS = ("iterations", "polish_steps", "solve_time", "solver_status", "cost", "constraint_violation",
@@ -251,7 +255,7 @@ class _Recorder:
         for name, value in zip(self.STATE[:8], (x[0], x[2], x[4], x[6], x[1], x[3], x[5], x[7]), strict=True):
             self.state[name][k] = value
         self.state["battery_voltage"][k] = m.battery_voltage_v
-        self.state["wind_up"][k] = m.wind_mps[2]
+        self.state["wind_east"][k], self.state["wind_north"][k], self.state["wind_up"][k] = m.wind_mps
         self.state["on_ground"][k] = m.on_ground
         self.position[k] = m.position_m
         w, xq, yq, zq = m.orientation_wxyz

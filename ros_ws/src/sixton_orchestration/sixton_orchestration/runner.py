@@ -154,13 +154,16 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     params.mkdir(parents=True, exist_ok=True)
     lockstep = scenario.mode == "lockstep"
     names = controller_node_names(scenario, standby)
-    flat = [v for point in scenario.wind_up for v in point]
-    battery = [v for point in scenario.battery for v in point]
+    def flat(points):
+        return [v for point in points for v in point]
+
     from sixton_sim.settings import SIM_PARAMETERS
 
     sim_values = _checked({
-        "mode": scenario.mode, "duration_s": scenario.duration_s, "wind_up_profile": flat,
-        "battery_profile": battery, "altitude_noise_m": scenario.altitude_noise_m,
+        "mode": scenario.mode, "duration_s": scenario.duration_s, "wind_up_profile": flat(scenario.wind_up),
+        "wind_east_profile": flat(scenario.wind_east), "wind_north_profile": flat(scenario.wind_north),
+        "turbulence_wind20_mps": scenario.turbulence_wind20_mps, "turbulence_seed": scenario.turbulence_seed,
+        "battery_profile": flat(scenario.battery), "altitude_noise_m": scenario.altitude_noise_m,
         "attitude_noise_rad": scenario.attitude_noise_rad, "noise_seed": scenario.noise_seed,
         "command_delay_steps": scenario.command_delay_steps,
         # recorder, shaper and the controllers: nobody misses the start

@@ -9,6 +9,9 @@
       - {time_s: 0.0, roll: 0.2618, pitch: -0.2618, yaw: 0.7854, altitude: 5.0}
     disturbances:
       wind_up: [[0, 0], [10, 0], [20, 5]]     # [t [s], upward wind [m/s]] points
+      wind_east: [[0, 0], [5, 0], [5.5, 5]]   # [t [s], wind towards east [m/s]] points (and wind_north)
+      turbulence_wind20_mps: 0.0               # Dryden turbulence for this wind at 20 ft [m/s]; 0: none
+      turbulence_seed: 0
       battery: [[0, 14.0]]                     # [t [s], voltage [V]] points
       altitude_noise_m: 0.0
       attitude_noise_rad: 0.0
@@ -33,8 +36,8 @@ SCENARIO_DIR = Path(get_package_share_directory("sixton_orchestration")) / "scen
 TOP_KEYS = {"name", "description", "controller", "mode", "duration_s", "setpoints", "disturbances", "shaper",
             "mpc", "pid"}
 SETPOINT_KEYS = {"time_s", "roll", "pitch", "yaw", "altitude"}
-DISTURBANCE_KEYS = {"wind_up", "battery", "altitude_noise_m", "attitude_noise_rad", "noise_seed",
-                    "command_delay_steps"}
+DISTURBANCE_KEYS = {"wind_up", "wind_east", "wind_north", "turbulence_wind20_mps", "turbulence_seed", "battery",
+                    "altitude_noise_m", "attitude_noise_rad", "noise_seed", "command_delay_steps"}
 def _sim_default_points(name: str) -> list[list[float]]:
     """A simulator profile parameter's default (flat [t0, v0, t1, v1, ...]) as [time_s, value] points."""
     from sixton_sim.settings import SIM_PARAMETERS
@@ -153,6 +156,13 @@ def _mapping(value, where: str, allowed: set[str]) -> dict:
     return value
 
 
+def _seed(disturbances: dict, key: str) -> int:
+    seed = disturbances.get(key, 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ScenarioError(f"disturbances.{key}: expected an int >= 0, got {seed!r}")
+    return seed
+
+
 def _profile(value, where: str) -> list[list[float]]:
     if not isinstance(value, list) or not value:
         raise ScenarioError(f"{where}: expected a list of [time_s, value] points")
@@ -176,6 +186,10 @@ class Scenario:
     setpoints: list[dict]
     # the simulator's own defaults (sixton_sim/settings.py), as [time_s, value] points
     wind_up: list[list[float]] = field(default_factory=lambda: _sim_default_points("wind_up_profile"))
+    wind_east: list[list[float]] = field(default_factory=lambda: _sim_default_points("wind_east_profile"))
+    wind_north: list[list[float]] = field(default_factory=lambda: _sim_default_points("wind_north_profile"))
+    turbulence_wind20_mps: float = 0.0
+    turbulence_seed: int = 0
     battery: list[list[float]] = field(default_factory=lambda: _sim_default_points("battery_profile"))
     altitude_noise_m: float = 0.0
     attitude_noise_rad: float = 0.0
@@ -248,9 +262,7 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         check_controller_block(controller, data[controller], controller)
     if shaper:
         check_shaper_block(shaper)
-    seed = dist.get("noise_seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise ScenarioError(f"disturbances.noise_seed: expected an int >= 0, got {seed!r}")
+    seed, turbulence_seed = (_seed(dist, key) for key in ("noise_seed", "turbulence_seed"))
     delay = dist.get("command_delay_steps", 0)
     if isinstance(delay, bool) or not isinstance(delay, int) or not 0 <= delay <= 1000:
         raise ScenarioError(f"disturbances.command_delay_steps: expected an int in 0..1000, got {delay!r}")
@@ -262,8 +274,11 @@ def parse(data, name: str, source: Path | None = None) -> Scenario:
         controller=controller,
         mode=_choice(data.get("mode", "lockstep"), "mode", ("lockstep", "realtime")),
         duration_s=_sim_number(data["duration_s"], "duration_s", "duration_s", 0.01), setpoints=parsed_sp,
-        wind_up=_profile(dist["wind_up"], "disturbances.wind_up") if "wind_up" in dist else
-        _sim_default_points("wind_up_profile"),
+        **{key: _profile(dist[key], f"disturbances.{key}") if key in dist else _sim_default_points(f"{key}_profile")
+           for key in ("wind_up", "wind_east", "wind_north")},
+        turbulence_wind20_mps=_sim_number(dist.get("turbulence_wind20_mps", 0.0), "disturbances.turbulence_wind20_mps",
+                                          "turbulence_wind20_mps"),
+        turbulence_seed=turbulence_seed,
         battery=_profile(dist["battery"], "disturbances.battery") if "battery" in dist else
         _sim_default_points("battery_profile"),
         altitude_noise_m=_sim_number(dist.get("altitude_noise_m", 0.0), "disturbances.altitude_noise_m",

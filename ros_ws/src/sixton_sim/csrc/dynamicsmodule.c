@@ -20,10 +20,10 @@ static int get_doubles(PyObject *obj, Py_buffer *view, Py_ssize_t count, int wri
 }
 
 PyDoc_STRVAR(rk4_doc,
-             "rk4_substeps(x, params, substeps, h, speed_cmd_rps, wind_up_mps, on_ground) -> on_ground\n\n"
+             "rk4_substeps(x, params, substeps, h, speed_cmd_rps, wind_mps, on_ground) -> on_ground\n\n"
              "x: float64[19], advanced in place; params: float64[33] (sixton_params field order);\n"
-             "speed_cmd_rps: float64[substeps * 6]; wind_up_mps: float64[substeps * 3] (start, middle,\n"
-             "end of each substep); h [s]. Returns whether the vehicle is on the ground.");
+             "speed_cmd_rps: float64[substeps * 6]; wind_mps: float64[substeps * 9] (east, north, up [m/s]\n"
+             "at the start, middle and end of each substep); h [s]. Returns whether the vehicle is on the ground.");
 
 static PyObject *rk4_substeps(PyObject *self, PyObject *args) {
     PyObject *x_obj, *p_obj, *cmd_obj, *wind_obj;
@@ -40,7 +40,7 @@ static PyObject *rk4_substeps(PyObject *self, PyObject *args) {
     if (get_doubles(x_obj, &x, SIXTON_N_STATE, 1, "x") < 0) return NULL;
     if (get_doubles(p_obj, &p, SIXTON_N_PARAMS, 0, "params") < 0) goto release_x;
     if (get_doubles(cmd_obj, &cmd, (Py_ssize_t)substeps * SIXTON_N_ROTORS, 0, "speed_cmd_rps") < 0) goto release_p;
-    if (get_doubles(wind_obj, &wind, (Py_ssize_t)substeps * 3, 0, "wind_up_mps") < 0) goto release_cmd;
+    if (get_doubles(wind_obj, &wind, (Py_ssize_t)substeps * 9, 0, "wind_mps") < 0) goto release_cmd;
     sixton_rk4_substeps((const sixton_params *)p.buf, (double *)x.buf, substeps, h, (const double *)cmd.buf,
                         (const double *)wind.buf, &on_ground);
     PyBuffer_Release(&wind);

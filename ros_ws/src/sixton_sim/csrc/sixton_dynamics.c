@@ -4,7 +4,7 @@
 
 #include <math.h>
 
-void sixton_derivative(const sixton_params *p, const double *x, const double *speed_cmd_rps, double wind_up_mps,
+void sixton_derivative(const sixton_params *p, const double *x, const double *speed_cmd_rps, const double *wind_mps,
                        double *dx) {
     const double vx = x[3], vy = x[4], vz = x[5];
     const double qw = x[6], qx = x[7], qy = x[8], qz = x[9];
@@ -26,7 +26,7 @@ void sixton_derivative(const sixton_params *p, const double *x, const double *sp
     bx = 2 * (qx * qz + qw * qy);
     by = 2 * (qy * qz - qw * qx);
     bz = 1 - 2 * (qx * qx + qy * qy);
-    rx = vx, ry = vy, rz = vz - wind_up_mps; /* air-relative velocity: the wind is vertical */
+    rx = vx - wind_mps[0], ry = vy - wind_mps[1], rz = vz - wind_mps[2]; /* air-relative velocity */
     m = p->mass_kg;
     dx[0] = vx, dx[1] = vy, dx[2] = vz;
     dx[3] = (bx * thrust - p->drag_coeff[0] * rx * fabs(rx)) / m;
@@ -64,20 +64,20 @@ static void ground_contact(const sixton_params *p, double *x, int *on_ground) {
 }
 
 void sixton_rk4_substeps(const sixton_params *p, double *x, int substeps, double h, const double *speed_cmd_rps,
-                         const double *wind_up_mps, int *on_ground) {
+                         const double *wind_mps, int *on_ground) {
     double k1[SIXTON_N_STATE], k2[SIXTON_N_STATE], k3[SIXTON_N_STATE], k4[SIXTON_N_STATE], tmp[SIXTON_N_STATE];
     int j, i;
     for (j = 0; j < substeps; ++j) {
         const double *cmd = speed_cmd_rps + SIXTON_N_ROTORS * j;
-        const double *wind = wind_up_mps + 3 * j;
+        const double *wind = wind_mps + 9 * j;
         double norm;
-        sixton_derivative(p, x, cmd, wind[0], k1);
+        sixton_derivative(p, x, cmd, wind, k1);
         for (i = 0; i < SIXTON_N_STATE; ++i) tmp[i] = x[i] + h / 2 * k1[i];
-        sixton_derivative(p, tmp, cmd, wind[1], k2);
+        sixton_derivative(p, tmp, cmd, wind + 3, k2);
         for (i = 0; i < SIXTON_N_STATE; ++i) tmp[i] = x[i] + h / 2 * k2[i];
-        sixton_derivative(p, tmp, cmd, wind[1], k3);
+        sixton_derivative(p, tmp, cmd, wind + 3, k3);
         for (i = 0; i < SIXTON_N_STATE; ++i) tmp[i] = x[i] + h * k3[i];
-        sixton_derivative(p, tmp, cmd, wind[2], k4);
+        sixton_derivative(p, tmp, cmd, wind + 6, k4);
         for (i = 0; i < SIXTON_N_STATE; ++i) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
         norm = sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]);
         for (i = 6; i < 10; ++i) x[i] /= norm;

@@ -22,14 +22,15 @@ typedef struct {
 
 #define SIXTON_N_PARAMS 33 /* doubles in a sixton_params, in field order */
 
-/* dx/dt for commanded rotor speeds [RPS] and vertical wind [m/s, up]. */
-void sixton_derivative(const sixton_params *p, const double *x, const double *speed_cmd_rps, double wind_up_mps,
+/* dx/dt for commanded rotor speeds [RPS] and the wind wind_mps[3] [m/s, world ENU]. */
+void sixton_derivative(const sixton_params *p, const double *x, const double *speed_cmd_rps, const double *wind_mps,
                        double *dx);
 
 /* `substeps` RK4 substeps of h [s] from x (in place). Substep j holds speed_cmd_rps[6 j .. 6 j + 5]
- * and meets the wind wind_up_mps[3 j + {0, 1, 2}] at its start, middle and end. Ground contact as
+ * and meets the wind [m/s, world ENU] wind_mps[9 j + {0, 1, 2}], [9 j + {3, 4, 5}] and
+ * [9 j + {6, 7, 8}] at its start, middle and end. Ground contact as
  * SixtonSimulator._ground_contact; *on_ground is updated. */
 void sixton_rk4_substeps(const sixton_params *p, double *x, int substeps, double h, const double *speed_cmd_rps,
-                         const double *wind_up_mps, int *on_ground);
+                         const double *wind_mps, int *on_ground);
 
 #endif

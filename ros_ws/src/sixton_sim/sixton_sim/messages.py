@@ -23,7 +23,7 @@ def fill_vehicle_state(msg, m, sequence: int, command_source: str, command_seque
     msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z = (float(v) for v in w)
     msg.rotor_speed_rpm = m.rotor_speed_rpm.tolist()
     msg.battery_voltage = m.battery_voltage_v
-    msg.wind_velocity.z = float(m.wind_mps[2])
+    msg.wind_velocity.x, msg.wind_velocity.y, msg.wind_velocity.z = (float(v) for v in m.wind_mps)
     msg.on_ground = m.on_ground
     msg.command_source, msg.command_sequence = command_source, command_sequence
     msg.command_mv = [float(v) for v in command_mv]

@@ -16,6 +16,11 @@ SIM_PARAMETERS = (
     Param("period_s", CONTROL_PERIOD_S, "control/state period [s]", (1e-4, 1.0)),
     Param("substep_s", 0.001, "RK4 substep [s]", (1e-5, 1.0)),
     Param("wind_up_profile", [0.0, 0.0], "vertical wind, flat [t0 [s], v0 [m/s, up], t1, v1, ...]"),
+    Param("wind_east_profile", [0.0, 0.0], "mean wind towards east, flat [t0 [s], v0 [m/s], t1, v1, ...]"),
+    Param("wind_north_profile", [0.0, 0.0], "mean wind towards north, flat [t0 [s], v0 [m/s], t1, v1, ...]"),
+    Param("turbulence_wind20_mps", 0.0, "Dryden turbulence (MIL-F-8785C) for this wind speed at 20 ft; 0: none "
+          "[m/s]", (0.0, 30.0)),
+    Param("turbulence_seed", 0, "seed of the turbulence [-]", (0, 2**31 - 1)),
     Param("battery_profile", [0.0, 14.0], "battery voltage, flat [t0 [s], V0 [V], t1, V1, ...]"),
     Param("altitude_noise_m", 0.0, "std of h noise [m]", (0.0, 10.0)),
     Param("attitude_noise_rad", 0.0, "std of angle noise [rad]", (0.0, 1.0)),

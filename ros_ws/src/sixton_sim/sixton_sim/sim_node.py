@@ -105,6 +105,9 @@ class SimNode(Node):
         params = VehicleParams.from_yaml(path).perturbed(**{k: gp(k).value for k in PERTURBATIONS})
         disturbances = Disturbances(
             wind_up_mps=Profile.from_points(list(gp("wind_up_profile").value), "wind_up_profile"),
+            wind_east_mps=Profile.from_points(list(gp("wind_east_profile").value), "wind_east_profile"),
+            wind_north_mps=Profile.from_points(list(gp("wind_north_profile").value), "wind_north_profile"),
+            turbulence_wind20_mps=gp("turbulence_wind20_mps").value, turbulence_seed=gp("turbulence_seed").value,
             battery_voltage_v=Profile.from_points(list(gp("battery_profile").value), "battery_profile"),
             altitude_noise_m=gp("altitude_noise_m").value, attitude_noise_rad=gp("attitude_noise_rad").value,
             seed=gp("noise_seed").value)

@@ -25,6 +25,7 @@ from sixton_core.vehicle import (
 )
 
 from . import _dynamics
+from .turbulence import DrydenTurbulence
 
 
 class ProfileError(ValueError):
@@ -65,9 +66,14 @@ class Profile:
 
 @dataclass(frozen=True)
 class Disturbances:
-    """Unmodelled inputs: vertical wind [m/s, up positive], battery voltage [V], sensor noise."""
+    """Unmodelled inputs: the mean wind per axis [m/s, world ENU], Dryden turbulence over it
+    (turbulence.py), battery voltage [V], sensor noise."""
 
     wind_up_mps: Profile = field(default_factory=lambda: Profile.constant(0.0))
+    wind_east_mps: Profile = field(default_factory=lambda: Profile.constant(0.0))
+    wind_north_mps: Profile = field(default_factory=lambda: Profile.constant(0.0))
+    turbulence_wind20_mps: float = 0.0   # Dryden intensity: the wind speed at 20 ft [m/s]; 0: none
+    turbulence_seed: int = 0
     battery_voltage_v: Profile = field(default_factory=lambda: Profile.constant(14.0))
     attitude_noise_rad: float = 0.0      # std of the noise on roll, pitch, yaw
     rate_noise_radps: float = 0.0        # std of the noise on their rates
@@ -126,6 +132,8 @@ class SixtonSimulator:
         self.time_s = 0.0
         self.steps = 0
         self._rng = np.random.default_rng(self.disturbances.seed)
+        self._turbulence = DrydenTurbulence(self.disturbances.turbulence_wind20_mps, self.disturbances.turbulence_seed)
+        self._gust = np.zeros(3)   # the turbulence of this period [m/s, ENU], held over its substeps
         self._noise_step, self._noise = -1, np.zeros(8)   # the draw of step _noise_step
         self.x = np.zeros(19)
         self.x[QUAT] = quat_from_euler(0.0, 0.0, initial_yaw_rad)
@@ -133,6 +141,7 @@ class SixtonSimulator:
         self.x[ROTORS] = params.speed_min_rps
         self.on_ground = True
         self.mv_min, self.mv_max = params.mv_limits()
+        self._gust = self._turbulence.gust(self.x[2] + params.altitude_offset_m, self.mean_wind_mps(0.0))
         self._dynamics_params = params.dynamics_vector()
         # transport delay between controller and ESCs: a command acts command_delay_steps periods
         # after it is given; until then the motors idle at their lower limit (rest on the ground)
@@ -171,12 +180,31 @@ class SixtonSimulator:
         speed = np.sqrt(self.params.battery_gain(voltage_v) * mv)
         return np.clip(speed, self.params.speed_min_rps, self.params.speed_max_rps)
 
+    def mean_wind_mps(self, t) -> np.ndarray:
+        """The profiles' wind [m/s, world ENU] at the time(s) ``t`` [s]: shape t.shape + (3,)."""
+        d = self.disturbances
+        return np.stack([d.wind_east_mps.at(np.asarray(t, float)), d.wind_north_mps.at(np.asarray(t, float)),
+                         d.wind_up_mps.at(np.asarray(t, float))], axis=-1)
+
     def wind_mps(self, t: float) -> np.ndarray:
-        return np.array([0.0, 0.0, self.disturbances.wind_up_mps(t)])
+        """The air's velocity at the vehicle [m/s, world ENU]: the profiles' mean wind and this
+        period's turbulence."""
+        return self.mean_wind_mps(t) + self._gust
+
+    def _advance_turbulence(self) -> None:
+        """The next period's gust (held over it), the field flown through at the airspeed the
+        vehicle has at the end of this one."""
+        if self._turbulence.wind20_mps == 0:
+            return
+        mean = self.mean_wind_mps(self.time_s)
+        airspeed = float(np.linalg.norm(self.x[VEL] - mean - self._gust))
+        altitude = float(self.x[2] + self.params.altitude_offset_m)
+        self._turbulence.advance(self.period_s, altitude, airspeed)
+        self._gust = self._turbulence.gust(altitude, mean)
 
     def _substep_inputs(self, mv: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
         """Per RK4 substep of this period: the speed command [RPS] (the battery map at the
-        substep's start, (n, 6)), the vertical wind [m/s] at its start, middle and end (n, 3),
+        substep's start, (n, 6)), the wind [m/s, ENU] at its start, middle and end (n, 3, 3),
         and the substep h [s]."""
         h = self.period_s / self.substeps
         starts = [self.time_s]
@@ -184,7 +212,7 @@ class SixtonSimulator:
             starts.append(starts[-1] + h)  # summed as the clock advances, not j * h
         t = np.array(starts)
         voltage = self.disturbances.battery_voltage_v.at(t)
-        wind = self.disturbances.wind_up_mps.at(np.column_stack([t, t + h / 2, t + h]))
+        wind = self.mean_wind_mps(np.column_stack([t, t + h / 2, t + h])) + self._gust
         return self.speed_command_rps(mv, voltage[:, None]), wind, h
 
     def step(self, mv) -> None:
@@ -200,7 +228,7 @@ class SixtonSimulator:
         cmd, wind, h = self._substep_inputs(self._delayed(self.check_command(mv)))
         p = self.params
         for j in range(self.substeps):
-            wind0, wind_h, wind1 = (np.array([0.0, 0.0, v]) for v in wind[j])
+            wind0, wind_h, wind1 = wind[j]
             x = self.x
             k1 = derivative(p, x, cmd[j], wind0)
             k2 = derivative(p, x + h / 2 * k1, cmd[j], wind_h)
@@ -216,6 +244,7 @@ class SixtonSimulator:
         self.steps += 1
         # keep the clock an exact multiple of the period (no drift from summing substeps)
         self.time_s = self.steps * self.period_s
+        self._advance_turbulence()
 
     def _ground_contact(self) -> None:
         """The landing gear cannot sink; while the rotors do not carry the weight it holds the

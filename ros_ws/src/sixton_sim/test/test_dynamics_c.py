@@ -16,9 +16,13 @@ def test_params_vector_matches_the_c_struct(params):
 
 
 def test_c_step_follows_the_python_reference_through_take_off_wind_and_battery(params):
-    """Same commands into both: take-off from the ground (contact), a climb, wind and a battery
-    drop, a hard attitude command and motor saturation; states agree to rounding."""
+    """Same commands into both: take-off from the ground (contact), a climb, wind on every axis
+    with turbulence and a battery drop, a hard attitude command and motor saturation; states
+    agree to rounding."""
     disturbances = Disturbances(wind_up_mps=Profile.from_points([0, 0, 1, 0, 2, 5], "wind"),
+                                wind_east_mps=Profile.from_points([0, 0, 0.5, 0, 1.5, 4], "east"),
+                                wind_north_mps=Profile.from_points([0, 0, 1, -3], "north"),
+                                turbulence_wind20_mps=7.7, turbulence_seed=3,
                                 battery_voltage_v=Profile.from_points([0, 14, 2, 14, 3, 11.9], "battery"))
     c_sim, py_sim = SixtonSimulator(params, disturbances), SixtonSimulator(params, disturbances)
     rng = np.random.default_rng(7)
@@ -36,6 +40,7 @@ def test_c_step_follows_the_python_reference_through_take_off_wind_and_battery(p
         assert c_sim.time_s == py_sim.time_s
         highest_m, airborne_steps = max(highest_m, c_sim.x[2]), airborne_steps + (not c_sim.on_ground)
     assert highest_m > 1.0 and airborne_steps > 200  # it did take off and fly
+    assert abs(c_sim.x[0]) > 0.1 and abs(c_sim.x[1]) > 0.1   # the horizontal wind moved it
     assert worst < 1e-9, worst
 
 
@@ -51,12 +56,12 @@ def test_c_step_holds_the_vehicle_on_the_ground_below_hover_thrust(params):
     (dict(x=np.zeros(19, dtype=np.float32)), "x: need 19"),
     (dict(params=np.zeros(5)), "params: need 33"),
     (dict(cmd=np.zeros(7)), "speed_cmd_rps: need 60"),
-    (dict(wind=np.zeros(3)), "wind_up_mps: need 30"),
+    (dict(wind=np.zeros(30)), "wind_mps: need 90"),
     (dict(h=0.0), "h > 0"),
 ])
 def test_binding_rejects_wrong_buffers_with_a_clear_error(params, bad, message):
     args = dict(x=np.zeros(19), params=params.dynamics_vector(), substeps=10, h=1e-3, cmd=np.zeros(60),
-                wind=np.zeros(30), on_ground=True)
+                wind=np.zeros(90), on_ground=True)
     args.update(bad)
     with pytest.raises(ValueError, match=message):
         _dynamics.rk4_substeps(args["x"], args["params"], args["substeps"], args["h"], args["cmd"], args["wind"],
@@ -67,4 +72,4 @@ def test_read_only_state_is_refused(params):
     x = np.zeros(19)
     x.flags.writeable = False
     with pytest.raises((ValueError, BufferError)):
-        _dynamics.rk4_substeps(x, params.dynamics_vector(), 1, 1e-3, np.zeros(6), np.zeros(3), True)
+        _dynamics.rk4_substeps(x, params.dynamics_vector(), 1, 1e-3, np.zeros(6), np.zeros(9), True)

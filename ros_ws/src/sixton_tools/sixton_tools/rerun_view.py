@@ -25,6 +25,7 @@ REFERENCE_COLOR = [120, 120, 120]
 ACTUAL_COLORS = {"roll": [31, 119, 180], "pitch": [214, 39, 40], "yaw": [44, 160, 44], "altitude": [148, 103, 189]}
 MV_COLORS = [[31, 119, 180], [255, 127, 14], [44, 160, 44], [214, 39, 40], [148, 103, 189], [140, 86, 75]]
 TIMELINE = "sim_time"
+WIND_COLORS = {"wind_east": [31, 119, 180], "wind_north": [214, 39, 40], "wind_up": [44, 160, 44]}
 
 
 def blueprint() -> rrb.Blueprint:
@@ -34,7 +35,8 @@ def blueprint() -> rrb.Blueprint:
     solver = rrb.Vertical(
         rrb.TimeSeriesView(origin="/mv", name="MV [(RPS)^2] and hard limits"),
         rrb.TimeSeriesView(origin="/solver/iterations", name="solver iterations"),
-        rrb.TimeSeriesView(origin="/solver/solve_time_ms", name="solve time [ms]"))
+        rrb.TimeSeriesView(origin="/solver/solve_time_ms", name="solve time [ms]"),
+        rrb.TimeSeriesView(origin="/wind", name="wind, world ENU [m/s]"))
     return rrb.Blueprint(rrb.Horizontal(states, solver, rrb.Spatial3DView(origin="/world", name="vehicle")),
                          collapse_panels=True)
 
@@ -92,6 +94,10 @@ def log_run(data: RunData, rec: rr.RecordingStream, mv_limits: tuple[np.ndarray,
                 rec.log(path, rr.SeriesLines(colors=[[0, 0, 0]], names=[f"{kind} rotors {name}"], widths=[0.5]),
                         static=True)
                 scalar_columns(rec, path, t, [values[idx]] * 2)
+    for key, color in WIND_COLORS.items():   # the air's velocity the simulator applied (its truth)
+        if key in data.state.values:
+            rec.log(f"/wind/{key}", rr.SeriesLines(colors=[color], names=[key.replace("_", " ")]), static=True)
+            scalar_columns(rec, f"/wind/{key}", data.state.t, data.state[key])
     if len(data.status):
         scalar_columns(rec, "/solver/iterations", data.status.t, data.status["iterations"])
         scalar_columns(rec, "/solver/solve_time_ms", data.status.t, 1e3 * data.status["solve_time"])

@@ -103,6 +103,8 @@ def _load_run(bag: Path, recover: bool) -> RunData:
     state.values["orientation_xyzw"] = np.array([[s.orientation.x, s.orientation.y, s.orientation.z,
                                                   s.orientation.w] for s in st])
     state.values["rotor_speed_rpm"] = np.array([list(s.rotor_speed_rpm) for s in st])
+    state.values["wind_east"] = np.array([s.wind_velocity.x for s in st])
+    state.values["wind_north"] = np.array([s.wind_velocity.y for s in st])
     state.values["wind_up"] = np.array([s.wind_velocity.z for s in st])
     state.values["sequence"] = np.array([s.sequence for s in st])
     state.values["on_ground"] = np.array([s.on_ground for s in st], dtype=bool)
