@@ -166,13 +166,13 @@ def adopt(order: list[str], judge) -> tuple[str, dict]:
     return "base", judged
 
 
-def paper_target_misses(block: dict) -> list[str]:
+def paper_target_misses(block: dict, cases: tuple[str, ...] | None = None) -> list[str]:
     """The paper targets (scripts/bench_flight.py's) the flight profile with ``block`` misses
-    beyond their known gaps, as text; empty when they hold."""
+    beyond their known gaps on ``cases`` (default every paper case), as text; empty when they hold."""
     import bench_flight
 
     misses = []
-    for case in bench_flight.PAPER_CASES:
+    for case in cases or bench_flight.PAPER_CASES:
         flight = bench_flight.fly(case, "mpc", {"profile": "flight", **block})
         pid = bench_flight.fly(case, "pid")
         paper = bench_flight.fly(case, "mpc", {"profile": "paper"})

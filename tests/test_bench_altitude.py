@@ -37,12 +37,14 @@ def test_a_choice_that_misses_a_paper_target_is_not_adopted():
 
 
 def test_the_paper_targets_judge_the_profile_and_a_faster_climb():
-    """As shipped the flight profile misses no paper target beyond its known gaps; a 5 m/s^2 climb
-    row (study 3's choice on the training seed) misses some: what the judgement is there for."""
+    """On the nominal case the flight profile as shipped misses no paper target (every case:
+    tests/test_flight_quality.py); a 5 m/s^2 climb row (study 3's choice on the training seed)
+    misses its roll overshoot target: what the judgement is there for."""
     import bench_altitude
 
-    assert bench_altitude.paper_target_misses({}) == []
-    assert bench_altitude.paper_target_misses(bench_altitude.CANDIDATES["climb5_brake3.5"])
+    assert bench_altitude.paper_target_misses({}, ("nominal",)) == []
+    misses = bench_altitude.paper_target_misses(bench_altitude.CANDIDATES["climb5_brake3.5"], ("nominal",))
+    assert any(m.startswith("nominal roll overshoot_pct") for m in misses), misses
 
 
 def test_every_candidate_is_a_valid_mpc_block():
