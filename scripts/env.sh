@@ -32,4 +32,6 @@ set +u
 # shellcheck disable=SC1091
 . "$_sixton_repo/ros_ws/install/local_setup.bash"
 [ "$_sixton_nounset" = on ] && set -u
+# the benchmarks' package (bench/sixton_bench: python -m sixton_bench, scripts/bench_*.py)
+export PYTHONPATH="$_sixton_repo/bench${PYTHONPATH:+:$PYTHONPATH}"
 unset _sixton_repo _sixton_venv _sixton_nounset

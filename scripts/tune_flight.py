@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-import bench_flight
+from sixton_bench import flight as bench_flight
 from sixton_core import jsonio
 
 STRESS = ("envelope_tilt", "envelope_climb", "envelope_battery", "envelope_descent", "envelope_yaw")

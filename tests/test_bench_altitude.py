@@ -1,11 +1,7 @@
 """scripts/bench_altitude.py's rule (issue #32): the candidate it chooses on the training seed,
 and what it adopts once the paper's targets have judged it."""
-import sys
-from pathlib import Path
 
 import pytest
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
 
 
 def _figures(successes: int, roll=1.0, pitch=1.0, yaw=4.0, altitude=12.0) -> dict:
@@ -13,7 +9,7 @@ def _figures(successes: int, roll=1.0, pitch=1.0, yaw=4.0, altitude=12.0) -> dic
 
 
 def test_the_rule_takes_the_lowest_altitude_error_among_the_candidates_that_give_up_nothing():
-    import bench_altitude
+    from sixton_bench import altitude as bench_altitude
 
     figures = {"pid": _figures(90, altitude=10.0),          # the bar, never a candidate
                "base": _figures(99),
@@ -27,7 +23,7 @@ def test_the_rule_takes_the_lowest_altitude_error_among_the_candidates_that_give
 
 
 def test_a_choice_that_misses_a_paper_target_is_not_adopted():
-    import bench_altitude
+    from sixton_bench import altitude as bench_altitude
 
     misses = {"best": ["nominal roll overshoot_pct 7.8 > target 5.0"], "next": [], "third": []}
     assert bench_altitude.adopt(["best", "next", "base", "third"], misses.get) == ("next", {"best": misses["best"],
@@ -40,7 +36,7 @@ def test_the_paper_targets_judge_the_profile_and_a_faster_climb():
     """On the nominal case the flight profile as shipped misses no paper target (every case:
     tests/test_flight_quality.py); a 5 m/s^2 climb row (study 3's choice on the training seed)
     misses its roll overshoot target: what the judgement is there for."""
-    import bench_altitude
+    from sixton_bench import altitude as bench_altitude
 
     assert bench_altitude.paper_target_misses({}, ("nominal",)) == []
     misses = bench_altitude.paper_target_misses(bench_altitude.CANDIDATES["climb5_brake3.5"], ("nominal",))
@@ -48,7 +44,7 @@ def test_the_paper_targets_judge_the_profile_and_a_faster_climb():
 
 
 def test_every_candidate_is_a_valid_mpc_block():
-    import bench_altitude
+    from sixton_bench import altitude as bench_altitude
     from sixton_orchestration import scenario
 
     for name, block in bench_altitude.CANDIDATES.items():
@@ -60,7 +56,7 @@ def test_every_candidate_is_a_valid_mpc_block():
 def test_every_candidate_builds_the_law_it_names():
     """A block the schema takes can still name a law that cannot be built (a sink limit beyond what
     the rotors can give): each candidate builds, as its runs would."""
-    import bench_altitude
+    from sixton_bench import altitude as bench_altitude
     from sixton_core.vehicle import VehicleParams, default_params_path
     from sixton_mpc.parameters import build_controller
 

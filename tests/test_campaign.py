@@ -6,11 +6,9 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from testenv import REPO, child_env
-
-sys.path.insert(0, str(REPO / "scripts"))
 from sixton_orchestration import campaign as campaigns
 from sixton_orchestration import programs
+from testenv import REPO, child_env
 
 BASE = {"scenarios": ["nominal_mpc"], "controllers": ["mpc"], "count": 3, "seed": 7, "duration_s": 3.0,
         "parameters": {"vehicle.mass_scale": {"uniform": [0.9, 1.1]}, "loop.command_delay_steps": {"grid": [0, 2]},
@@ -356,7 +354,7 @@ def test_the_maneuvers_summary_keeps_raised_runs_apart_and_reads_the_yaw_travel(
 
 
 def test_results_put_the_held_out_seed_beside_the_seed_and_say_where_it_is_worse():
-    import results
+    from sixton_bench import results
 
     def entry(flown, seed, rate, roll_iae):
         m = {"flown_runs": 100, "errors": 0, "successes": round(100 * rate), "success_rate": rate,

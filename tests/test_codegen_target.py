@@ -1,19 +1,15 @@
 """The generated MPC step on the paper's Cortex-A8 (qemu-arm), as scripts/bench_codegen.py runs
 it: the ARM build's commands and iteration counts equal the host build's on a recorded flight, and
-the per-step instruction counter (scripts/qemu_count.py, block sizes summed) equals qemu's
+the per-step instruction counter (bench/sixton_bench/qemu_count.py, block sizes summed) equals qemu's
 one-instruction-per-block count on the same steps."""
 import os
 import shutil
 import subprocess
-import sys
 
 import numpy as np
 import pytest
-from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-import bench_codegen
-import qemu_count
+from sixton_bench import codegen as bench_codegen
+from sixton_bench import qemu_count
 
 ARM_MISSING = [t for t in ("arm-linux-gnueabihf-gcc", "qemu-arm", "arm-linux-gnueabihf-nm") if shutil.which(t) is None]
 STEPS = 60   # the first 0.6 s: take-off, the landed phase, the first solver iterations

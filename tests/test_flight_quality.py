@@ -16,13 +16,9 @@ On the stress scenarios (envelope_*) the MPC never touches the ground after take
 |roll|, |pitch| <= pi/4 + 0.02 rad while the set-point asks for more.
 """
 import math
-import sys
 
 import pytest
-from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-import bench_flight
+from sixton_bench import flight as bench_flight
 from sixton_orchestration import scenario as scenarios
 
 STRESS = sorted({n.removesuffix("_mpc") for n in scenarios.available() if n.startswith("envelope_")
@@ -172,7 +168,7 @@ def test_the_reference_plan_takes_out_the_lag_behind_the_shaped_ramp(vehicle):
     shaper's plan as the stage references (tilt_preview, the flight profile) the lag is gone and
     the MPC's roll and pitch IAE against the set-point are within the PID's, with at most 5 %
     overshoot (scripts/bench_tracking.py measures it on random programs)."""
-    import bench_tracking
+    from sixton_bench import tracking as bench_tracking
     from sixton_orchestration import inprocess
 
     scenario = _airborne_doublet()

@@ -7,13 +7,10 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 
 import numpy as np
 import pytest
 from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
 
 
 def strict_loads(text: str):
@@ -99,7 +96,7 @@ def test_the_run_reports_metrics_json_is_standard_json_with_null_for_a_missing_f
 
 
 def test_bench_flights_writer_writes_null_for_nan_and_infinity(tmp_path):
-    import bench_flight
+    from sixton_bench import flight as bench_flight
 
     payload = {"cases": {"nominal": {"pid": {"channels": {"roll": {"settling_time_s": math.nan,
                                                                     "rise_time_s": np.float64("nan"),
@@ -118,7 +115,7 @@ def test_bench_flights_writer_writes_null_for_nan_and_infinity(tmp_path):
 def test_results_reads_a_flight_json_with_null_figures():
     """results.py on the committed bench_out/flight.json as bench_flight writes it now (nulls where
     the committed file may still hold NaN): its tables print a dash, nothing raises."""
-    import results
+    from sixton_bench import results
     from sixton_core.jsonio import finite_json
 
     flight = finite_json(json.loads((REPO / "bench_out" / "flight.json").read_text()))

@@ -7,7 +7,7 @@ from testenv import REPO
 
 
 def test_ruff_clean():
-    result = subprocess.run([sys.executable, "-m", "ruff", "check", "ros_ws/src", "scripts", "tests"],
+    result = subprocess.run([sys.executable, "-m", "ruff", "check", "ros_ws/src", "scripts", "bench", "tests"],
                             cwd=REPO, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr
 

@@ -7,10 +7,7 @@ import time
 
 import numpy as np
 import pytest
-from testenv import REPO
-
-sys.path.insert(0, str(REPO / "scripts"))
-import bench_realtime
+from sixton_bench import realtime_common as bench_realtime
 
 
 def timing_rows(latencies_s, period_s=0.01):

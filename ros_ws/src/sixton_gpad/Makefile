@@ -44,7 +44,7 @@ $(BUILD)/gpad_test_float$(SUFFIX): $(CORE) test/gpad_test.c $(HEADERS)
 	mkdir -p $(BUILD)
 	$(CC) $(STRICT) $(OPT) -DGPAD_FLOAT -Iinclude $(CORE) test/gpad_test.c -o $@ $(LDFLAGS) $(WRAP) -lm
 
-# GPAD and DAQP's C core in one timing program (scripts/bench_solvers.py; scripts/c_peers.py
+# GPAD and DAQP's C core in one timing program (scripts/bench_solvers.py; bench/sixton_bench/c_peers.py
 # fetches DAQP_DIR). GPAD with the flags above, DAQP with its Python binding's (its setup.py,
 # without the PROFILING timers): each solver as fast as its authors build it. The float program
 # builds DAQP with DAQP_SINGLE_PRECISION, so both work in the same precision.
@@ -54,14 +54,14 @@ PEER_DEPS = $(CORE) bench/gpad_bench.c $(HEADERS)
 peers: $(BUILD)/peer_bench_double $(BUILD)/peer_bench_float
 
 $(BUILD)/peer_bench_double: $(PEER_DEPS)
-	test -d "$(DAQP_DIR)/csrc/src" || { echo "DAQP_DIR=$(DAQP_DIR) holds no DAQP source (scripts/c_peers.py)"; exit 2; }
+	test -d "$(DAQP_DIR)/csrc/src" || { echo "DAQP_DIR=$(DAQP_DIR) holds no DAQP source (bench/sixton_bench/c_peers.py)"; exit 2; }
 	mkdir -p $(BUILD)/daqp_double
 	cd $(BUILD)/daqp_double && $(CC) -std=c99 $(DAQP_OPT) -I$(abspath $(DAQP_DIR))/csrc/include -c $(abspath $(wildcard $(DAQP_DIR)/csrc/src/*.c))
 	$(CC) $(STRICT) $(OPT) -DGPAD_BENCH_DAQP -Iinclude -isystem $(DAQP_DIR)/csrc/include $(CORE) bench/gpad_bench.c \
 	    $(BUILD)/daqp_double/*.o -o $@ $(LDFLAGS) -lm
 
 $(BUILD)/peer_bench_float: $(PEER_DEPS)
-	test -d "$(DAQP_DIR)/csrc/src" || { echo "DAQP_DIR=$(DAQP_DIR) holds no DAQP source (scripts/c_peers.py)"; exit 2; }
+	test -d "$(DAQP_DIR)/csrc/src" || { echo "DAQP_DIR=$(DAQP_DIR) holds no DAQP source (bench/sixton_bench/c_peers.py)"; exit 2; }
 	mkdir -p $(BUILD)/daqp_float
 	cd $(BUILD)/daqp_float && $(CC) -std=c99 $(DAQP_OPT) -DDAQP_SINGLE_PRECISION -I$(abspath $(DAQP_DIR))/csrc/include -c $(abspath $(wildcard $(DAQP_DIR)/csrc/src/*.c))
 	$(CC) $(STRICT) $(OPT) -DGPAD_FLOAT -DGPAD_BENCH_DAQP -DDAQP_SINGLE_PRECISION -Iinclude -isystem $(DAQP_DIR)/csrc/include \

@@ -93,15 +93,21 @@ def _typed(p: Param, value, where: str):
     return value
 
 
-def check(values: dict, schema: Sequence[Param], where: str) -> dict:
+def check(values: dict, schema: Sequence[Param], where: str, error: type[Exception] = ValueError) -> dict:
     """``values`` checked against ``schema``: unknown names, wrong types and out-of-range values are
-    a ValueError naming them (and the allowed names), after "``where``: " (none if empty);
+    an ``error`` (a ValueError unless the caller names its own, e.g. the orchestrator's one-line
+    ScenarioError) naming them (and the allowed names), after "``where``: " (none if empty);
     returns the typed values."""
     names = {p.name: p for p in schema}
-    unknown = sorted(set(values) - set(names))
-    if unknown:
-        raise ValueError(f"{_at(where)}unknown parameter(s) {unknown}; allowed: {sorted(names)}")
-    return {k: _typed(names[k], v, where) for k, v in values.items()}
+    try:
+        unknown = sorted(set(values) - set(names))
+        if unknown:
+            raise ValueError(f"{_at(where)}unknown parameter(s) {unknown}; allowed: {sorted(names)}")
+        return {k: _typed(names[k], v, where) for k, v in values.items()}
+    except ValueError as exc:
+        if error is ValueError:
+            raise
+        raise error(str(exc)) from None
 
 
 def defaults(schema: Sequence[Param]) -> dict:

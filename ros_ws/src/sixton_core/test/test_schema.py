@@ -32,3 +32,20 @@ def test_a_wrong_value_names_the_parameter(values, message):
 
 def test_good_values_come_back_typed():
     assert check({"rate": 2, "limits": [1, 2]}, SCHEMA, "node") == {"rate": 2.0, "limits": [1.0, 2.0]}
+
+
+def test_check_raises_the_callers_error_with_the_same_message():
+    """error=: the caller's own exception type (the orchestrator's one-line ScenarioError), the
+    message the ValueError would have had."""
+    class CallersError(RuntimeError):
+        pass
+
+    schema = [Param("gain", 1.0, "a gain [-]", (0.0, 2.0))]
+    with pytest.raises(ValueError) as plain:
+        check({"gain": 3.0}, schema, "block")
+    with pytest.raises(CallersError) as own:
+        check({"gain": 3.0}, schema, "block", error=CallersError)
+    assert str(own.value) == str(plain.value) and "parameter 'gain' must be in [0.0, 2.0]" in str(own.value)
+    with pytest.raises(CallersError, match=r"unknown parameter\(s\) \['gian'\]"):
+        check({"gian": 1.0}, schema, "block", error=CallersError)
+    assert check({"gain": 2}, schema, "block", error=CallersError) == {"gain": 2.0}

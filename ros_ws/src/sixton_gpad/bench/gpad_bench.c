@@ -22,7 +22,7 @@
 
 #include "gpad.h"
 #ifdef GPAD_BENCH_DAQP
-#include "api.h"   /* DAQP's C API (scripts/c_peers.py fetches its source distribution) */
+#include "api.h"   /* DAQP's C API (bench/sixton_bench/c_peers.py fetches its source distribution) */
 #include "utils.h" /* daqp_update_ldp, as daqp.Model calls it */
 #include "auxiliary.h" /* daqp_deactivate_constraints: a cold start */
 #endif

@@ -49,8 +49,8 @@ typedef double gpad_cert_real;
 #define GPAD_EXACT_FINISH_SETTLED 3
 /* A joining row that depends on the working rows (G~_r = sum_i alpha_i G~_i in the dual metric):
  * the working row with the smallest y_i / alpha_i among alpha_i > this x max alpha leaves for it
- * (Goldfarb & Idnani's dependent case). Without it the lift-limited corner's QPs, 26 rows active
- * at rank 10, ended every try and iterated 71-303 times (scripts/bench_campaign.py robustness). */
+ * (Goldfarb & Idnani's dependent case). Without it the lift-limited corner's QPs (more rows active
+ * than their rank) ended every try and fell back to iterating (scripts/bench_campaign.py robustness). */
 #define GPAD_EXACT_FINISH_DEPENDENT_TOL 1e-6
 
 /* Index type: QPs of a flight controller are small; int is wide enough and cheap on ARM. */

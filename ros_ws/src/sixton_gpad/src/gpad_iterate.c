@@ -96,9 +96,8 @@ static int solve_prepare(gpad_solver *s, const gpad_real *c, const gpad_real *b,
 }
 
 /* Phase 2: the tests run in gpad_real on scaled data: aim a little inside both tolerances, by the
- * size of their rounding, so the returned point meets them in exact arithmetic too (float at
- * 1e-3: 0.4 % inside; without it float solves stopped at violations up to 1.0002e-3; double:
- * 1e-10). Returns the eps_v aimed at. */
+ * size of their rounding, so the returned point meets them in exact arithmetic too (without it
+ * float solves stopped at violations just above eps_v). Returns the eps_v aimed at. */
 static gpad_real solve_aim_inside(gpad_solver *s, gpad_real eps_g, gpad_real eps_v) {
     gpad_int r;
     gpad_real inside_g = 1 - 8 * s->n * GPAD_EPS_MACHINE / eps_g, inside_v = 1 - 8 * s->n * GPAD_EPS_MACHINE / eps_v;

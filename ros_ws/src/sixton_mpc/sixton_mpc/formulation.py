@@ -167,6 +167,9 @@ class MpcSettings:
     design_voltage_v: float = 11.9
 
     def validate(self) -> None:
+        """MpcConfigError naming the first setting out of its range. Over 80 lines on purpose: one
+        check per setting, in the fields' order, each a line or three; split, a setting's check
+        would sit away from its neighbours'."""
         def need(cond: bool, name: str, text: str) -> None:
             if not cond:
                 raise MpcConfigError(f"MPC setting '{name}' {text} (got {getattr(self, name)!r})")

@@ -64,16 +64,6 @@ def _params_file(path: Path, node_name: str, params: dict) -> Path:
     return path
 
 
-def _checked(values: dict, schema, where: str) -> dict:
-    """sixton_core.schema.check, its ValueError a ScenarioError (the CLI's one-line error)."""
-    from sixton_core.schema import check
-
-    try:
-        return check(values, schema, where)
-    except ValueError as exc:
-        raise ScenarioError(str(exc)) from None
-
-
 def _share(package: str, name: str) -> Path:
     from ament_index_python.packages import get_package_share_directory
 
@@ -106,10 +96,9 @@ class Scheduling:
         from sixton_core.hot_loop import WAKE_PERIOD
         from sixton_core.schema import check
 
-        try:   # the logging nodes' own schema of the parameter it becomes
-            check({WAKE_PERIOD.name: self.logging_wake_period_s}, [WAKE_PERIOD], "scheduling logging_wake_period_s")
-        except ValueError as exc:
-            raise RunError(str(exc)) from None
+        # the logging nodes' own schema of the parameter it becomes
+        check({WAKE_PERIOD.name: self.logging_wake_period_s}, [WAKE_PERIOD], "scheduling logging_wake_period_s",
+              error=RunError)
         if self.pin and len(os.sched_getaffinity(0)) < 2:
             raise RunError("scheduling pin needs at least 2 CPUs available to this process")
 
@@ -157,9 +146,10 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
     def flat(points):
         return [v for point in points for v in point]
 
+    from sixton_core.schema import check
     from sixton_sim.settings import SIM_PARAMETERS
 
-    sim_values = _checked({
+    sim_values = check({
         "mode": scenario.mode, "duration_s": scenario.duration_s, "wind_up_profile": flat(scenario.wind_up),
         "wind_east_profile": flat(scenario.wind_east), "wind_north_profile": flat(scenario.wind_north),
         "turbulence_wind20_mps": scenario.turbulence_wind20_mps, "turbulence_seed": scenario.turbulence_seed,
@@ -171,7 +161,7 @@ def node_specs(scenario: Scenario, run_dir: Path, bag_dir: Path, respawn_control
         # and the controllers' commands reach the simulator from the start
         "wait_for_commanders": len(names),
         **({"primary_controller": names["controller"]} if standby else {}),
-        **(sim_params or {})}, SIM_PARAMETERS, "simulator")
+        **(sim_params or {})}, SIM_PARAMETERS, "simulator", error=ScenarioError)
     sim = _params_file(params / "sim.yaml", "sixton_sim", sim_values)
     shaper = _params_file(params / "shaper.yaml", "sixton_reference_shaper",
                           {**typed_shaper_block(scenario.shaper), "schedule": scenario.schedule_parameter()})

@@ -101,10 +101,7 @@ def typed_controller_block(controller: str, block: dict, where: str | None = Non
         from sixton_baseline.pid import PID_PARAMETERS
 
         law = PID_PARAMETERS
-    try:
-        return check(block, (*_controller_node_schema(), *law), where or controller)
-    except ValueError as exc:
-        raise ScenarioError(str(exc)) from None
+    return check(block, (*_controller_node_schema(), *law), where or controller, error=ScenarioError)
 
 
 def typed_shaper_block(block: dict) -> dict:

@@ -5,7 +5,7 @@ import json
 import math
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 
 
 CHANNELS = ("roll", "pitch", "yaw", "altitude")

@@ -15,7 +15,8 @@ def c_level_section(sol) -> list[str]:
     first = next(iter(c_level.values()))
     lines = ["## GPAD against DAQP in C (scripts/bench_solvers.py, C level)", "",
              f"GPAD and DAQP {first['daqp_version']}'s C core (its source distribution, pinned, fetched and built "
-             "by scripts/c_peers.py) in one C program, on the same 3000 closed-loop QPs, warm-started (DAQP through "
+             "by bench/sixton_bench/c_peers.py) in one C program, on the same 3000 closed-loop QPs, warm-started "
+             "(DAQP through "
              "its C API as daqp.Model does it: daqp_update_ldp, then daqp_solve), each step timed as the fastest of "
              f"{first['rows']['GPAD double']['passes']} runs interleaved solver by solver (each run replays the "
              "sequence twice and keeps the warm pass); double and float (DAQP built with "

@@ -3,7 +3,7 @@ GPAD in one C timing program (ros_ws/src/sixton_gpad/Makefile, target `peers`), 
 scripts/bench_solvers.py measures every solver at the same level: C against C, the same QPs,
 one run (issue #18).
 
-  python scripts/c_peers.py [--cache DIR]     fetch, check, build; print the programs' paths
+  python -m sixton_bench.c_peers [--cache DIR]     fetch, check, build; print the programs' paths
 
 DAQP 0.11.0 (MIT): its PyPI sdist carries the C core in csrc/. OSQP 1.1.3's sdist holds no C
 sources: its CMakeLists.txt fetches the core from github.com (FetchContent), which this machine
@@ -19,7 +19,9 @@ import tarfile
 import urllib.request
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
+from sixton_bench import harness
+
+REPO = harness.REPO
 GPAD_DIR = REPO / "ros_ws" / "src" / "sixton_gpad"
 DAQP_VERSION = "0.11.0"
 DAQP_URL = ("https://files.pythonhosted.org/packages/c2/5d/6ae925a74c02e68a1356a49261dc42af98fa1cda75c16428e49cb7b1f0f9/"
