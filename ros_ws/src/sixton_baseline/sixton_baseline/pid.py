@@ -497,10 +497,7 @@ def pid_settings_of(params: dict) -> tuple[PidGains, float]:
     unknown = sorted(set(params) - {p.name for p in PID_PARAMETERS})
     if unknown:
         raise PidConfigError(f"unknown PID parameter(s) {unknown}; allowed: {sorted(p.name for p in PID_PARAMETERS)}")
-    try:
-        values = check(params, PID_PARAMETERS, "")
-    except ValueError as exc:
-        raise PidConfigError(str(exc)) from None
+    values = check(params, PID_PARAMETERS, "", error=PidConfigError)
     dt = values.pop("sample_time_s", SAMPLE_TIME_S)
     result = PidGains(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items()})
     result.validate()

@@ -76,10 +76,7 @@ SHAPER_PARAMETERS = SHAPER_LAW_PARAMETERS + SHAPER_NODE_PARAMETERS
 def shaper_settings_of(params: dict, where: str = "shaper") -> ShaperSettings:
     """ShaperSettings of a flat mapping of SHAPER_LAW_PARAMETERS (each optional), checked against the
     schema and validated; ShaperConfigError naming the parameter."""
-    try:
-        values = check(params, SHAPER_LAW_PARAMETERS, where)
-    except ValueError as exc:
-        raise ShaperConfigError(str(exc)) from None
+    values = check(params, SHAPER_LAW_PARAMETERS, where, error=ShaperConfigError)
     settings = ShaperSettings(**{k: tuple(v) if isinstance(v, list) else v for k, v in values.items()})
     try:
         settings.validate()

@@ -230,10 +230,7 @@ def resolve(params: dict) -> dict:
     unknown = sorted(set(params) - set(base))
     if unknown:
         raise MpcConfigError(f"unknown MPC parameter(s) {unknown}; allowed: {sorted(['profile', *base])}")
-    try:
-        base.update(check(params, schema, ""))
-    except ValueError as exc:
-        raise MpcConfigError(str(exc)) from None
+    base.update(check(params, schema, "", error=MpcConfigError))
     return base
 
 
