@@ -1,5 +1,1 @@
-#!/usr/bin/env python3
-"""The flight benchmark's command: bench/sixton_bench/flight.py (also python -m sixton_bench flight)."""
-from sixton_bench.flight import main
-
-raise SystemExit(main())
+_bench_entry.py

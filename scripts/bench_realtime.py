@@ -1,5 +1,1 @@
-#!/usr/bin/env python3
-"""The realtime benchmark's command: bench/sixton_bench/realtime.py (also python -m sixton_bench realtime)."""
-from sixton_bench.realtime import main
-
-raise SystemExit(main())
+_bench_entry.py

@@ -1,5 +1,1 @@
-#!/usr/bin/env python3
-"""docs/results.md from bench_out/*.json: bench/sixton_bench/results.py's command."""
-from sixton_bench.results import main
-
-raise SystemExit(main())
+_bench_entry.py

@@ -180,22 +180,26 @@ def test_the_codegen_command_writes_a_bundle_and_names_a_bad_input(tmp_path):
         assert bad.returncode == 2 and named in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
 
 
-def test_the_product_law_flies_the_oracles_flight_braking_a_sink():
-    """The climb rows' braking limit (braking_acceleration_limit_mps2), blended in with the sink
-    rate: on the low-voltage descent the product flies the oracle's flight, and the limit changes
-    that flight (the rows bind while braking). Flown alone, not shadowed: braking on the rows, the
-    shadowed step's observer (fed its own commands, not the applied ones) drifts from the
-    oracle's."""
-    braking = {"profile": "flight", "acceleration_limits": [0.0, 0.0, 0.0, 5.0],
-               "braking_acceleration_limit_mps2": 3.0}
-    scenario = scenarios.load("envelope_low_voltage_descent_mpc")
+@pytest.mark.parametrize("name, lever, value", [
+    # the climb rows' braking limit, blended in with the sink rate
+    ("envelope_low_voltage_descent_mpc", "braking_acceleration_limit_mps2", 3.0),
+    # the climb rows' settled limit, once roll, pitch and the yaw turn have arrived
+    ("nominal_mpc", "settled_climb_acceleration_limit_mps2", 4.5),
+])
+def test_the_product_law_flies_the_oracles_flight_with_a_climb_row_lever(name, lever, value):
+    """The step moves the climb rows' bound by the state (braking_acceleration_limit_mps2,
+    settled_climb_acceleration_limit_mps2): the product flies the oracle's flight with the lever
+    on, and the lever changes that flight (the rows bind). Flown alone, not shadowed: with the
+    rows binding the shadowed step's observer (fed its own commands, not the applied ones) drifts
+    from the oracle's."""
+    base = {"profile": "flight", "acceleration_limits": [0.0, 0.0, 0.0, 5.0 if "braking" in lever else 3.5]}
+    scenario = scenarios.load(name)
     flights = {}
-    for limit in (3.0, 0.0):
-        product_law = inprocess.build_law(scenario, inprocess_vehicle(), {**braking,
-                                                                          "braking_acceleration_limit_mps2": limit})
-        flights[limit] = inprocess.fly(scenario, vehicle=inprocess_vehicle(), law=product_law)
-        if limit:
+    for on in (value, 0.0):
+        product_law = inprocess.build_law(scenario, inprocess_vehicle(), {**base, lever: on})
+        flights[on] = inprocess.fly(scenario, vehicle=inprocess_vehicle(), law=product_law)
+        if on:
             oracle = inprocess.fly(scenario, vehicle=inprocess_vehicle(), law=python_twin(product_law))
             for key in ("roll", "pitch", "yaw", "altitude"):
-                assert np.max(np.abs(oracle.state[key] - flights[limit].state[key])) < 1e-9, key
-    assert np.max(np.abs(flights[3.0].state["altitude"] - flights[0.0].state["altitude"])) > 1e-3
+                assert np.max(np.abs(oracle.state[key] - flights[on].state[key])) < 1e-9, key
+    assert np.max(np.abs(flights[value].state["altitude"] - flights[0.0].state["altitude"])) > 1e-3

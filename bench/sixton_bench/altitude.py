@@ -43,7 +43,8 @@ TRACKING_TOLERANCE = 0.02      # the rule: roll, pitch and yaw median IAE within
 # the settings the candidates change: "base" is the profile as shipped when a study runs, and the
 # JSON keeps these values of it per study (once a choice lands, base is that choice: a new study)
 LEVERS = ("state_weights", "acceleration_limits", "sink_acceleration_limit_mps2", "descent_rate_gain",
-          "descent_brake_share", "braking_acceleration_limit_mps2")
+          "descent_brake_share", "braking_acceleration_limit_mps2", "settled_climb_acceleration_limit_mps2",
+          "climb_settle_band_rad")
 
 
 def _acceleration(vertical_mps2: float) -> list[float]:
@@ -74,6 +75,13 @@ CANDIDATES: dict[str, dict] = {
     "climb5_brake4.25": {"acceleration_limits": _acceleration(5.0), "braking_acceleration_limit_mps2": 4.25},
     "climb4.25_brake3.5": {"acceleration_limits": _acceleration(4.25), "braking_acceleration_limit_mps2": 3.5},
     "brake5": {"braking_acceleration_limit_mps2": 5.0},
+    # study 4 (base kept: study 3's choice missed the paper targets, its take-off climb taking the
+    # rotors the attitude steps need): the faster climb only once the attitude has arrived (roll
+    # and pitch errors and the yaw turn within a band), never while sinking
+    "settled5_band0.05": {"settled_climb_acceleration_limit_mps2": 5.0},
+    "settled5_band0.1": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.1},
+    "settled5_band0.02": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.02},
+    "settled4.25_band0.05": {"settled_climb_acceleration_limit_mps2": 4.25},
 }
 
 

@@ -129,6 +129,8 @@ def _step_scalars(controller: MpcDesign) -> dict:
         "SMPC_CLIMB_ACCEL_LIMIT": settings.acceleration_limits[3],
         "SMPC_BRAKING_ACCEL_LIMIT": settings.braking_acceleration_limit_mps2,
         "SMPC_BRAKING_BLEND_SPEED": settings.braking_blend_speed_mps,
+        "SMPC_SETTLED_CLIMB_ACCEL_LIMIT": settings.settled_climb_acceleration_limit_mps2,
+        "SMPC_CLIMB_SETTLE_BAND_RAD": settings.climb_settle_band_rad,
         "SMPC_YAW_RATE_LIMIT": settings.yaw_reference_limits[0] if yaw_on else 0.0,
         "SMPC_YAW_ACCEL_LIMIT": settings.yaw_reference_limits[1] if yaw_on else 0.0,
         "SMPC_YAW_LEAD_RAD": settings.yaw_reference_lead_rad,

@@ -91,6 +91,13 @@ class MpcSettings:
     # every rotor at its limit leaves no roll or pitch torque)
     braking_acceleration_limit_mps2: float = 0.0
     braking_blend_speed_mps: float = 0.5
+    # > 0: once the attitude has arrived the climb rows allow this [m/s^2] in place of
+    # acceleration_limits[3]: in full with roll and pitch within no error and no yaw turn, nothing of
+    # it at climb_settle_band_rad of error (the yaw reference rate over 1 s counted as one), nor
+    # while sinking (blended out over braking_blend_speed_mps): a climb takes the rotors' range the
+    # attitude does not need
+    settled_climb_acceleration_limit_mps2: float = 0.0
+    climb_settle_band_rad: float = 0.05
     takeoff_altitude_m: float = 0.0   # > 0: below this h, level tilt references and the observer held
     takeoff_tilt_rate_radps: float = 1.0  # after lift-off the tilt references return at this rate [rad/s]
     # > 0: while landed the climb rows allow only this [m/s^2]: the rotors turn the vehicle to its
@@ -243,6 +250,12 @@ class MpcSettings:
              "climb rows); 0: the climb rows at acceleration_limits[3] while sinking too")
         need(math.isfinite(self.braking_blend_speed_mps) and self.braking_blend_speed_mps > 0,
              "braking_blend_speed_mps", "must be > 0 [m/s]")
+        settled = self.settled_climb_acceleration_limit_mps2
+        need(math.isfinite(settled) and settled >= 0 and (settled == 0 or self.acceleration_limits[3] > 0),
+             "settled_climb_acceleration_limit_mps2", "must be >= 0 [m/s^2] and needs acceleration_limits[3] > 0 "
+             "(the climb rows); 0: the climb rows at acceleration_limits[3] however the attitude is")
+        need(math.isfinite(self.climb_settle_band_rad) and self.climb_settle_band_rad > 0,
+             "climb_settle_band_rad", "must be > 0 [rad]")
         need(math.isfinite(self.takeoff_altitude_m) and self.takeoff_altitude_m >= 0, "takeoff_altitude_m",
              "must be >= 0 (0: no landed phase)")
         need(math.isfinite(self.takeoff_tilt_rate_radps) and self.takeoff_tilt_rate_radps > 0,
@@ -553,6 +566,12 @@ def _check_acceleration_limits(model: PredictionModel, settings: MpcSettings) ->
                 f"MPC setting 'acceleration_limits' [{row_axis}] = {row_limit:g} is at or above what the rotors can "
                 f"give the {channel_names[row_axis]} channel within their hard limits ({up:.3g} one way, "
                 f"{down:.3g} the other): its rows could never bind; 0 leaves them out")
+        if row_axis == 3 and settings.settled_climb_acceleration_limit_mps2 >= up:
+            raise MpcConfigError(
+                f"MPC setting 'settled_climb_acceleration_limit_mps2' = "
+                f"{settings.settled_climb_acceleration_limit_mps2:g} is at or above the most the rotors can lift the "
+                f"vehicle within their hard limits ({up:.3g} m/s^2): the climb rows could never bind once settled; "
+                "0 keeps them at acceleration_limits[3]")
         if row_axis == 3 and settings.braking_acceleration_limit_mps2 >= up:
             raise MpcConfigError(
                 f"MPC setting 'braking_acceleration_limit_mps2' = {settings.braking_acceleration_limit_mps2:g} is at "
@@ -720,6 +739,20 @@ def braking_climb_shift(climb_limit_mps2: float, braking_limit_mps2: float, blen
         return 0.0
     share = min(1.0, max(0.0, -climb_rate_mps / blend_speed_mps))
     return share * (braking_limit_mps2 - climb_limit_mps2)
+
+
+def settled_climb_shift(settings: MpcSettings, roll_error_rad: float, pitch_error_rad: float,
+                        yaw_rate_reference_radps: float, climb_rate_mps: float) -> float:
+    """What the climb rows' b moves by once the attitude has arrived (settled_climb_acceleration_
+    limit_mps2): the settled limit less the climb's, times the share of the band the roll and pitch
+    errors and the yaw reference rate over 1 s leave [rad], times the share of the braking blend
+    speed the sink leaves; 0 with the setting 0."""
+    if settings.settled_climb_acceleration_limit_mps2 <= 0:
+        return 0.0
+    demand = max(abs(roll_error_rad), abs(pitch_error_rad), abs(yaw_rate_reference_radps) * 1.0)
+    settled = min(1.0, max(0.0, 1 - demand / settings.climb_settle_band_rad))
+    rising = min(1.0, max(0.0, 1 + climb_rate_mps / settings.braking_blend_speed_mps))
+    return settled * rising * (settings.settled_climb_acceleration_limit_mps2 - settings.acceleration_limits[3])
 
 
 def descent_brake_accel(share: float, cos_min: float, thrust_margin: float, cos_tilt: float,

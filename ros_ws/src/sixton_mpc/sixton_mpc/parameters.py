@@ -68,6 +68,13 @@ MPC_ROWS = (
         (0.0, 100.0),
     ),
     ("braking_blend_speed_mps", "the sink rate at which the braking limit holds in full [m/s]", (0.001, 100.0)),
+    (
+        "settled_climb_acceleration_limit_mps2",
+        "> 0: once roll, pitch and the yaw turn are within climb_settle_band_rad the climb rows allow this; 0: "
+        "acceleration_limits[3] [m/s^2]",
+        (0.0, 100.0),
+    ),
+    ("climb_settle_band_rad", "the attitude error at which the settled climb limit has gone [rad]", (1e-4, 10.0)),
     ("takeoff_altitude_m", "below this h: tilt references level, observer held; 0: no landed phase [m]", (0.0, 100.0)),
     ("takeoff_tilt_rate_radps", "after lift-off the tilt references return at this rate [rad/s]", (0.001, 100.0)),
     (

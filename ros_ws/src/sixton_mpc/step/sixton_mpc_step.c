@@ -255,6 +255,16 @@ static double braking_climb_shift(double climb_rate_mps) {
     return share * (SMPC_BRAKING_ACCEL_LIMIT - SMPC_CLIMB_ACCEL_LIMIT);
 }
 
+/* formulation.settled_climb_shift: the climb rows' b moved once the attitude has arrived (roll and
+ * pitch errors and the yaw reference rate over 1 s within the band), blended out while sinking */
+static double settled_climb_shift(double roll_error_rad, double pitch_error_rad, double yaw_rate_reference_radps,
+                                  double climb_rate_mps) {
+    double demand = max2(max2(fabs(roll_error_rad), fabs(pitch_error_rad)), fabs(yaw_rate_reference_radps) * 1.0);
+    double settled = min2(1.0, max2(0.0, 1 - demand / SMPC_CLIMB_SETTLE_BAND_RAD));
+    double rising = min2(1.0, max2(0.0, 1 + climb_rate_mps / SMPC_BRAKING_BLEND_SPEED));
+    return settled * rising * (SMPC_SETTLED_CLIMB_ACCEL_LIMIT - SMPC_CLIMB_ACCEL_LIMIT);
+}
+
 /* formulation.descent_brake_accel: the share of full thrust's upward deceleration at the tilt */
 static double descent_brake_accel(double cos_min, double cos_tilt) {
     double full_over_weight = (1 + SMPC_THRUST_MARGIN) * cos_tilt / cos_min;
@@ -535,6 +545,10 @@ int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x_in[N_X], con
             b[SMPC_CLIMB_ROWS[k]] += SMPC_TAKEOFF_CLIMB_ACCEL - SMPC_CLIMB_ACCEL_LIMIT;
     if (SMPC_BRAKING_ACCEL_LIMIT > 0) {
         double shift = braking_climb_shift(x_qp[7]);
+        for (k = 0; k < SMPC_N_CLIMB_ROWS; ++k) b[SMPC_CLIMB_ROWS[k]] += shift;
+    }
+    if (SMPC_SETTLED_CLIMB_ACCEL_LIMIT > 0) {
+        double shift = settled_climb_shift(r[0] - x_qp[0], r[2] - x_qp[2], r[5], x_qp[7]);
         for (k = 0; k < SMPC_N_CLIMB_ROWS; ++k) b[SMPC_CLIMB_ROWS[k]] += shift;
     }
     if (SMPC_HAS_LIFT_LIMIT)

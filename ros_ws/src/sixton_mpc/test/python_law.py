@@ -30,6 +30,7 @@ from sixton_mpc.formulation import (
     descent_brake_accel,
     lift_limited_tilt,
     rigid_body_terms,
+    settled_climb_shift,
 )
 
 
@@ -315,6 +316,7 @@ class PythonMpcLaw(MpcDesign):
         s = self.settings
         b[self.qp.climb_rows] += braking_climb_shift(s.acceleration_limits[3], s.braking_acceleration_limit_mps2,
                                                      s.braking_blend_speed_mps, x_qp[7])
+        b[self.qp.climb_rows] += settled_climb_shift(s, r[0] - x_qp[0], r[2] - x_qp[2], r[5], x_qp[7])
         if self._cos_min is not None:
             b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
         if self.settings.descent_brake_share > 0:

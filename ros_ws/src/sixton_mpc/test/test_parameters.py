@@ -70,6 +70,12 @@ def test_the_paper_profile_is_the_papers_formulation():
     ({"acceleration_limits": [0.0] * 4, "sink_acceleration_limit_mps2": 0.0, "braking_acceleration_limit_mps2": 2.0},
      "'braking_acceleration_limit_mps2' must be >= 0 .* needs acceleration_limits"),
     ({"braking_blend_speed_mps": 0.0}, r"parameter 'braking_blend_speed_mps' must be in \[0.001, 100"),
+    ({"settled_climb_acceleration_limit_mps2": 30.0},
+     r"'settled_climb_acceleration_limit_mps2' = 30 is at or above .* never bind"),
+    ({"acceleration_limits": [0.0] * 4, "sink_acceleration_limit_mps2": 0.0,
+      "settled_climb_acceleration_limit_mps2": 2.0},
+     "'settled_climb_acceleration_limit_mps2' must be >= 0 .* needs acceleration_limits"),
+    ({"climb_settle_band_rad": 0.0}, r"parameter 'climb_settle_band_rad' must be in \[0.0001, 10"),
 ])
 def test_bad_parameters_name_the_field(vehicle, params, message):
     with pytest.raises(MpcConfigError, match=message):
