@@ -77,11 +77,14 @@ CANDIDATES: dict[str, dict] = {
     "brake5": {"braking_acceleration_limit_mps2": 5.0},
     # study 4 (base kept: study 3's choice missed the paper targets, its take-off climb taking the
     # rotors the attitude steps need): the faster climb only once the attitude has arrived (roll
-    # and pitch errors and the yaw turn within a band), never while sinking
-    "settled5_band0.05": {"settled_climb_acceleration_limit_mps2": 5.0},
-    "settled5_band0.1": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.1},
-    "settled5_band0.02": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.02},
-    "settled4.25_band0.05": {"settled_climb_acceleration_limit_mps2": 4.25},
+    # and pitch errors and the yaw reference's rate within a band), never while sinking. Its
+    # settled5_* and settled4.25_band0.05 (bench_out/altitude.json) missed the 0.5 rad cases' yaw:
+    # the yaw limiter holds its reference while the rotors are busy, so a waiting turn read as
+    # settled. Study 5: the same settings, the heading's error against the one given counted too
+    "settled5_yaw_band0.05": {"settled_climb_acceleration_limit_mps2": 5.0},
+    "settled5_yaw_band0.1": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.1},
+    "settled5_yaw_band0.02": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.02},
+    "settled4.25_yaw_band0.05": {"settled_climb_acceleration_limit_mps2": 4.25},
 }
 
 
@@ -141,10 +144,13 @@ def base_settings() -> dict:
 
 
 def add_study(studies: list[dict], study: dict) -> list[dict]:
-    """The studies so far with ``study`` in place of the one on the same base, else after them: a
-    choice that lands makes a new base, and the study that chose it stays beside the next."""
-    kept = [s for s in studies if s["base_settings"] != study["base_settings"]]
-    return [*kept, study]
+    """The studies so far with ``study`` in place of the one on the same base with the same
+    candidates, else after them: a choice that lands makes a new base, a lever redefined on the same
+    base new candidates, and the study before stays beside the next."""
+    def same(s):
+        return s["base_settings"] == study["base_settings"] and set(s["candidates"]) == set(study["candidates"])
+
+    return [*(s for s in studies if not same(s)), study]
 
 
 def ranked(figures: dict) -> list[str]:

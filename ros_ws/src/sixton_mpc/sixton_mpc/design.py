@@ -286,7 +286,7 @@ class MpcDesign:
             # (or settled)
             climb_low = min(braking_climb_shift(settings.acceleration_limits[3],
                                                 settings.braking_acceleration_limit_mps2, 1.0, -1.0),
-                            settled_climb_shift(settings, 0.0, 0.0, 0.0, 0.0))
+                            settled_climb_shift(settings, 0.0, 0.0, 0.0, 0.0, 0.0))
             self.certificate, self.dual_bound = certify_solver(
                 self._gpad, self.qp, self.model, self.envelope, lowest,
                 self.lag if settings.lag_compensation_steps else None, descent_low, climb_low)

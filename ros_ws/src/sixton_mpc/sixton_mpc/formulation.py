@@ -92,8 +92,8 @@ class MpcSettings:
     braking_acceleration_limit_mps2: float = 0.0
     braking_blend_speed_mps: float = 0.5
     # > 0: once the attitude has arrived the climb rows allow this [m/s^2] in place of
-    # acceleration_limits[3]: in full with roll and pitch within no error and no yaw turn, nothing of
-    # it at climb_settle_band_rad of error (the yaw reference rate over 1 s counted as one), nor
+    # acceleration_limits[3]: in full with roll, pitch and yaw on their references and no yaw turn,
+    # nothing of it at climb_settle_band_rad of error (the yaw reference rate over 1 s counted as one), nor
     # while sinking (blended out over braking_blend_speed_mps): a climb takes the rotors' range the
     # attitude does not need
     settled_climb_acceleration_limit_mps2: float = 0.0
@@ -741,15 +741,16 @@ def braking_climb_shift(climb_limit_mps2: float, braking_limit_mps2: float, blen
     return share * (braking_limit_mps2 - climb_limit_mps2)
 
 
-def settled_climb_shift(settings: MpcSettings, roll_error_rad: float, pitch_error_rad: float,
+def settled_climb_shift(settings: MpcSettings, roll_error_rad: float, pitch_error_rad: float, yaw_error_rad: float,
                         yaw_rate_reference_radps: float, climb_rate_mps: float) -> float:
     """What the climb rows' b moves by once the attitude has arrived (settled_climb_acceleration_
-    limit_mps2): the settled limit less the climb's, times the share of the band the roll and pitch
-    errors and the yaw reference rate over 1 s leave [rad], times the share of the braking blend
-    speed the sink leaves; 0 with the setting 0."""
+    limit_mps2): the settled limit less the climb's, times the share of the band the roll, pitch and
+    yaw errors (the heading's against the one given, before the yaw limiter: it may hold its
+    reference while the rotors are busy) and the yaw reference rate over 1 s leave [rad], times the
+    share of the braking blend speed the sink leaves; 0 with the setting 0."""
     if settings.settled_climb_acceleration_limit_mps2 <= 0:
         return 0.0
-    demand = max(abs(roll_error_rad), abs(pitch_error_rad), abs(yaw_rate_reference_radps) * 1.0)
+    demand = max(abs(roll_error_rad), abs(pitch_error_rad), abs(yaw_error_rad), abs(yaw_rate_reference_radps) * 1.0)
     settled = min(1.0, max(0.0, 1 - demand / settings.climb_settle_band_rad))
     rising = min(1.0, max(0.0, 1 + climb_rate_mps / settings.braking_blend_speed_mps))
     return settled * rising * (settings.settled_climb_acceleration_limit_mps2 - settings.acceleration_limits[3])

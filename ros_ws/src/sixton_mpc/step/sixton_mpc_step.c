@@ -255,11 +255,12 @@ static double braking_climb_shift(double climb_rate_mps) {
     return share * (SMPC_BRAKING_ACCEL_LIMIT - SMPC_CLIMB_ACCEL_LIMIT);
 }
 
-/* formulation.settled_climb_shift: the climb rows' b moved once the attitude has arrived (roll and
- * pitch errors and the yaw reference rate over 1 s within the band), blended out while sinking */
-static double settled_climb_shift(double roll_error_rad, double pitch_error_rad, double yaw_rate_reference_radps,
-                                  double climb_rate_mps) {
-    double demand = max2(max2(fabs(roll_error_rad), fabs(pitch_error_rad)), fabs(yaw_rate_reference_radps) * 1.0);
+/* formulation.settled_climb_shift: the climb rows' b moved once the attitude has arrived (roll, pitch
+ * and yaw errors and the yaw reference rate over 1 s within the band), blended out while sinking */
+static double settled_climb_shift(double roll_error_rad, double pitch_error_rad, double yaw_error_rad,
+                                  double yaw_rate_reference_radps, double climb_rate_mps) {
+    double demand = max2(max2(fabs(roll_error_rad), fabs(pitch_error_rad)),
+                         max2(fabs(yaw_error_rad), fabs(yaw_rate_reference_radps) * 1.0));
     double settled = min2(1.0, max2(0.0, 1 - demand / SMPC_CLIMB_SETTLE_BAND_RAD));
     double rising = min2(1.0, max2(0.0, 1 + climb_rate_mps / SMPC_BRAKING_BLEND_SPEED));
     return settled * rising * (SMPC_SETTLED_CLIMB_ACCEL_LIMIT - SMPC_CLIMB_ACCEL_LIMIT);
@@ -430,7 +431,7 @@ int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x_in[N_X], con
                             const double *plan_values, const double *plan_rates, int plan_len, double mv_out[N_U],
                             sixton_mpc_info *info) {
     double x[N_X], x_qp[N_X], r[N_X], limits[2], known[4] = {0, 0, 0, 0}, drift[3] = {0, 0, 0}, d[4];
-    double c[N_VAR], c_preview[N_VAR], b[N_CON], mv_raw, cos_min = 1.0;
+    double c[N_VAR], c_preview[N_VAR], b[N_CON], mv_raw, cos_min = 1.0, yaw_error = 0.0;
     gpad_info gi;
     int i, k, err, ok, planned = 0, previewing = 0;
     if (!ctx || !x_in || !r_in || !mv_out || !info) return GPAD_ERR_NULL_ARGUMENT;
@@ -465,6 +466,7 @@ int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x_in[N_X], con
     x[4] = r[4] + wrap_angle(x[4] - r[4]);
     /* phase 2: the reference (landed phase, the plan or the tilt lead, yaw limiter, lift-limited tilt, target calculation) */
     if (SMPC_TAKEOFF_ALTITUDE_M > 0) landed_phase(ctx, x, r);
+    yaw_error = r[4] - x[4]; /* the heading's against the one given, before the yaw limiter */
     if (planned && !ctx->released_valid && x[6] >= SMPC_TAKEOFF_ALTITUDE_M) {
         /* the plan's stages lead SMPC_LEAD_STEPS.. periods ahead of r: the QP sees the ramp go on and stop */
         previewing = 1;
@@ -548,7 +550,7 @@ int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x_in[N_X], con
         for (k = 0; k < SMPC_N_CLIMB_ROWS; ++k) b[SMPC_CLIMB_ROWS[k]] += shift;
     }
     if (SMPC_SETTLED_CLIMB_ACCEL_LIMIT > 0) {
-        double shift = settled_climb_shift(r[0] - x_qp[0], r[2] - x_qp[2], r[5], x_qp[7]);
+        double shift = settled_climb_shift(r[0] - x_qp[0], r[2] - x_qp[2], yaw_error, r[5], x_qp[7]);
         for (k = 0; k < SMPC_N_CLIMB_ROWS; ++k) b[SMPC_CLIMB_ROWS[k]] += shift;
     }
     if (SMPC_HAS_LIFT_LIMIT)

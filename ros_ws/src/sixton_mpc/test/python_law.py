@@ -241,6 +241,7 @@ class PythonMpcLaw(MpcDesign):
         x[4] = r[4] + wrap_angle(x[4] - r[4])  # yaw error the short way round
         if self.settings.takeoff_altitude_m > 0:
             r = self._takeoff_reference(x, r)
+        yaw_error = float(r[4] - x[4])   # the heading's against the one given (settled_climb_shift)
         lead = self.settings.tilt_reference_lead_s
         preview = None
         if (self.settings.tilt_preview and plan is not None and self._released_tilt is None
@@ -316,7 +317,7 @@ class PythonMpcLaw(MpcDesign):
         s = self.settings
         b[self.qp.climb_rows] += braking_climb_shift(s.acceleration_limits[3], s.braking_acceleration_limit_mps2,
                                                      s.braking_blend_speed_mps, x_qp[7])
-        b[self.qp.climb_rows] += settled_climb_shift(s, r[0] - x_qp[0], r[2] - x_qp[2], r[5], x_qp[7])
+        b[self.qp.climb_rows] += settled_climb_shift(s, r[0] - x_qp[0], r[2] - x_qp[2], yaw_error, r[5], x_qp[7])
         if self._cos_min is not None:
             b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
         if self.settings.descent_brake_share > 0:
