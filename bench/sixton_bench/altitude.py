@@ -80,11 +80,14 @@ CANDIDATES: dict[str, dict] = {
     # and pitch errors and the yaw reference's rate within a band), never while sinking. Its
     # settled5_* and settled4.25_band0.05 (bench_out/altitude.json) missed the 0.5 rad cases' yaw:
     # the yaw limiter holds its reference while the rotors are busy, so a waiting turn read as
-    # settled. Study 5: the same settings, the heading's error against the one given counted too
-    "settled5_yaw_band0.05": {"settled_climb_acceleration_limit_mps2": 5.0},
-    "settled5_yaw_band0.1": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.1},
-    "settled5_yaw_band0.02": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.02},
-    "settled4.25_yaw_band0.05": {"settled_climb_acceleration_limit_mps2": 4.25},
+    # settled. Study 5: the same settings, the heading's error against the one given counted too;
+    # it missed the same target by as much: on the ground the landed phase holds the heading, so
+    # the take-off read as settled and climbed at 5 m/s^2 into the turn. Study 6: the heading's
+    # error taken before the landed phase
+    "settled5_given_band0.05": {"settled_climb_acceleration_limit_mps2": 5.0},
+    "settled5_given_band0.1": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.1},
+    "settled5_given_band0.02": {"settled_climb_acceleration_limit_mps2": 5.0, "climb_settle_band_rad": 0.02},
+    "settled4.25_given_band0.05": {"settled_climb_acceleration_limit_mps2": 4.25},
 }
 
 

@@ -745,9 +745,10 @@ def settled_climb_shift(settings: MpcSettings, roll_error_rad: float, pitch_erro
                         yaw_rate_reference_radps: float, climb_rate_mps: float) -> float:
     """What the climb rows' b moves by once the attitude has arrived (settled_climb_acceleration_
     limit_mps2): the settled limit less the climb's, times the share of the band the roll, pitch and
-    yaw errors (the heading's against the one given, before the yaw limiter: it may hold its
-    reference while the rotors are busy) and the yaw reference rate over 1 s leave [rad], times the
-    share of the braking blend speed the sink leaves; 0 with the setting 0."""
+    yaw errors (the heading's against the one given, before the landed phase holds it and the yaw
+    limiter, which may hold its reference while the rotors are busy) and the yaw reference rate
+    over 1 s leave [rad], times the share of the braking blend speed the sink leaves; 0 with the
+    setting 0."""
     if settings.settled_climb_acceleration_limit_mps2 <= 0:
         return 0.0
     demand = max(abs(roll_error_rad), abs(pitch_error_rad), abs(yaw_error_rad), abs(yaw_rate_reference_radps) * 1.0)

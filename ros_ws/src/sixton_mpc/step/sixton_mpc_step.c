@@ -465,8 +465,8 @@ int sixton_mpc_step_planned(sixton_mpc_context *ctx, const double x_in[N_X], con
     ctx->yaw_reference_valid = 1;
     x[4] = r[4] + wrap_angle(x[4] - r[4]);
     /* phase 2: the reference (landed phase, the plan or the tilt lead, yaw limiter, lift-limited tilt, target calculation) */
+    yaw_error = r[4] - x[4]; /* the heading's against the one given, before the landed phase and the limiter */
     if (SMPC_TAKEOFF_ALTITUDE_M > 0) landed_phase(ctx, x, r);
-    yaw_error = r[4] - x[4]; /* the heading's against the one given, before the yaw limiter */
     if (planned && !ctx->released_valid && x[6] >= SMPC_TAKEOFF_ALTITUDE_M) {
         /* the plan's stages lead SMPC_LEAD_STEPS.. periods ahead of r: the QP sees the ramp go on and stop */
         previewing = 1;

@@ -239,9 +239,9 @@ class PythonMpcLaw(MpcDesign):
             r[4] = unwrap_near(r[4], self._yaw_reference)
         self._yaw_reference = float(r[4])
         x[4] = r[4] + wrap_angle(x[4] - r[4])  # yaw error the short way round
+        yaw_error = float(r[4] - x[4])   # the heading's against the one given (settled_climb_shift)
         if self.settings.takeoff_altitude_m > 0:
             r = self._takeoff_reference(x, r)
-        yaw_error = float(r[4] - x[4])   # the heading's against the one given (settled_climb_shift)
         lead = self.settings.tilt_reference_lead_s
         preview = None
         if (self.settings.tilt_preview and plan is not None and self._released_tilt is None
