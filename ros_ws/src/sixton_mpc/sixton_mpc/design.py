@@ -126,6 +126,13 @@ FLIGHT_SETTINGS = MpcSettings(
     # cannot bind and names the authorities), and a row that binds costs the yaw turn its braking
     # (scripts/bench_flight.py --ablation, "without acceleration rows"; issue #13's notes)
     acceleration_limits=(0.0, 0.0, 0.0, 3.5),
+    # and 5 m/s^2 once the attitude has arrived (roll, pitch and the heading within 0.1 rad of what
+    # was given, no yaw turn), never while sinking: attitude first, then a fast climb. Chosen by
+    # scripts/bench_altitude.py's rule on the maneuvers training seed and judged there on the paper
+    # targets (its studies 3-6: a faster climb at any time, or settled while the heading was held on
+    # the ground or by the yaw limiter, cost the paper cases' attitude; bench_out/altitude.json)
+    settled_climb_acceleration_limit_mps2=5.0,
+    climb_settle_band_rad=0.1,
     # the row bounds the climb; a sink may take more of the range (a sink's rotors turn slower,
     # their range left for roll and pitch grows): the symmetric row braked every start of a descent.
     # Chosen by scripts/bench_altitude.py's rule on the maneuvers training seed (its study 2: the
