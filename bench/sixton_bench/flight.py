@@ -40,8 +40,10 @@ ABLATION = {
     "with reference extrapolation (so without yaw and tilt previews)": {
         "reference_extrapolation": True, "yaw_preview": False, "yaw_preview_drift": False, "tilt_preview": False},
     "hover kinematics (Euler rates as states)": {"kinematics": "hover", "yaw_preview_drift": False},
-    "without acceleration rows": {"acceleration_limits": [0.0, 0.0, 0.0, 0.0], "sink_acceleration_limit_mps2": 0.0},
+    "without acceleration rows": {"acceleration_limits": [0.0, 0.0, 0.0, 0.0], "sink_acceleration_limit_mps2": 0.0,
+                                  "settled_climb_acceleration_limit_mps2": 0.0},
     "without the sink's own limit (the vertical rows symmetric)": {"sink_acceleration_limit_mps2": 0.0},
+    "without the settled climb (3.5 m/s^2 throughout)": {"settled_climb_acceleration_limit_mps2": 0.0},
     "without yaw reference limiter": {"yaw_reference_limits": [0.0, 0.0], "yaw_preview": False,
                                       "yaw_preview_drift": False},
     "without yaw preview": {"yaw_preview": False, "yaw_preview_drift": False},
