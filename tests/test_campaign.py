@@ -363,7 +363,7 @@ def test_results_put_the_held_out_seed_beside_the_seed_and_say_where_it_is_worse
              "median_iae": {"roll": roll_iae, "pitch": 1.0, "yaw": 1.0, "altitude": 1.0},
              "hard_limit_steps_median": 10.0, "runs_with_hard_limit_steps": 50, "yaw_travel": None}
         return {"description": "d", "flown": flown, "seed": seed, "count": 100, "workers": 2, "flight_s": 30.0,
-                "wall_s": 10.0, "flights": 200, "flights_per_s": 20.0, "table": "t",
+                "wall_s": 10.0, "flights": 200, "flights_per_s": 20.0, "table": "t", "law_commit": f"law{seed}",
                 "summary": {"mpc": {"runs": 100, "successes": m["successes"], "success_rate": rate,
                                     "wilson95": m["wilson95"], "maneuvers": m}}}
 
@@ -375,7 +375,11 @@ def test_results_put_the_held_out_seed_beside_the_seed_and_say_where_it_is_worse
     assert "roll IAE" not in text.split("Where the held-out")[1]          # better on roll: not listed
     c["holdout"] = entry("holdout_seed", 104, 0.95, 0.5)
     assert "No held-out figure is worse" in "\n".join(results.campaigns_section({"campaigns": {"maneuvers": c}}))
-    assert "held out (holdout_seed 104)" in results.readme_campaigns_block({"campaigns": {"maneuvers": c}})
+    block = results.readme_campaigns_block({"campaigns": {"maneuvers": c}})
+    # each seed's row names the laws it flew (a seed re-run on a newer law than the other's)
+    assert "seed (seed 4, law law4)" in block and "held out (holdout_seed 104, law law104)" in block
+    section = "\n".join(results.campaigns_section({"campaigns": {"maneuvers": c}}))
+    assert "`holdout_seed: 104`, laws of commit law104" in section
 
 
 def test_the_shipped_maneuvers_campaign_chooses_on_one_seed_and_judges_on_another():

@@ -120,10 +120,11 @@ def maneuvers_section(name: str, c: dict) -> list[str]:
     held = c.get("holdout")
     entries = [("seed", c)] + ([("held out", held)] if held else [])
     lines = [f"### `{name}`: {c['description']}", "",
-             f"Flown with the laws of commit {c.get('law_commit', '?')}; the MPC as its generated C step (the "
+             "Each seed flown with the laws of the commit it names; the MPC as its generated C step (the "
              "campaign file's mpc: block).", ""]
     for label, e in entries:
-        lines.append(f"- {label} (`{e.get('flown', 'seed')}: {e.get('seed', '?')}`): {e['count']} runs per "
+        lines.append(f"- {label} (`{e.get('flown', 'seed')}: {e.get('seed', '?')}`, laws of commit "
+                     f"{e.get('law_commit', '?')}): {e['count']} runs per "
                      f"controller of {e['flight_s']:.0f} s flights, in process on {e['workers']} workers: "
                      f"{e['flights']} flights in {e['wall_s']:.0f} s of wall time "
                      f"({e['flights_per_s']:.1f} flights/s); table `{e['table']}`.")
@@ -166,7 +167,8 @@ def readme_campaigns_block(camp) -> str:
                 for controller in ("mpc", "pid"):
                     m = e["summary"].get(controller, {}).get("maneuvers")
                     cells.append(_success_cell(m))
-                rows.append(f"| `{name}` ({e['count']}), {label} ({e.get('flown', 'seed')} {e.get('seed', '?')}) | "
+                rows.append(f"| `{name}` ({e['count']}), {label} ({e.get('flown', 'seed')} {e.get('seed', '?')}, "
+                            f"law {e.get('law_commit', '?')}) | "
                             + " | ".join(cells) + " |")
             continue
         cells = []
