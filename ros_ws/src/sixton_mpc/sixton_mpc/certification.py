@@ -185,7 +185,7 @@ def _lowest_bounds(qp: CondensedQP, b_box, lowest_tilt_rad: float | None,
     if qp.descent_rows is not None and len(qp.descent_rows):
         low[qp.descent_rows] += min(0.0, lowest_descent_shift)   # the braking curve (descent_bound_shift)
     if qp.climb_rows is not None and len(qp.climb_rows):
-        low[qp.climb_rows] += min(0.0, lowest_climb_shift)       # a braking limit (braking_climb_shift)
+        low[qp.climb_rows] += min(0.0, lowest_climb_shift)   # braking / settled_climb_shift
     # The lift drift g (cos phi cos theta - 1) <= 0 enters the climb rows as b_lift * drift with
     # b_lift <= 0 (formulation.py): it only ever raises those bounds, so their lowest value over
     # the envelope is the one without it.

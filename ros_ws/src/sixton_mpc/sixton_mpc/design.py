@@ -289,10 +289,9 @@ class MpcDesign:
             # (its lowest: no deceleration left, the rows then ask no sink at the stage's height)
             descent_low = descent_bound_shift(self.envelope.state_box()[1][6] - settings.min_altitude_m,
                                               settings.descent_rate_gain, 1.0, 0.0)
-            # a braking (or settled) limit below the climb's lowers the climb rows at the fastest sink
-            # (or settled)
-            climb_low = min(braking_climb_shift(settings.acceleration_limits[3],
-                                                settings.braking_acceleration_limit_mps2, 1.0, -1.0),
+            # a braking (or settled) limit below the climb's lowers the climb rows most when sinking
+            # past the blend speed (or settled and level); in between the two shifts mix, never lower
+            climb_low = min(braking_climb_shift(settings, -settings.braking_blend_speed_mps),
                             settled_climb_shift(settings, 0.0, 0.0, 0.0, 0.0, 0.0))
             self.certificate, self.dual_bound = certify_solver(
                 self._gpad, self.qp, self.model, self.envelope, lowest,

@@ -730,15 +730,14 @@ def descent_bound_shift(height_m: float, gain_per_s: float, brake_accel_mps2: fl
     return min(0.0, math.sqrt(2 * brake_accel_mps2 * max(f, 0.0)) - gain_per_s * height_m)
 
 
-def braking_climb_shift(climb_limit_mps2: float, braking_limit_mps2: float, blend_speed_mps: float,
-                        climb_rate_mps: float) -> float:
+def braking_climb_shift(settings: MpcSettings, climb_rate_mps: float) -> float:
     """What the climb rows' b moves by while the vehicle sinks at -``climb_rate_mps`` [m/s]: from
-    0 at h_dot >= 0 to braking - climb limit [m/s^2] at h_dot <= -``blend_speed_mps``, linear in
-    between (braking_acceleration_limit_mps2; 0 with that setting 0)."""
-    if braking_limit_mps2 <= 0:
+    0 at h_dot >= 0 to the braking limit less the climb's [m/s^2] at h_dot <= -braking_blend_speed_mps,
+    linear in between (braking_acceleration_limit_mps2; 0 with that setting 0)."""
+    if settings.braking_acceleration_limit_mps2 <= 0:
         return 0.0
-    share = min(1.0, max(0.0, -climb_rate_mps / blend_speed_mps))
-    return share * (braking_limit_mps2 - climb_limit_mps2)
+    share = min(1.0, max(0.0, -climb_rate_mps / settings.braking_blend_speed_mps))
+    return share * (settings.braking_acceleration_limit_mps2 - settings.acceleration_limits[3])
 
 
 def settled_climb_shift(settings: MpcSettings, roll_error_rad: float, pitch_error_rad: float, yaw_error_rad: float,

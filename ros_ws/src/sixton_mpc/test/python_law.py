@@ -315,13 +315,11 @@ class PythonMpcLaw(MpcDesign):
         if self.settings.takeoff_climb_accel_mps2 > 0 and x[6] < self.settings.takeoff_altitude_m:
             b[self.qp.climb_rows] += self.settings.takeoff_climb_accel_mps2 - self.settings.acceleration_limits[3]
         s = self.settings
-        b[self.qp.climb_rows] += braking_climb_shift(s.acceleration_limits[3], s.braking_acceleration_limit_mps2,
-                                                     s.braking_blend_speed_mps, x_qp[7])
+        b[self.qp.climb_rows] += braking_climb_shift(s, x_qp[7])
         b[self.qp.climb_rows] += settled_climb_shift(s, r[0] - x_qp[0], r[2] - x_qp[2], yaw_error, r[5], x_qp[7])
         if self._cos_min is not None:
             b[self._tilt_rows] += tilt_limits[self._tilt_row_axis] - self.settings.max_tilt_rad
         if self.settings.descent_brake_share > 0:
-            s = self.settings
             floor = None if s.descent_floor_band_m < 0 else x_qp[6] - max(r[6] - s.descent_floor_band_m,
                                                                           s.min_altitude_m)
             brake = descent_brake_accel(s.descent_brake_share, cos_min, s.thrust_margin,
