@@ -199,8 +199,7 @@ class SixtonSimulator:
         mean = self.mean_wind_mps(self.time_s)
         airspeed = float(np.linalg.norm(self.x[VEL] - mean - self._gust))
         altitude = float(self.x[2] + self.params.altitude_offset_m)
-        self._turbulence.advance(self.period_s, altitude, airspeed)
-        self._gust = self._turbulence.gust(altitude, mean)
+        self._gust = self._turbulence.step(self.period_s, altitude, airspeed, mean)
 
     def _substep_inputs(self, mv: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
         """Per RK4 substep of this period: the speed command [RPS] (the battery map at the

@@ -103,19 +103,13 @@ class DrydenTurbulence:
             return np.zeros(3)
         if not self._started:
             self._start()
-        scales = dryden_scales(self.wind20_mps, altitude_m)
-        # (1 + sqrt(3) s) z of the lateral and vertical filters: unit stationary variance
-        v, w = (states[0] + math.sqrt(3) * states[1] for states in (self._v, self._w))
-        u, v, w = (s * g for s, g in zip(scales.sigma_mps, (self._u, v, w), strict=True))
-        east, north = float(mean_wind_mps[0]), float(mean_wind_mps[1])
-        speed = math.hypot(east, north)
-        cos_h, sin_h = (east / speed, north / speed) if speed > 0 else (1.0, 0.0)
-        return np.array([u * cos_h - v * sin_h, u * sin_h + v * cos_h, w])
+        return self._gust(dryden_scales(self.wind20_mps, altitude_m), mean_wind_mps)
 
-    def advance(self, period_s: float, altitude_m: float, airspeed_mps: float) -> None:
-        """Fly ``period_s`` [s] at ``airspeed_mps`` [m/s] through the field at ``altitude_m`` [m]."""
+    def step(self, period_s: float, altitude_m: float, airspeed_mps: float, mean_wind_mps) -> np.ndarray:
+        """Fly ``period_s`` [s] at ``airspeed_mps`` [m/s] through the field at ``altitude_m`` [m];
+        then the gust as ``gust`` gives it."""
         if self.wind20_mps == 0:
-            return
+            return np.zeros(3)
         if not self._started:
             self._start()
         scales = dryden_scales(self.wind20_mps, altitude_m)
@@ -125,8 +119,13 @@ class DrydenTurbulence:
         for axis, states in ((1, self._v), (2, self._w)):
             phi, q = _second_order_step(distance / scales.length_m[axis])
             states[:] = phi @ states + _cholesky2(q) @ self._rng.standard_normal(2)
+        return self._gust(scales, mean_wind_mps)
 
-    def step(self, period_s: float, altitude_m: float, airspeed_mps: float, mean_wind_mps) -> np.ndarray:
-        """advance, then the gust (the convenience of a loop that only wants the sequence)."""
-        self.advance(period_s, altitude_m, airspeed_mps)
-        return self.gust(altitude_m, mean_wind_mps)
+    def _gust(self, scales: DrydenScales, mean_wind_mps) -> np.ndarray:
+        # (1 + sqrt(3) s) z of the lateral and vertical filters: unit stationary variance
+        v, w = (states[0] + math.sqrt(3) * states[1] for states in (self._v, self._w))
+        u, v, w = (s * g for s, g in zip(scales.sigma_mps, (self._u, v, w), strict=True))
+        east, north = float(mean_wind_mps[0]), float(mean_wind_mps[1])
+        speed = math.hypot(east, north)
+        cos_h, sin_h = (east / speed, north / speed) if speed > 0 else (1.0, 0.0)
+        return np.array([u * cos_h - v * sin_h, u * sin_h + v * cos_h, w])
