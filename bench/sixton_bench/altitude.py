@@ -25,6 +25,7 @@ scripts/env.sh.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import shutil
@@ -182,6 +183,15 @@ def adopt(order: list[str], judge) -> tuple[str, dict]:
     return "base", judged
 
 
+@functools.cache
+def _target_bars(case: str) -> tuple[dict, dict]:
+    """The PID's and the paper profile's flights of ``case``, which no candidate changes: flown
+    once for every candidate judged."""
+    from sixton_bench import flight as bench_flight
+
+    return bench_flight.fly(case, "pid"), bench_flight.fly(case, "mpc", {"profile": "paper"})
+
+
 def paper_target_misses(block: dict, cases: tuple[str, ...] | None = None) -> list[str]:
     """The paper targets (scripts/bench_flight.py's) the flight profile with ``block`` misses
     beyond their known gaps on ``cases`` (default every paper case), as text; empty when they hold."""
@@ -190,8 +200,7 @@ def paper_target_misses(block: dict, cases: tuple[str, ...] | None = None) -> li
     misses = []
     for case in cases or bench_flight.PAPER_CASES:
         flight = bench_flight.fly(case, "mpc", {"profile": "flight", **block})
-        pid = bench_flight.fly(case, "pid")
-        paper = bench_flight.fly(case, "mpc", {"profile": "paper"})
+        pid, paper = _target_bars(case)
         for m in bench_flight.target_misses(case, flight, pid, paper):
             if not (m["known_gap"] and m["value"] <= m["known_gap"] * m["bound"]):
                 misses.append(f"{case} {m['channel']} {m['metric']} {m['value']:.3f} > {m['against']} {m['bound']:.3f}")

@@ -8,26 +8,26 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 OUT = REPO / "bench_out"       # the committed JSON results.py reads (plots and run folders are not committed)
 
-# name -> (module, what it measures): ``python -m sixton_bench`` lists these
+# module name -> what it measures: ``python -m sixton_bench`` lists these and runs one
 BENCHMARKS = {
-    "flight": ("flight", "flight quality of the MPC profiles against the PID on the shipped scenarios"),
-    "altitude": ("altitude", "the MPC's altitude levers on the maneuvers campaign's training seed"),
-    "tracking": ("tracking", "airborne tracking on random set-point programs, seed by seed"),
-    "envelope": ("envelope", "the certified operating envelope swept"),
-    "feasible": ("feasible", "the feasible envelope: tilt against voltage and climb rate, flown at its edge"),
-    "margins": ("margins", "stability margins of the unconstrained laws (python-control)"),
-    "shaping": ("shaping", "the reference shaper's plans against the set-points"),
-    "solvers": ("solvers", "GPAD against OSQP, DAQP and the others on the closed loop's QPs"),
-    "codegen": ("codegen", "the generated step: x86 time and Cortex-A8 instruction counts under qemu"),
-    "campaign": ("campaign", "the campaigns: throughput and every shipped campaign's table"),
-    "realtime": ("realtime", "real-time latency of the DDS stack against the machine's floor"),
-    "levers": ("levers", "real-time levers, each a row beside the floor"),
-    "lockstep": ("lockstep", "lockstep flights: wall time per simulated second"),
-    "soak": ("soak", "a long real-time soak: misses and memory over time"),
-    "failsafe": ("failsafe", "the failsafe's repeated flights"),
-    "standby": ("standby", "hot standby: takeover time after a killed controller"),
-    "transport": ("transport", "the DDS transports (SHM, UDP, a lossy link)"),
-    "writer_holdup": ("writer_holdup", "how long a publish() can block on a slow reader"),
+    "flight": "flight quality of the MPC profiles against the PID on the shipped scenarios",
+    "altitude": "the MPC's altitude levers on the maneuvers campaign's training seed",
+    "tracking": "airborne tracking on random set-point programs, seed by seed",
+    "envelope": "the certified operating envelope swept",
+    "feasible": "the feasible envelope: tilt against voltage and climb rate, flown at its edge",
+    "margins": "stability margins of the unconstrained laws (python-control)",
+    "shaping": "the reference shaper's plans against the set-points",
+    "solvers": "GPAD against OSQP, DAQP and the others on the closed loop's QPs",
+    "codegen": "the generated step: x86 time and Cortex-A8 instruction counts under qemu",
+    "campaign": "the campaigns: throughput and every shipped campaign's table",
+    "realtime": "real-time latency of the DDS stack against the machine's floor",
+    "levers": "real-time levers, each a row beside the floor",
+    "lockstep": "lockstep flights: wall time per simulated second",
+    "soak": "a long real-time soak: misses and memory over time",
+    "failsafe": "the failsafe's repeated flights",
+    "standby": "hot standby: takeover time after a killed controller",
+    "transport": "the DDS transports (SHM, UDP, a lossy link)",
+    "writer_holdup": "how long a publish() can block on a slow reader",
 }
 
 
